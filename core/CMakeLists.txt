@@ -1,0 +1,13 @@
+# One target per subfolder; dependencies form a DAG:
+#   tracer_core (common + layers, shared: one vtable per interface)
+#   tracer_model  -> tracer_core          (robot model, terrain; no Bullet)
+#   tracer_plugin -> tracer_core          (registry, host side)
+#   tracer_sim    -> tracer_model         (the only Bullet code)
+#   tracer_store  -> tracer_core          (the only sqlite3.h code)
+#   tracer_experiment -> all of the above (specs, episode loop, runner)
+#   tracer (CLI)  -> tracer_experiment
+foreach(dir common model plugin sim store experiment cli)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()

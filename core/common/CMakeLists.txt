@@ -1,0 +1,13 @@
+# tracer_core: common + layers, one shared library that the host and every
+# plugin link, so each interface has exactly one vtable and typeinfo.
+add_library(tracer_core SHARED
+  check.cc
+  error.cc
+  ../layers/layer.cc
+  ../layers/messages.cc)
+add_library(tracer::core ALIAS tracer_core)
+target_include_directories(tracer_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/tracer>)
+target_link_libraries(tracer_core PUBLIC Eigen3::Eigen)
+set_target_properties(tracer_core PROPERTIES EXPORT_NAME core)

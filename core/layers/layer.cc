@@ -1,0 +1,50 @@
+#include "core/layers/layer.h"
+
+#include <cmath>
+
+#include "core/common/check.h"
+#include "core/common/error.h"
+
+namespace tracer {
+
+const char* ToString(LayerKind k) {
+  switch (k) {
+    case LayerKind::kObjective: return "objective";
+    case LayerKind::kInteraction: return "interaction";
+    case LayerKind::kStrategy: return "strategy";
+    case LayerKind::kExecution: return "execution";
+  }
+  return "unknown";
+}
+
+void Layer::Configure(const LayerConfig& config) { DoConfigure(config); }
+
+void Layer::Reset(const EpisodeSetup& episode) { DoReset(episode); }
+
+Conditioning ObjectiveLayer::Select(const Task& g, const Preference& eta, const ContextFeatures& c) {
+  return DoSelect(g, eta, c);  // Conditioning validates itself on construction
+}
+
+InteractionLatent InteractionLayer::Infer(const InteractionHistory& history) {
+  InteractionLatent z = DoInfer(history);
+  for (double v : z.z) TRACER_CHECK_MSG(std::isfinite(v), "interaction layer returned a non-finite latent");
+  return z;
+}
+
+StrategyAction StrategyLayer::Act(const Observation& o, const Task& g, const Conditioning& beta,
+                                  const InteractionLatent& z) {
+  StrategyAction a = DoAct(o, g, beta, z);
+  TRACER_CHECK_MSG(a.IsFinite(), "strategy layer returned a non-finite action");
+  return a;
+}
+
+JointTorques ExecutionLayer::Control(const RobotState& x, const StrategyAction& theta) {
+  JointTorques u = DoControl(x, theta);
+  TRACER_CHECK_MSG(u.tau_Nm.size() == x.q_rad.size(),
+                   "execution layer returned " << u.tau_Nm.size() << " torques for "
+                                               << x.q_rad.size() << " joints");
+  TRACER_CHECK_MSG(u.tau_Nm.allFinite(), "execution layer returned non-finite torques");
+  return u;
+}
+
+}  // namespace tracer

@@ -1,0 +1,115 @@
+#pragma once
+// Base of the four layer interfaces. Public methods are non-virtual and call
+// private Do* virtuals (NVI) so the core can validate, time and tag every
+// plugin call in one place. Call order for every layer:
+//   VisitParams(reader)  -> parameters set from the spec
+//   Configure(config)    -> once per run, after parameters are set
+//   Reset(episode)       -> once per episode, before the first per-step call
+//   per-step call        -> Select / Infer / Act / Control
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+#include "core/common/param.h"
+#include "core/layers/messages.h"
+
+namespace tracer {
+
+class RobotModel;  // core/model/robot_model.h
+class TerrainMap;  // core/model/terrain.h
+
+/// The four roles of the hierarchy.
+enum class LayerKind : std::uint32_t { kObjective = 1, kInteraction = 2, kStrategy = 3, kExecution = 4 };
+const char* ToString(LayerKind k);
+
+/// What a layer learns once per run.
+struct LayerConfig {
+  const RobotModel* robot = nullptr;  ///< never null when called by the runner
+  double dt_sim_s = 0.002;            ///< physics step
+  double dt_decision_s = 0.2;         ///< Strategy decision interval (paper: 0.2 s)
+  std::filesystem::path spec_dir;     ///< folder of the spec, for relative file params
+};
+
+/// What a layer learns at the start of every episode.
+struct EpisodeSetup {
+  const TerrainMap* terrain = nullptr;  ///< same height data the physics uses
+  ContextFeatures context;
+  Task task;
+  std::uint64_t seed = 0;               ///< per-episode seed for any randomness
+};
+
+class Layer {
+ public:
+  virtual ~Layer() = default;
+  Layer() = default;
+  Layer(const Layer&) = delete;
+  Layer& operator=(const Layer&) = delete;
+
+  virtual LayerKind kind() const = 0;
+
+  /// Walks every tunable of the plugin (see core/common/param.h).
+  void VisitParams(ParamVisitor& v) { DoVisitParams(v); }
+  void Configure(const LayerConfig& config);
+  void Reset(const EpisodeSetup& episode);
+
+ private:
+  virtual void DoVisitParams(ParamVisitor& v) { (void)v; }
+  virtual void DoConfigure(const LayerConfig& config) { (void)config; }
+  virtual void DoReset(const EpisodeSetup& episode) { (void)episode; }
+};
+
+/// Objective: (g, η, c) -> β.
+class ObjectiveLayer : public Layer {
+ public:
+  static constexpr LayerKind kKind = LayerKind::kObjective;
+  LayerKind kind() const final { return kKind; }
+  Conditioning Select(const Task& g, const Preference& eta, const ContextFeatures& c);
+
+ private:
+  virtual Conditioning DoSelect(const Task& g, const Preference& eta, const ContextFeatures& c) = 0;
+};
+
+/// Interaction: H_t = (o_{t-K:t}, Θ_{t-K:t-1}) -> z_int.
+class InteractionLayer : public Layer {
+ public:
+  static constexpr LayerKind kKind = LayerKind::kInteraction;
+  LayerKind kind() const final { return kKind; }
+  InteractionLatent Infer(const InteractionHistory& history);
+  /// How many past decisions the runner should keep in the history (K).
+  int HistoryLength() const { return DoHistoryLength(); }
+
+ private:
+  virtual InteractionLatent DoInfer(const InteractionHistory& history) = 0;
+  virtual int DoHistoryLength() const { return 0; }
+};
+
+/// Strategy: (o, g, β, z_int) -> Θ. Throws InvariantError on a non-finite Θ.
+class StrategyLayer : public Layer {
+ public:
+  static constexpr LayerKind kKind = LayerKind::kStrategy;
+  LayerKind kind() const final { return kKind; }
+  StrategyAction Act(const Observation& o, const Task& g, const Conditioning& beta,
+                     const InteractionLatent& z);
+
+ private:
+  virtual StrategyAction DoAct(const Observation& o, const Task& g, const Conditioning& beta,
+                               const InteractionLatent& z) = 0;
+};
+
+/// Execution: (x, Θ) -> u, called every physics step. Throws InvariantError on
+/// torques of the wrong size or non-finite torques.
+class ExecutionLayer : public Layer {
+ public:
+  static constexpr LayerKind kKind = LayerKind::kExecution;
+  LayerKind kind() const final { return kKind; }
+  JointTorques Control(const RobotState& x, const StrategyAction& theta);
+  /// Solves made since the last call (moved out; the runner records them).
+  std::vector<SolveRecord> TakeSolveRecords() { return DoTakeSolveRecords(); }
+
+ private:
+  virtual JointTorques DoControl(const RobotState& x, const StrategyAction& theta) = 0;
+  virtual std::vector<SolveRecord> DoTakeSolveRecords() { return {}; }
+};
+
+}  // namespace tracer

@@ -1,0 +1,53 @@
+#include "core/layers/messages.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "core/common/error.h"
+
+namespace tracer {
+
+std::string SimplexWeights::Violation(const std::array<double, 3>& w) {
+  double sum = 0.0;
+  for (double v : w) {
+    if (!std::isfinite(v)) return "a non-finite weight";
+    if (v < -kTolerance) {
+      std::ostringstream os;
+      os << "a negative weight " << v;
+      return os.str();
+    }
+    sum += v;
+  }
+  if (std::abs(sum - 1.0) > kTolerance) {
+    std::ostringstream os;
+    os.precision(10);
+    os << "weights summing to " << sum;
+    return os.str();
+  }
+  return {};
+}
+
+SimplexWeights::SimplexWeights(const std::array<double, 3>& w, const char* what) : w_(w) {
+  const std::string why = Violation(w);
+  if (!why.empty()) {
+    throw InputError(std::string(what) + ": expected three non-negative weights summing to 1, found " + why);
+  }
+}
+
+bool StrategyAction::IsFinite() const {
+  auto ok = [](const std::optional<double>& v) { return !v || std::isfinite(*v); };
+  return std::isfinite(v_x_mps) && std::isfinite(omega_z_radps) && std::isfinite(body_height_m) &&
+         ok(swing_height_m) && ok(gait_period_s) && ok(duty_factor);
+}
+
+const char* ToString(EpisodeOutcome o) {
+  switch (o) {
+    case EpisodeOutcome::kGoal: return "goal";
+    case EpisodeOutcome::kFall: return "fall";
+    case EpisodeOutcome::kTimeout: return "timeout";
+    case EpisodeOutcome::kFailed: return "failed";
+  }
+  return "unknown";
+}
+
+}  // namespace tracer

@@ -1,0 +1,12 @@
+# Every plugin folder has one CMakeLists.txt with one tracer_add_plugin call.
+file(GLOB _layer_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(layer_dir ${_layer_dirs})
+  if(IS_DIRECTORY ${layer_dir})
+    file(GLOB _plugin_dirs LIST_DIRECTORIES true ${layer_dir}/*)
+    foreach(plugin_dir ${_plugin_dirs})
+      if(EXISTS ${plugin_dir}/CMakeLists.txt)
+        add_subdirectory(${plugin_dir})
+      endif()
+    endforeach()
+  endif()
+endforeach()
