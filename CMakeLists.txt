@@ -21,6 +21,11 @@ option(TRACER_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer
 option(TRACER_BUILD_TESTS "Build the test suite" ON)
 
 add_compile_options(-Wall -Wextra)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  # GCC 12 reports false -Wrestrict warnings inside libstdc++ for
+  # `"literal" + std::string` (GCC bug 105651, fixed in 13).
+  add_compile_options(-Wno-restrict)
+endif()
 if(TRACER_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
@@ -34,7 +39,7 @@ find_package(PkgConfig REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
-find_package(CLI11 QUIET)
+find_package(CLI11 2.1 REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(Threads REQUIRED)
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
@@ -50,10 +55,28 @@ if(NOT TRACER_GIT_COMMIT)
   set(TRACER_GIT_COMMIT "unknown")
 endif()
 
+set(TRACER_INSTALL_PLUGIN_DIR ${CMAKE_INSTALL_LIBDIR}/tracer/plugins)
 include(cmake/TracerPlugin.cmake)
 
 add_subdirectory(core)
 add_subdirectory(plugins)
+
+# Installed CMake package: headers and libraries a plugin builds against.
+include(CMakePackageConfigHelpers)
+install(TARGETS tracer_core tracer_model EXPORT tracerTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/tracer)
+foreach(dir common layers model)
+  install(DIRECTORY core/${dir} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/tracer/core FILES_MATCHING PATTERN "*.h")
+endforeach()
+install(FILES core/plugin/plugin_abi.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/tracer/core/plugin)
+install(EXPORT tracerTargets NAMESPACE tracer:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tracer)
+configure_package_config_file(cmake/tracerConfig.cmake.in ${CMAKE_BINARY_DIR}/tracerConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tracer
+  PATH_VARS TRACER_INSTALL_PLUGIN_DIR)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/tracerConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/tracerConfig.cmake ${CMAKE_BINARY_DIR}/tracerConfigVersion.cmake
+  cmake/TracerPlugin.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tracer)
 
 if(TRACER_BUILD_TESTS)
   enable_testing()

@@ -12,7 +12,7 @@ PACKAGES=(
   libcli11-dev
   libfmt-dev
   coinor-libipopt-dev      # Ipopt 3.11 with MUMPS
-  liburdfdom-dev
+  liburdfdom-dev libtinyxml-dev   # urdfdom headers include tinyxml
   libgtest-dev libgmock-dev
   libbenchmark-dev
 )

@@ -18,7 +18,9 @@ function(tracer_add_plugin)
     CXX_VISIBILITY_PRESET hidden
     VISIBILITY_INLINES_HIDDEN ON)
   if(DEFINED TRACER_PLUGIN_OUTPUT_DIR)
+    # In tree: into the build's plugin folder, and installed with tracer.
     set_target_properties(${target} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${TRACER_PLUGIN_OUTPUT_DIR})
+    install(TARGETS ${target} LIBRARY DESTINATION ${TRACER_INSTALL_PLUGIN_DIR})
   endif()
   # A per-build identifier recorded with every run that loads the plugin.
   string(TIMESTAMP _build_time "%Y%m%dT%H%M%SZ" UTC)

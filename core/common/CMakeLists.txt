@@ -3,6 +3,8 @@
 add_library(tracer_core SHARED
   check.cc
   error.cc
+  sha256.cc
+  param_list.cc
   ../layers/layer.cc
   ../layers/messages.cc)
 add_library(tracer::core ALIAS tracer_core)

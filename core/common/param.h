@@ -15,9 +15,9 @@ namespace tracer {
 /// Static description of one tunable. The default is the field's value at
 /// the time it is visited (objects initialise members to their defaults).
 struct ParamSpec {
-  std::string name;         ///< JSON key
-  std::string unit;         ///< SI unit ("m", "m/s", "1" for dimensionless, "" for none)
-  std::string description;  ///< one line
+  std::string name{};       ///< JSON key
+  std::string unit{};       ///< SI unit ("m", "m/s", "1" for dimensionless, "" for none)
+  std::string description{};  ///< one line
   double min = -std::numeric_limits<double>::infinity();  ///< inclusive
   double max = std::numeric_limits<double>::infinity();   ///< inclusive
   bool required = false;    ///< must appear in the document

@@ -1,0 +1,33 @@
+#include <fmt/core.h>
+
+#include "core/cli/commands.h"
+#include "core/common/error.h"
+#include "core/experiment/spec.h"
+#include "core/plugin/registry.h"
+
+namespace tracer::cli {
+
+void AddValidateCommand(CLI::App& app, Action& action) {
+  auto* cmd = app.add_subcommand("validate", "Validate an experiment spec (exit 0 valid, 1 invalid, 2 usage)");
+  auto file = std::make_shared<std::string>();
+  auto sets = std::make_shared<std::vector<std::string>>();
+  cmd->add_option("SPEC", *file, "Experiment spec (JSON)")->required();
+  cmd->add_option("--set", *sets, "Override a spec value before validation: a.b.0.c=VALUE (VALUE is JSON)");
+  cmd->callback([&action, file, sets] {
+    action = [file, sets]() -> int {
+      PluginRegistry registry;
+      try {
+        const ExperimentSpec spec = LoadSpec(*file, *sets, registry);
+        fmt::print("{}: valid: experiment '{}', {} conditions x {} contexts x {} repeats = {} episodes\n", *file,
+                   spec.name, spec.conditions.size(), spec.contexts.size(), spec.repeats,
+                   spec.conditions.size() * spec.contexts.size() * static_cast<std::size_t>(spec.repeats));
+        return 0;
+      } catch (const InputError& e) {
+        fmt::print(stderr, "{}: invalid: {}\n", *file, e.what());
+        return 1;
+      }
+    };
+  });
+}
+
+}  // namespace tracer::cli

@@ -1,0 +1,45 @@
+#pragma once
+// A ParamVisitor that reads every parameter into a flat list (for
+// `tracer plugins`, docs and the SQLite `param` rows).
+
+#include <string>
+#include <vector>
+
+#include "core/common/param.h"
+
+namespace tracer {
+
+struct ParamEntry {
+  std::string path;        ///< slash-joined, e.g. "terrain/seed"
+  std::string type;        ///< "real", "integer", "boolean", "string", "real[N]", "simplex3"
+  std::string unit;
+  std::string description;
+  std::string value;       ///< current value as JSON text (the default before parsing)
+  double min = 0.0, max = 0.0;
+  bool has_range = false;
+  std::vector<std::string> choices;
+};
+
+class ParamLister final : public ParamVisitor {
+ public:
+  void Visit(const ParamSpec& spec, double& value) override;
+  void Visit(const ParamSpec& spec, std::int64_t& value) override;
+  void Visit(const ParamSpec& spec, bool& value) override;
+  void Visit(const ParamSpec& spec, std::string& value, const std::vector<std::string>& choices) override;
+  void Visit(const ParamSpec& spec, std::vector<double>& value, std::size_t length) override;
+  void VisitSimplex3(const ParamSpec& spec, std::array<double, 3>& value) override;
+  void BeginGroup(const std::string& name, const std::string& description) override;
+  void EndGroup() override;
+
+  const std::vector<ParamEntry>& entries() const { return entries_; }
+
+ private:
+  ParamEntry& Add(const ParamSpec& spec, const std::string& type, std::string value);
+  std::vector<std::string> prefix_;
+  std::vector<ParamEntry> entries_;
+};
+
+/// Shortest round-trip text of a double, as JSON (non-finite -> "null").
+std::string FormatReal(double v);
+
+}  // namespace tracer

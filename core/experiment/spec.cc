@@ -1,0 +1,393 @@
+#include "core/experiment/spec.h"
+
+#include <cmath>
+#include <fstream>
+#include <regex>
+#include <set>
+#include <sstream>
+
+#include "core/common/error.h"
+#include "core/common/param_list.h"
+#include "core/common/sha256.h"
+#include "core/experiment/json_params.h"
+#include "core/model/robot_model.h"
+#include "core/plugin/registry.h"
+
+namespace tracer {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+void TaskSpec::VisitParams(ParamVisitor& v) {
+  v.Visit({"goal_distance_m", "m", "distance of the point goal from the start pose", 0.1, 100.0}, goal_distance_m);
+  v.Visit({"goal_bearing_rad", "rad", "bearing of the goal from the start heading", -3.15, 3.15}, goal_bearing_rad);
+  v.Visit({"success_radius_m", "m", "goal reached when the base is closer than this", 0.01, 10.0}, success_radius_m);
+  v.Visit({"timeout_s", "s", "episode time limit", 0.2, 3600.0}, timeout_s);
+}
+
+void TimingSpec::VisitParams(ParamVisitor& v) {
+  v.Visit({"dt_sim_s", "s", "physics step (keep <= 0.002 s: larger steps collapse the robot)", 1e-4, 0.005}, dt_sim_s);
+  v.Visit({"dt_decision_s", "s", "Strategy decision interval (paper: 0.2 s)", 0.01, 5.0}, dt_decision_s);
+}
+
+namespace {
+
+const std::regex kNamePattern("[A-Za-z0-9][A-Za-z0-9_.-]*");
+
+std::string LineColumn(const std::string& text, std::size_t byte) {
+  std::size_t line = 1, col = 1;
+  for (std::size_t i = 0; i < byte && i < text.size(); ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      col = 1;
+    } else {
+      ++col;
+    }
+  }
+  return "line " + std::to_string(line) + ", column " + std::to_string(col);
+}
+
+class SpecParser {
+ public:
+  SpecParser(std::string file, fs::path dir, PluginRegistry& registry)
+      : file_(std::move(file)), dir_(std::move(dir)), registry_(registry) {}
+
+  void Parse(const json& doc, ExperimentSpec& spec);
+  std::vector<ValidationIssue>& issues() { return issues_; }
+
+ private:
+  void Issue(const std::string& pointer, std::string expected, std::string found, std::string hint = {}) {
+    issues_.push_back({file_, pointer, std::move(expected), std::move(found), std::move(hint)});
+  }
+  // Validates a {"plugin", "path", "params"} object and the plugin's params.
+  PluginChoice ParsePluginChoice(const json* j, const std::string& pointer, LayerKind layer,
+                                 const std::optional<std::string>& default_plugin);
+  bool CheckName(const json& obj, const std::string& pointer, std::set<std::string>& seen, std::string& out);
+
+  std::string file_;
+  fs::path dir_;
+  PluginRegistry& registry_;
+  std::vector<ValidationIssue> issues_;
+  std::unique_ptr<RobotModel> robot_;
+  LayerConfig layer_config_;
+};
+
+bool SpecParser::CheckName(const json& obj, const std::string& pointer, std::set<std::string>& seen,
+                           std::string& out) {
+  auto it = obj.find("name");
+  if (it == obj.end()) {
+    Issue(pointer + "/name", "required key 'name'", "nothing");
+    return false;
+  }
+  if (!it->is_string()) {
+    Issue(pointer + "/name", "a string", DescribeJson(*it));
+    return false;
+  }
+  out = it->get<std::string>();
+  if (!std::regex_match(out, kNamePattern)) {
+    Issue(pointer + "/name", "a name of letters, digits, '_', '-' or '.'", DescribeJson(*it));
+    return false;
+  }
+  if (!seen.insert(out).second) {
+    Issue(pointer + "/name", "a unique name", "duplicate '" + out + "'");
+    return false;
+  }
+  return true;
+}
+
+PluginChoice SpecParser::ParsePluginChoice(const json* j, const std::string& pointer, LayerKind layer,
+                                           const std::optional<std::string>& default_plugin) {
+  PluginChoice choice;
+  choice.pointer = pointer;
+  if (j == nullptr) {
+    if (!default_plugin) {
+      Issue(pointer, std::string("a ") + ToString(layer) + " plugin choice {\"plugin\": NAME, \"params\": {...}}",
+            "nothing");
+      return choice;
+    }
+    choice.plugin = *default_plugin;
+  } else if (j->is_string()) {
+    choice.plugin = j->get<std::string>();  // shorthand: "strategy": "constant"
+  } else if (j->is_object()) {
+    for (const auto& [key, val] : j->items()) {
+      if (key == "plugin") {
+        if (val.is_string()) choice.plugin = val.get<std::string>();
+        else Issue(pointer + "/plugin", "a plugin name (string)", DescribeJson(val));
+      } else if (key == "path") {
+        if (val.is_string()) choice.path = dir_ / val.get<std::string>();
+        else Issue(pointer + "/path", "a path to a plugin shared object (string)", DescribeJson(val));
+      } else if (key == "params") {
+        if (val.is_object()) choice.params = val;
+        else Issue(pointer + "/params", "an object of plugin parameters", DescribeJson(val));
+      } else {
+        Issue(pointer + "/" + EscapePointerToken(key), "one of 'plugin', 'path', 'params'", "unknown key '" + key + "'",
+              DidYouMean(key, {"plugin", "path", "params"}));
+      }
+    }
+    if (!j->contains("plugin")) Issue(pointer + "/plugin", "required key 'plugin'", "nothing");
+  } else {
+    Issue(pointer, std::string("a ") + ToString(layer) + " plugin choice (object or name)", DescribeJson(*j));
+    return choice;
+  }
+  if (choice.plugin.empty()) return choice;
+
+  try {
+    registry_.Resolve(choice.plugin, layer, choice.path);
+  } catch (const PluginError& e) {
+    const auto names = registry_.NamesOf(layer);
+    std::string expected = std::string("the name of an available ") + ToString(layer) + " plugin";
+    if (!names.empty()) {
+      expected += " (";
+      for (std::size_t i = 0; i < names.size(); ++i) expected += (i ? ", " : "") + names[i];
+      expected += ")";
+    }
+    Issue(pointer + (j != nullptr && j->is_object() ? "/plugin" : ""), expected,
+          "'" + choice.plugin + "': " + e.what(), DidYouMean(choice.plugin, names));
+    return choice;
+  }
+
+  // The plugin validates its own params through its visitor.
+  try {
+    LayerPtr<Layer> instance = registry_.Create(choice.plugin);
+    const std::size_t before = issues_.size();
+    JsonParamReader reader(&choice.params, file_, pointer + "/params", &issues_);
+    instance->VisitParams(reader);
+    reader.ReportUnknownKeys();
+    if (issues_.size() == before && robot_ != nullptr) {
+      try {
+        instance->Configure(layer_config_);
+      } catch (const std::exception& e) {
+        Issue(pointer + "/params", std::string("parameters the ") + choice.plugin + " plugin can configure with",
+              e.what());
+      }
+    }
+  } catch (const PluginError& e) {
+    Issue(pointer + "/plugin", "a plugin that can be instantiated", e.what());
+  }
+  return choice;
+}
+
+void SpecParser::Parse(const json& doc, ExperimentSpec& spec) {
+  if (!doc.is_object()) {
+    Issue("", "a JSON object at the top level", DescribeJson(doc));
+    return;
+  }
+  JsonParamReader top(&doc, file_, "", &issues_);
+  std::string robot;
+  top.Visit({.name = "name", .description = "experiment name", .required = true}, spec.name, {});
+  top.Visit({.name = "description", .description = "free text"}, spec.description, {});
+  top.Visit({"seed", "", "experiment seed; every episode seed derives from it", 0, 9.0e15}, spec.seed);
+  top.Visit({.name = "robot", .description = "robot URDF, relative to the spec", .required = true}, robot, {});
+  top.Visit({"repeats", "", "episodes per (condition, context)", 1, 1000}, spec.repeats);
+  top.BeginGroup("task", "the point-goal task");
+  spec.task.VisitParams(top);
+  top.EndGroup();
+  top.BeginGroup("timing", "time steps");
+  spec.timing.VisitParams(top);
+  top.EndGroup();
+  // Structured members validated below; mark them known for the unknown-key check.
+  for (const char* k : {"execution", "contexts", "context_defaults", "conditions", "metrics"}) top.MarkKnown(k);
+  top.ReportUnknownKeys();
+  if (doc.contains("metrics")) {
+    if (doc["metrics"].is_object()) spec.metrics = doc["metrics"];
+  }
+
+  // Robot first: plugins are configured against it.
+  if (!robot.empty()) {
+    spec.robot = dir_ / robot;
+    try {
+      robot_ = std::make_unique<RobotModel>(RobotModel::FromUrdfFile(spec.robot));
+      layer_config_.robot = robot_.get();
+      layer_config_.dt_sim_s = spec.timing.dt_sim_s;
+      layer_config_.dt_decision_s = spec.timing.dt_decision_s;
+      layer_config_.spec_dir = dir_;
+    } catch (const InputError& e) {
+      Issue("/robot", "a readable robot URDF", e.what());
+    }
+  }
+  {
+    // The episode loop runs a whole number of physics steps per decision.
+    const double ratio = spec.timing.dt_decision_s / spec.timing.dt_sim_s;
+    if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio)
+      Issue("/timing/dt_decision_s", "a whole multiple of dt_sim_s (" + FormatReal(spec.timing.dt_sim_s) + " s)",
+            FormatReal(spec.timing.dt_decision_s));
+  }
+
+  spec.execution = ParsePluginChoice(doc.contains("execution") ? &doc["execution"] : nullptr, "/execution",
+                                     LayerKind::kExecution, std::nullopt);
+
+  // Contexts: each merged over context_defaults (an RFC 7386 merge patch).
+  json defaults = json::object();
+  if (auto it = doc.find("context_defaults"); it != doc.end()) {
+    if (it->is_object()) defaults = *it;
+    else Issue("/context_defaults", "an object merged under every context", DescribeJson(*it));
+  }
+  auto ctx_it = doc.find("contexts");
+  if (ctx_it == doc.end() || !ctx_it->is_array() || ctx_it->empty()) {
+    Issue("/contexts", "a non-empty array of terrain contexts", ctx_it == doc.end() ? "nothing" : DescribeJson(*ctx_it));
+  } else {
+    std::set<std::string> seen;
+    for (std::size_t i = 0; i < ctx_it->size(); ++i) {
+      const std::string p = "/contexts/" + std::to_string(i);
+      const json& raw = (*ctx_it)[i];
+      if (!raw.is_object()) {
+        Issue(p, "a context object", DescribeJson(raw));
+        continue;
+      }
+      ContextSpec ctx;
+      ctx.json = defaults;
+      ctx.json.merge_patch(raw);
+      CheckName(ctx.json, p, seen, ctx.name);
+      JsonParamReader reader(&ctx.json, file_, p, &issues_);
+      std::string ignored_name;
+      reader.Visit({.name = "name", .description = "context name"}, ignored_name, {});
+      const std::size_t before = issues_.size();
+      ctx.terrain.VisitParams(reader);
+      reader.ReportUnknownKeys();
+      ctx.terrain.name = ctx.name;
+      if (issues_.size() == before) {
+        try {
+          ctx.terrain.Validate();  // cross-field checks, e.g. grid size vs spacing
+        } catch (const InputError& e) {
+          Issue(p, "a terrain context that can be built", e.what());
+        }
+      }
+      spec.contexts.push_back(std::move(ctx));
+    }
+  }
+
+  auto cond_it = doc.find("conditions");
+  if (cond_it == doc.end() || !cond_it->is_array() || cond_it->empty()) {
+    Issue("/conditions", "a non-empty array of conditions", cond_it == doc.end() ? "nothing" : DescribeJson(*cond_it));
+  } else {
+    std::set<std::string> seen;
+    for (std::size_t i = 0; i < cond_it->size(); ++i) {
+      const std::string p = "/conditions/" + std::to_string(i);
+      const json& raw = (*cond_it)[i];
+      if (!raw.is_object()) {
+        Issue(p, "a condition object", DescribeJson(raw));
+        continue;
+      }
+      ConditionSpec cond;
+      cond.json = raw;
+      CheckName(raw, p, seen, cond.name);
+      JsonParamReader reader(&raw, file_, p, &issues_);
+      std::string ignored_name;
+      reader.Visit({.name = "name", .description = "condition name"}, ignored_name, {});
+      reader.VisitSimplex3({.name = "preference", .unit = "1", .description = "physical preference eta"},
+                           cond.preference);
+      for (const char* k : {"objective", "interaction", "strategy"}) reader.MarkKnown(k);
+      reader.ReportUnknownKeys();
+      auto member = [&](const char* key) { return raw.contains(key) ? &raw[key] : nullptr; };
+      cond.objective = ParsePluginChoice(member("objective"), p + "/objective", LayerKind::kObjective, std::nullopt);
+      cond.interaction = ParsePluginChoice(member("interaction"), p + "/interaction", LayerKind::kInteraction,
+                                           std::string("none"));
+      cond.strategy = ParsePluginChoice(member("strategy"), p + "/strategy", LayerKind::kStrategy, std::nullopt);
+      spec.conditions.push_back(std::move(cond));
+    }
+  }
+}
+
+}  // namespace
+
+void ApplyOverrides(json& doc, const std::vector<std::string>& overrides, const std::string& file,
+                    std::vector<ValidationIssue>* issues) {
+  for (const std::string& o : overrides) {
+    const auto eq = o.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      issues->push_back({file, "--set " + o, "an override PATH=VALUE (e.g. task.timeout_s=20)", "'" + o + "'", {}});
+      continue;
+    }
+    const std::string path = o.substr(0, eq);
+    const std::string text = o.substr(eq + 1);
+    json value = json::parse(text, nullptr, /*allow_exceptions=*/false);
+    if (value.is_discarded()) value = text;  // not JSON: a plain string
+
+    std::vector<std::string> tokens;
+    std::stringstream ss(path);
+    std::string t;
+    while (std::getline(ss, t, '.')) tokens.push_back(t);
+    json* node = &doc;
+    std::string pointer;
+    bool ok = true;
+    for (std::size_t i = 0; i < tokens.size() && ok; ++i) {
+      const std::string& tok = tokens[i];
+      const bool last = i + 1 == tokens.size();
+      if (tok.empty()) {
+        issues->push_back({file, "--set " + path, "a dotted path with no empty parts", "'" + path + "'", {}});
+        ok = false;
+        break;
+      }
+      if (node->is_array()) {
+        const bool numeric = tok.find_first_not_of("0123456789") == std::string::npos;
+        if (!numeric || std::stoul(tok) >= node->size()) {
+          issues->push_back({file, pointer + "/" + tok,
+                             "an index below " + std::to_string(node->size()) + " (--set " + path + ")",
+                             "'" + tok + "'", {}});
+          ok = false;
+          break;
+        }
+        node = &(*node)[std::stoul(tok)];
+      } else if (node->is_object() || node->is_null()) {
+        if (node->is_null()) *node = json::object();
+        if (!last && !node->contains(tok)) (*node)[tok] = json::object();
+        node = &(*node)[tok];
+      } else {
+        issues->push_back({file, pointer, "an object or array to descend into (--set " + path + ")",
+                           DescribeJson(*node), {}});
+        ok = false;
+        break;
+      }
+      pointer += "/" + EscapePointerToken(tok);
+    }
+    if (ok) *node = value;
+  }
+}
+
+ExperimentSpec LoadSpec(const fs::path& file, const std::vector<std::string>& overrides, PluginRegistry& registry) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(file.string() + ": cannot read spec file (does it exist?)");
+  std::stringstream buf;
+  buf << in.rdbuf();
+  const std::string text = buf.str();
+  json doc;
+  try {
+    doc = json::parse(text);
+  } catch (const json::parse_error& e) {
+    throw InputError(file.string() + ": not valid JSON at " + LineColumn(text, e.byte ? e.byte - 1 : 0) + ": " +
+                     e.what());
+  }
+
+  ExperimentSpec spec;
+  spec.file = file.string();
+  spec.dir = file.parent_path();
+  spec.overrides = overrides;
+  std::vector<ValidationIssue> issues;
+  ApplyOverrides(doc, overrides, spec.file, &issues);
+  spec.effective = doc;
+  spec.canonical_json = doc.dump();
+  spec.hash = Sha256Hex(spec.canonical_json);
+
+  registry.DiscoverAll();  // broken files elsewhere are reported by `tracer plugins`
+  SpecParser parser(spec.file, spec.dir, registry);
+  parser.Parse(doc, spec);
+  for (auto& i : parser.issues()) issues.push_back(std::move(i));
+  if (!issues.empty()) throw ValidationError(std::move(issues));
+  return spec;
+}
+
+ContextSummary Summarize(TerrainContext& context) {
+  ParamLister lister;
+  context.VisitParams(lister);
+  ContextSummary s;
+  for (const ParamEntry& e : lister.entries()) {
+    const json v = json::parse(e.value);
+    if (e.path == "terrain/type" && v.is_string()) s.terrain_type = v.get<std::string>();
+    if (e.path == "terrain/seed" && v.is_number()) s.terrain_seed = v.get<std::int64_t>();
+    if (e.path == "friction" && v.is_number()) s.friction = v.get<double>();
+    if (e.path == "payload_kg" && v.is_number()) s.payload_kg = v.get<double>();
+  }
+  return s;
+}
+
+}  // namespace tracer

@@ -1,0 +1,107 @@
+#pragma once
+// Experiment specs: declarative JSON documents (docs/spec_format.md) that are
+// validated whole before anything runs. LoadSpec reports every problem at
+// once, each naming the file, the JSON pointer, expected and found.
+
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "core/common/error.h"
+#include "core/common/param.h"
+#include "core/layers/layer.h"
+#include "core/model/terrain.h"
+
+namespace tracer {
+
+class PluginRegistry;
+class RobotModel;
+
+/// A plugin chosen by name, with its parameters (validated by the plugin's
+/// own visitor) and optionally an explicit file.
+struct PluginChoice {
+  std::string plugin;
+  std::optional<std::filesystem::path> path;  ///< resolved against the spec's folder
+  nlohmann::json params = nlohmann::json::object();
+  std::string pointer;                        ///< JSON pointer of the choice in the spec
+};
+
+/// The point-goal task g, relative to the robot's start pose.
+struct TaskSpec {
+  double goal_distance_m = 3.0;
+  double goal_bearing_rad = 0.0;
+  double success_radius_m = 0.25;
+  double timeout_s = 30.0;
+  void VisitParams(ParamVisitor& v);
+};
+
+struct TimingSpec {
+  double dt_sim_s = 0.002;
+  double dt_decision_s = 0.2;
+  void VisitParams(ParamVisitor& v);
+};
+
+struct ConditionSpec {
+  std::string name;
+  PluginChoice objective, interaction, strategy;
+  std::array<double, 3> preference{1.0 / 3, 1.0 / 3, 1.0 / 3};  ///< η
+  nlohmann::json json;  ///< the condition's effective JSON
+};
+
+struct ContextSpec {
+  std::string name;
+  TerrainContext terrain;
+  nlohmann::json json;  ///< the context's effective JSON (defaults merged)
+};
+
+struct ExperimentSpec {
+  std::string file;                 ///< as given on the command line
+  std::filesystem::path dir;        ///< folder relative paths resolve against
+  std::vector<std::string> overrides;
+  nlohmann::json effective;         ///< the document after --set overrides
+  std::string canonical_json;       ///< effective.dump(): what is hashed and stored
+  std::string hash;                 ///< SHA-256 of canonical_json
+
+  std::string name;
+  std::string description;
+  std::int64_t seed = 1;
+  std::filesystem::path robot;      ///< resolved path of the robot's URDF
+  std::int64_t repeats = 1;
+  TaskSpec task;
+  TimingSpec timing;
+  nlohmann::json metrics = nlohmann::json::object();  ///< validated by the metrics module
+  PluginChoice execution;
+  std::vector<ConditionSpec> conditions;
+  std::vector<ContextSpec> contexts;
+};
+
+/// Applies `--set a.b.0.c=VALUE` overrides to a document. VALUE is parsed as
+/// JSON; text that is not valid JSON is taken as a string. Array indices must
+/// exist; object keys may be new (validation then reports unknown ones).
+/// Problems are appended to `issues` (pointer = the override's path).
+void ApplyOverrides(nlohmann::json& doc, const std::vector<std::string>& overrides, const std::string& file,
+                    std::vector<ValidationIssue>* issues);
+
+/// Reads, overrides and validates a spec, including every plugin's params
+/// (plugins are resolved and instantiated through `registry`, and configured
+/// with the robot model so that e.g. a broken policy file is found now).
+/// Throws ValidationError listing every problem, or InputError when the file
+/// cannot be read or parsed.
+ExperimentSpec LoadSpec(const std::filesystem::path& file, const std::vector<std::string>& overrides,
+                        PluginRegistry& registry);
+
+/// The fields of a context that the store keeps in typed columns.
+struct ContextSummary {
+  std::string terrain_type;
+  std::int64_t terrain_seed = 0;
+  double friction = 1.0;
+  double payload_kg = 0.0;
+};
+ContextSummary Summarize(TerrainContext& context);
+
+}  // namespace tracer

@@ -1,0 +1,80 @@
+#pragma once
+// Plugin side of the TRACER plugin ABI (gz-plugin model): each shared object
+// holds exactly one plugin and exports exactly one extern "C" symbol,
+// `tracer_plugin_info`, returning a pointer to a TracerPluginInfo. The host
+// (core/plugin/registry.h) checks, in order: symbol present, ABI version,
+// info size, layer, interface version, unique name.
+//
+// Usage, in the plugin's .cc file:
+//   class MyStrategy final : public tracer::StrategyLayer { ... };
+//   TRACER_REGISTER_PLUGIN(MyStrategy, "my_strategy", "1.0.0")
+
+#include <cstdint>
+#include <type_traits>
+
+#include "core/layers/layer.h"
+
+/// Bumped when TracerPluginInfo's layout or meaning changes.
+#define TRACER_PLUGIN_ABI_VERSION 1u
+
+namespace tracer {
+
+/// Version of each layer interface; bumped when the layer's virtuals change.
+constexpr std::uint32_t InterfaceVersion(LayerKind k) {
+  switch (k) {
+    case LayerKind::kObjective: return 1;
+    case LayerKind::kInteraction: return 1;
+    case LayerKind::kStrategy: return 1;
+    case LayerKind::kExecution: return 1;
+  }
+  return 0;
+}
+
+}  // namespace tracer
+
+extern "C" {
+
+/// The one record a plugin exports. The first two fields never move so a
+/// host can reject any future layout safely.
+struct TracerPluginInfo {
+  std::uint32_t abi_version;        ///< TRACER_PLUGIN_ABI_VERSION at build time
+  std::uint32_t info_size;          ///< sizeof(TracerPluginInfo) at build time
+  std::uint32_t layer;              ///< tracer::LayerKind
+  std::uint32_t interface_version;  ///< tracer::InterfaceVersion(layer) at build time
+  const char* name;                 ///< unique plugin name, used in specs
+  const char* version;              ///< plugin's own semantic version
+  const char* build_id;             ///< set by tracer_add_plugin at build time
+  tracer::Layer* (*create)();       ///< new instance; may throw
+  void (*destroy)(tracer::Layer*);  ///< deletes an instance made by create
+};
+
+/// Signature of the exported symbol.
+typedef const TracerPluginInfo* (*TracerPluginInfoFn)();
+}
+
+#define TRACER_PLUGIN_INFO_SYMBOL "tracer_plugin_info"
+
+#ifndef TRACER_PLUGIN_BUILD_ID
+#define TRACER_PLUGIN_BUILD_ID "unknown"
+#endif
+
+/// Registers `Class` (which must derive from exactly one layer interface) as
+/// this shared object's plugin.
+#define TRACER_REGISTER_PLUGIN(Class, NAME, VERSION)                                         \
+  static_assert(std::is_base_of_v<::tracer::Layer, Class>,                                 \
+                #Class " must derive from a TRACER layer interface");                      \
+  static_assert(!std::is_abstract_v<Class>, #Class " must implement every Do* method");     \
+  extern "C" __attribute__((visibility("default"))) const TracerPluginInfo*                \
+  tracer_plugin_info() {                                                                   \
+    static const TracerPluginInfo info{                                                    \
+        TRACER_PLUGIN_ABI_VERSION,                                                         \
+        static_cast<std::uint32_t>(sizeof(TracerPluginInfo)),                              \
+        static_cast<std::uint32_t>(Class::kKind),                                          \
+        ::tracer::InterfaceVersion(Class::kKind),                                          \
+        NAME,                                                                              \
+        VERSION,                                                                           \
+        TRACER_PLUGIN_BUILD_ID,                                                            \
+        []() -> ::tracer::Layer* { return new Class(); },                                  \
+        [](::tracer::Layer* p) { delete p; }};                                             \
+    return &info;                                                                          \
+  }

@@ -1,0 +1,220 @@
+#include "core/plugin/registry.h"
+
+#include <dlfcn.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <sstream>
+
+#include "core/common/error.h"
+#include "core/common/sha256.h"
+#include "core/plugin/plugin_abi.h"
+
+namespace tracer {
+
+namespace fs = std::filesystem;
+
+// A loaded library. The handle is closed only when the registry and every
+// instance created from it are gone (instances hold a shared_ptr to it).
+struct PluginRegistry::Entry {
+  PluginDescriptor descriptor;
+  void* handle = nullptr;
+  const TracerPluginInfo* info = nullptr;
+  ~Entry() {
+    if (handle != nullptr) dlclose(handle);
+  }
+};
+
+namespace {
+
+std::string Field(const fs::path& file, const std::string& field, const std::string& expected,
+                  const std::string& actual) {
+  std::ostringstream os;
+  os << file.string() << ": plugin field '" << field << "': expected " << expected << ", found " << actual;
+  return os.str();
+}
+
+bool IsLayer(std::uint32_t v) { return v >= 1 && v <= 4; }
+
+}  // namespace
+
+std::vector<fs::path> PluginRegistry::DefaultSearchPath() {
+  std::vector<fs::path> path;
+  if (const char* env = std::getenv("TRACER_PLUGIN_PATH")) {
+    std::stringstream ss(env);
+    std::string item;
+    while (std::getline(ss, item, ':'))
+      if (!item.empty()) path.emplace_back(item);
+  }
+#ifdef TRACER_BUILD_PLUGIN_DIR
+  path.emplace_back(TRACER_BUILD_PLUGIN_DIR);
+#endif
+#ifdef TRACER_INSTALL_PLUGIN_DIR
+  // The install prefix is found from the running executable (<prefix>/bin/x),
+  // so an installed tree stays relocatable.
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) path.push_back(exe.parent_path().parent_path() / TRACER_INSTALL_PLUGIN_DIR);
+#endif
+  return path;
+}
+
+PluginRegistry::PluginRegistry(std::vector<fs::path> search_path) : search_path_(std::move(search_path)) {}
+
+PluginRegistry::~PluginRegistry() = default;
+
+const PluginDescriptor& PluginRegistry::LoadFile(const fs::path& file_in) {
+  std::error_code ec;
+  fs::path file = fs::weakly_canonical(fs::absolute(file_in), ec);
+  if (ec) file = fs::absolute(file_in);
+  if (auto it = name_by_path_.find(file); it != name_by_path_.end()) return by_name_.at(it->second)->descriptor;
+  if (!fs::exists(file)) throw PluginError(file.string() + ": plugin file does not exist");
+
+  auto entry = std::make_shared<Entry>();
+  // RTLD_LOCAL: two plugins may define the same internal symbols without clashing.
+  entry->handle = dlopen(file.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (entry->handle == nullptr) {
+    const char* why = dlerror();
+    throw PluginError(file.string() + ": cannot load shared object: " + (why ? why : "unknown error"));
+  }
+  void* sym = dlsym(entry->handle, TRACER_PLUGIN_INFO_SYMBOL);
+  if (sym == nullptr)
+    throw PluginError(Field(file, "symbol", std::string("exported symbol '") + TRACER_PLUGIN_INFO_SYMBOL + "'",
+                            "no such symbol"));
+  const TracerPluginInfo* info = reinterpret_cast<TracerPluginInfoFn>(sym)();
+  if (info == nullptr) throw PluginError(Field(file, "symbol", "a non-null TracerPluginInfo", "null"));
+  if (info->abi_version != TRACER_PLUGIN_ABI_VERSION)
+    throw PluginError(Field(file, "abi_version", std::to_string(TRACER_PLUGIN_ABI_VERSION),
+                            std::to_string(info->abi_version)));
+  if (info->info_size != sizeof(TracerPluginInfo))
+    throw PluginError(Field(file, "info_size", std::to_string(sizeof(TracerPluginInfo)),
+                            std::to_string(info->info_size)));
+  if (!IsLayer(info->layer))
+    throw PluginError(Field(file, "layer", "1 (objective), 2 (interaction), 3 (strategy) or 4 (execution)",
+                            std::to_string(info->layer)));
+  const auto layer = static_cast<LayerKind>(info->layer);
+  if (info->interface_version != InterfaceVersion(layer))
+    throw PluginError(Field(file, "interface_version",
+                            std::to_string(InterfaceVersion(layer)) + " for the " + ToString(layer) + " interface",
+                            std::to_string(info->interface_version)));
+  if (info->name == nullptr || info->name[0] == '\0')
+    throw PluginError(Field(file, "name", "a non-empty name", "empty"));
+  if (info->create == nullptr || info->destroy == nullptr)
+    throw PluginError(Field(file, "create/destroy", "both function pointers set", "null"));
+  const std::string name = info->name;
+  if (auto it = by_name_.find(name); it != by_name_.end())
+    throw PluginError(Field(file, "name", "a name not already registered",
+                            "'" + name + "', already loaded from " + it->second->descriptor.path.string()));
+
+  entry->info = info;
+  entry->descriptor.name = name;
+  entry->descriptor.layer = layer;
+  entry->descriptor.version = info->version ? info->version : "";
+  entry->descriptor.build_id = info->build_id ? info->build_id : "";
+  entry->descriptor.path = file;
+  entry->descriptor.sha256 = Sha256FileHex(file);
+  by_name_[name] = entry;
+  name_by_path_[file] = name;
+  return entry->descriptor;
+}
+
+std::vector<std::string> PluginRegistry::DiscoverAll() {
+  std::vector<std::string> problems;
+  std::map<std::string, fs::path> earlier_folder;  // name -> folder it came from
+  for (const fs::path& dir : search_path_) {
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec)) continue;
+    std::vector<fs::path> files;
+    for (const auto& e : fs::directory_iterator(dir, ec)) {
+      const std::string fname = e.path().filename().string();
+      if (e.is_regular_file() && fname.rfind("tracer_", 0) == 0 && e.path().extension() == ".so")
+        files.push_back(e.path());
+    }
+    std::sort(files.begin(), files.end());  // deterministic order
+    for (const fs::path& f : files) {
+      // Shadowed by a higher-priority folder: the same file name was already taken.
+      const std::string stem = f.stem().string().substr(7);
+      if (auto it = earlier_folder.find(stem); it != earlier_folder.end() && it->second != dir) continue;
+      try {
+        const PluginDescriptor& d = LoadFile(f);
+        earlier_folder[d.name] = dir;
+      } catch (const PluginError& e) {
+        problems.emplace_back(e.what());
+      }
+    }
+  }
+  return problems;
+}
+
+const PluginDescriptor& PluginRegistry::Resolve(const std::string& name, LayerKind layer,
+                                                const std::optional<fs::path>& explicit_path) {
+  const PluginDescriptor* found = nullptr;
+  if (auto it = by_name_.find(name); it != by_name_.end()) {
+    found = &it->second->descriptor;
+  } else if (explicit_path) {
+    found = &LoadFile(*explicit_path);
+    if (found->name != name)
+      throw PluginError(Field(found->path, "name", "'" + name + "' (as named in the spec)", "'" + found->name + "'"));
+  } else {
+    for (const fs::path& dir : search_path_) {
+      const fs::path candidate = dir / ("tracer_" + name + ".so");
+      std::error_code ec;
+      if (fs::exists(candidate, ec)) {
+        found = &LoadFile(candidate);
+        break;
+      }
+    }
+    if (found == nullptr) {
+      std::ostringstream os;
+      os << "no " << ToString(layer) << " plugin named '" << name << "' (looked for tracer_" << name
+         << ".so in:";
+      for (const auto& d : search_path_) os << " " << d.string();
+      os << ")";
+      throw PluginError(os.str());
+    }
+  }
+  if (found->layer != layer)
+    throw PluginError(Field(found->path, "layer", std::string(ToString(layer)) + " (plugin '" + name + "')",
+                            ToString(found->layer)));
+  return *found;
+}
+
+LayerPtr<Layer> PluginRegistry::Create(const std::string& name) {
+  auto it = by_name_.find(name);
+  if (it == by_name_.end()) throw PluginError("plugin '" + name + "' is not loaded");
+  std::shared_ptr<Entry> entry = it->second;
+  Layer* raw = nullptr;
+  try {
+    raw = entry->info->create();
+  } catch (const std::exception& e) {
+    throw PluginError(entry->descriptor.path.string() + ": plugin '" + name + "' constructor threw: " + e.what());
+  } catch (...) {
+    throw PluginError(entry->descriptor.path.string() + ": plugin '" + name + "' constructor threw a non-standard exception");
+  }
+  if (raw == nullptr) throw PluginError(entry->descriptor.path.string() + ": plugin '" + name + "' create() returned null");
+  if (static_cast<std::uint32_t>(raw->kind()) != entry->info->layer) {
+    entry->info->destroy(raw);
+    throw PluginError(Field(entry->descriptor.path, "layer", "instance of the declared layer", "a different layer"));
+  }
+  return LayerPtr<Layer>(raw, [entry](Layer* p) { entry->info->destroy(p); });
+}
+
+std::vector<PluginDescriptor> PluginRegistry::Loaded() const {
+  std::vector<PluginDescriptor> out;
+  for (const auto& [n, e] : by_name_) out.push_back(e->descriptor);
+  return out;
+}
+
+std::vector<std::string> PluginRegistry::NamesOf(LayerKind layer) const {
+  std::vector<std::string> out;
+  for (const auto& [n, e] : by_name_)
+    if (e->descriptor.layer == layer) out.push_back(n);
+  return out;
+}
+
+void PluginRegistry::ThrowWrongType(const std::string& name, LayerKind wanted) const {
+  const auto& d = by_name_.at(name)->descriptor;
+  throw PluginError(Field(d.path, "layer", ToString(wanted), ToString(d.layer)));
+}
+
+}  // namespace tracer

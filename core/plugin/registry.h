@@ -1,0 +1,92 @@
+#pragma once
+// Host side of the plugin ABI: finds plugin shared objects, checks their
+// handshake and creates layer instances. Libraries are never unloaded while
+// the registry or any instance it created is alive.
+
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/layers/layer.h"
+
+namespace tracer {
+
+/// What is recorded with every run about each plugin it loaded.
+struct PluginDescriptor {
+  std::string name;
+  LayerKind layer = LayerKind::kObjective;
+  std::string version;
+  std::string build_id;
+  std::filesystem::path path;  ///< absolute path of the shared object
+  std::string sha256;          ///< of the shared object's bytes
+};
+
+/// Owns a layer instance and keeps its library loaded.
+template <class T>
+using LayerPtr = std::unique_ptr<T, std::function<void(Layer*)>>;
+
+class PluginRegistry {
+ public:
+  /// Default search path, highest priority first: each entry of
+  /// $TRACER_PLUGIN_PATH (colon-separated), the build tree's plugin folder,
+  /// then the install prefix's plugin folder.
+  static std::vector<std::filesystem::path> DefaultSearchPath();
+
+  explicit PluginRegistry(std::vector<std::filesystem::path> search_path = DefaultSearchPath());
+  ~PluginRegistry();
+  PluginRegistry(const PluginRegistry&) = delete;
+  PluginRegistry& operator=(const PluginRegistry&) = delete;
+
+  /// Loads and checks one shared object (symbol, ABI, size, layer, interface
+  /// version, unique name). Throws PluginError naming the file, the field,
+  /// expected and actual. Loading the same file twice is a no-op.
+  const PluginDescriptor& LoadFile(const std::filesystem::path& file);
+
+  /// Loads every `tracer_*.so` in the search path. A name found in an earlier
+  /// (higher-priority) folder shadows the same name later; the same name
+  /// twice in one folder is an error. Returns the problems found (one
+  /// message per broken file) instead of throwing, so one bad file does not
+  /// hide the others.
+  std::vector<std::string> DiscoverAll();
+
+  /// Finds a plugin by name and layer: already loaded, else `explicit_path`
+  /// when given, else `tracer_<name>.so` along the search path. Throws
+  /// PluginError when not found (listing the folders searched) or when the
+  /// plugin is of another layer.
+  const PluginDescriptor& Resolve(const std::string& name, LayerKind layer,
+                                  const std::optional<std::filesystem::path>& explicit_path = std::nullopt);
+
+  /// Creates an instance. Exceptions from the plugin's constructor become a
+  /// PluginError naming the plugin and file.
+  LayerPtr<Layer> Create(const std::string& name);
+
+  template <class T>
+  LayerPtr<T> CreateAs(const std::string& name) {
+    LayerPtr<Layer> base = Create(name);
+    T* typed = dynamic_cast<T*>(base.get());
+    if (typed == nullptr) ThrowWrongType(name, T::kKind);
+    auto deleter = base.get_deleter();
+    base.release();
+    return LayerPtr<T>(typed, std::move(deleter));
+  }
+
+  /// Every loaded plugin, by name.
+  std::vector<PluginDescriptor> Loaded() const;
+  /// Names of loaded plugins of one layer (for did-you-mean messages).
+  std::vector<std::string> NamesOf(LayerKind layer) const;
+  const std::vector<std::filesystem::path>& search_path() const { return search_path_; }
+
+ private:
+  struct Entry;
+  [[noreturn]] void ThrowWrongType(const std::string& name, LayerKind wanted) const;
+
+  std::vector<std::filesystem::path> search_path_;
+  std::map<std::string, std::shared_ptr<Entry>> by_name_;
+  std::map<std::filesystem::path, std::string> name_by_path_;
+};
+
+}  // namespace tracer

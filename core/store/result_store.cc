@@ -1,0 +1,274 @@
+#include "core/store/result_store.h"
+
+#include <chrono>
+#include <ctime>
+#include <fstream>
+
+#include "core/common/error.h"
+#include "core/store/schema.h"
+#include "core/store/sqlite.h"
+
+namespace tracer {
+
+using store::Connection;
+using store::Statement;
+using store::Transaction;
+
+namespace fs = std::filesystem;
+
+std::string UtcNowIso8601() {
+  const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+namespace {
+
+// SQLite files start with this 16-byte header; checking it first gives a
+// clear message for a stray file instead of SQLite's "file is not a database".
+bool LooksLikeSqlite(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  char head[16] = {};
+  in.read(head, 16);
+  if (in.gcount() == 0) return true;  // empty file: SQLite treats it as a new database
+  return in.gcount() == 16 && std::string(head, 15) == "SQLite format 3";
+}
+
+void Migrate(Connection& c, const std::string& path, int from) {
+  for (const auto& m : store::Migrations()) {
+    if (m.version <= from) continue;
+    Transaction tx(c);
+    c.Exec(m.sql);
+    c.Exec("PRAGMA user_version = " + std::to_string(m.version));
+    tx.Commit();
+  }
+  (void)path;
+}
+
+}  // namespace
+
+ResultStore::ResultStore(std::unique_ptr<Connection> c, int version) : c_(std::move(c)), schema_version_(version) {}
+ResultStore::~ResultStore() = default;
+
+std::unique_ptr<ResultStore> ResultStore::Open(const fs::path& path, Access access) {
+  const std::string p = path.string();
+  const bool exists = fs::exists(path);
+  if (access == Access::kReadOnly && !exists) throw StoreError(p + ": database does not exist");
+  if (exists && !fs::is_regular_file(path)) throw StoreError(p + ": expected a database file, found a directory or special file");
+  if (exists && !LooksLikeSqlite(path))
+    throw StoreError(p + ": expected a TRACER SQLite database, found a file that is not an SQLite database");
+
+  auto c = std::make_unique<Connection>(
+      p, access == Access::kReadOnly ? Connection::Mode::kReadOnly : Connection::Mode::kReadWriteCreate);
+  const int version = static_cast<int>(c->QueryInt("PRAGMA user_version"));
+  const int current = store::CurrentSchemaVersion();
+  if (version > current)
+    throw StoreError(p + ": database schema version " + std::to_string(version) +
+                     " is newer than this tracer supports (expected at most " + std::to_string(current) +
+                     "); upgrade tracer. The file was not modified.");
+  if (version == 0) {
+    const auto tables = c->QueryInt("SELECT count(*) FROM sqlite_schema");
+    if (tables > 0)
+      throw StoreError(p + ": expected a TRACER database (schema version >= 1), found an SQLite database with " +
+                       std::to_string(tables) + " foreign objects and no schema version. The file was not modified.");
+  }
+  c->Exec("PRAGMA foreign_keys = ON");
+  if (access == Access::kReadWrite) {
+    // WAL: readers never block the writer; NORMAL sync is durable at commit
+    // boundaries in WAL mode except for power loss, which we accept.
+    c->Exec("PRAGMA journal_mode = WAL");
+    c->Exec("PRAGMA synchronous = NORMAL");
+    if (version < current) Migrate(*c, p, version);
+  } else if (version == 0) {
+    throw StoreError(p + ": expected a TRACER database, found an empty file");
+  }
+  return std::unique_ptr<ResultStore>(new ResultStore(std::move(c), current > version ? current : version));
+}
+
+StoreInfo ResultStore::Info() {
+  StoreInfo info;
+  info.path = c_->path();
+  info.schema_version = schema_version_;
+  {
+    Statement s = c_->Prepare("PRAGMA journal_mode");
+    if (s.Step()) info.journal_mode = s.ColumnText(0);
+  }
+  Statement s = c_->Prepare(R"SQL(
+    SELECT x.experiment_id, x.name, x.spec_hash, x.created_utc, x.git_commit,
+      (SELECT count(*) FROM condition WHERE experiment_id = x.experiment_id),
+      (SELECT count(*) FROM context WHERE experiment_id = x.experiment_id),
+      (SELECT count(*) FROM episode WHERE experiment_id = x.experiment_id),
+      (SELECT count(*) FROM episode WHERE experiment_id = x.experiment_id AND status != 'done'),
+      (SELECT count(*) FROM decision d JOIN episode e USING (episode_id) WHERE e.experiment_id = x.experiment_id)
+    FROM experiment x ORDER BY x.experiment_id)SQL");
+  while (s.Step()) {
+    info.experiments.push_back({s.ColumnInt(0), s.ColumnText(1), s.ColumnText(2), s.ColumnText(3), s.ColumnText(4),
+                                s.ColumnInt(5), s.ColumnInt(6), s.ColumnInt(7), s.ColumnInt(8), s.ColumnInt(9)});
+  }
+  return info;
+}
+
+std::optional<ExperimentIds> ResultStore::FindExperiment(const std::string& spec_hash) {
+  Statement s = c_->Prepare("SELECT experiment_id FROM experiment WHERE spec_hash = ?");
+  s.Bind(1, spec_hash);
+  if (!s.Step()) return std::nullopt;
+  ExperimentIds ids;
+  ids.experiment_id = s.ColumnInt(0);
+  Statement k = c_->Prepare("SELECT name, condition_id FROM condition WHERE experiment_id = ?");
+  k.Bind(1, ids.experiment_id);
+  while (k.Step()) ids.condition_id[k.ColumnText(0)] = k.ColumnInt(1);
+  Statement x = c_->Prepare("SELECT name, context_id FROM context WHERE experiment_id = ?");
+  x.Bind(1, ids.experiment_id);
+  while (x.Step()) ids.context_id[x.ColumnText(0)] = x.ColumnInt(1);
+  return ids;
+}
+
+ExperimentIds ResultStore::InsertExperiment(const ExperimentRecord& e, const std::vector<PluginRecord>& plugins,
+                                            const std::vector<ConditionRecord>& conditions,
+                                            const std::vector<ContextRecord>& contexts,
+                                            const std::vector<ParamRecord>& params) {
+  Transaction tx(*c_);
+  ExperimentIds ids;
+  {
+    Statement s = c_->Prepare(
+        "INSERT INTO experiment (name, spec_file, spec_json, spec_hash, overrides_json, seed, git_commit, "
+        "tracer_version, constants_json, created_utc) VALUES (?,?,?,?,?,?,?,?,?,?)");
+    s.Bind(1, e.name).Bind(2, e.spec_file).Bind(3, e.spec_json).Bind(4, e.spec_hash).Bind(5, e.overrides_json);
+    s.Bind(6, e.seed).Bind(7, e.git_commit).Bind(8, e.tracer_version).Bind(9, e.constants_json);
+    s.Bind(10, UtcNowIso8601());
+    s.Run();
+    ids.experiment_id = c_->LastInsertRowId();
+  }
+  {
+    Statement s = c_->Prepare(
+        "INSERT INTO plugin (experiment_id, name, layer, version, build_id, path, sha256) VALUES (?,?,?,?,?,?,?)");
+    for (const auto& p : plugins) {
+      s.Bind(1, ids.experiment_id).Bind(2, p.name).Bind(3, p.layer).Bind(4, p.version).Bind(5, p.build_id);
+      s.Bind(6, p.path).Bind(7, p.sha256);
+      s.Run();
+    }
+  }
+  {
+    Statement s = c_->Prepare(
+        "INSERT INTO condition (experiment_id, name, objective_plugin, interaction_plugin, strategy_plugin, "
+        "eta_m, eta_s, eta_e, spec_json) VALUES (?,?,?,?,?,?,?,?,?)");
+    for (const auto& k : conditions) {
+      s.Bind(1, ids.experiment_id).Bind(2, k.name).Bind(3, k.objective_plugin).Bind(4, k.interaction_plugin);
+      s.Bind(5, k.strategy_plugin).Bind(6, k.eta[0]).Bind(7, k.eta[1]).Bind(8, k.eta[2]).Bind(9, k.spec_json);
+      s.Run();
+      ids.condition_id[k.name] = c_->LastInsertRowId();
+    }
+  }
+  {
+    Statement s = c_->Prepare(
+        "INSERT INTO context (experiment_id, name, terrain_type, terrain_seed, friction, payload_kg, spec_json) "
+        "VALUES (?,?,?,?,?,?,?)");
+    for (const auto& x : contexts) {
+      s.Bind(1, ids.experiment_id).Bind(2, x.name).Bind(3, x.terrain_type).Bind(4, x.terrain_seed);
+      s.Bind(5, x.friction).Bind(6, x.payload_kg).Bind(7, x.spec_json);
+      s.Run();
+      ids.context_id[x.name] = c_->LastInsertRowId();
+    }
+  }
+  {
+    Statement s = c_->Prepare("INSERT INTO param (experiment_id, scope, name, value_json, unit) VALUES (?,?,?,?,?)");
+    for (const auto& p : params) {
+      s.Bind(1, ids.experiment_id).Bind(2, p.scope).Bind(3, p.name).Bind(4, p.value_json).Bind(5, p.unit);
+      s.Run();
+    }
+  }
+  tx.Commit();
+  return ids;
+}
+
+std::vector<std::tuple<std::int64_t, std::int64_t, int>> ResultStore::CompletedEpisodes(std::int64_t experiment_id) {
+  std::vector<std::tuple<std::int64_t, std::int64_t, int>> out;
+  Statement s = c_->Prepare(
+      "SELECT condition_id, context_id, repeat_index FROM episode WHERE experiment_id = ? ORDER BY episode_id");
+  s.Bind(1, experiment_id);
+  while (s.Step()) out.emplace_back(s.ColumnInt(0), s.ColumnInt(1), static_cast<int>(s.ColumnInt(2)));
+  return out;
+}
+
+std::int64_t ResultStore::WriteEpisode(const EpisodeRecord& ep) {
+  Transaction tx(*c_);
+  const EpisodeResult& r = ep.result;
+  std::int64_t id = 0;
+  {
+    Statement s = c_->Prepare(
+        "INSERT INTO episode (experiment_id, condition_id, context_id, repeat_index, seed, status, outcome, success, "
+        "completion_time_s, roll_rms_rad, pitch_rms_rad, energy_J, n_decisions, n_solves, n_solve_failures, "
+        "solve_time_median_ms, failure_reason, wall_time_s, finished_utc) "
+        "VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
+    s.Bind(1, ep.experiment_id).Bind(2, ep.condition_id).Bind(3, ep.context_id).Bind(4, ep.repeat_index);
+    s.Bind(5, ep.seed).Bind(6, ep.status).Bind(7, ToString(r.outcome)).Bind(8, r.success);
+    s.Bind(9, r.completion_time_s).Bind(10, r.roll_rms_rad).Bind(11, r.pitch_rms_rad).Bind(12, r.energy_J);
+    s.Bind(13, r.n_decisions).Bind(14, r.n_solves).Bind(15, r.n_solve_failures).Bind(16, r.solve_time_median_ms);
+    if (r.failure_reason.empty()) s.BindNull(17);
+    else s.Bind(17, r.failure_reason);
+    s.Bind(18, ep.wall_time_s).Bind(19, UtcNowIso8601());
+    s.Run();
+    id = c_->LastInsertRowId();
+  }
+  {
+    Statement s = c_->Prepare(
+        "INSERT INTO decision (episode_id, step, t_s, beta_m, beta_s, beta_e, v_x_mps, omega_z_radps, body_height_m, "
+        "swing_height_m, gait_period_s, duty_factor, c_m, c_s, c_e, c_aux, c_posture, c_traction, reward, base_x_m, "
+        "base_y_m, base_yaw_rad, roll_rad, pitch_rad, goal_distance_m) "
+        "VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
+    for (const auto& d : ep.decisions) {
+      s.Bind(1, id).Bind(2, d.step).Bind(3, d.t_s).Bind(4, d.beta[0]).Bind(5, d.beta[1]).Bind(6, d.beta[2]);
+      s.Bind(7, d.theta.v_x_mps).Bind(8, d.theta.omega_z_radps).Bind(9, d.theta.body_height_m);
+      s.Bind(10, d.theta.swing_height_m).Bind(11, d.theta.gait_period_s).Bind(12, d.theta.duty_factor);
+      s.Bind(13, d.costs.c_motion).Bind(14, d.costs.c_stability).Bind(15, d.costs.c_energy).Bind(16, d.costs.c_aux);
+      s.Bind(17, d.costs.c_posture).Bind(18, d.costs.c_traction).Bind(19, d.costs.reward);
+      s.Bind(20, d.base_x_m).Bind(21, d.base_y_m).Bind(22, d.base_yaw_rad).Bind(23, d.roll_rad);
+      s.Bind(24, d.pitch_rad).Bind(25, d.goal_distance_m);
+      s.Run();
+    }
+  }
+  {
+    Statement s = c_->Prepare(
+        "INSERT INTO solver_stat (episode_id, seq, t_s, status, converged, used_fallback, iterations, solve_time_ms, "
+        "cost, constraint_violation) VALUES (?,?,?,?,?,?,?,?,?,?)");
+    std::int64_t seq = 0;
+    for (const auto& v : ep.solves) {
+      s.Bind(1, id).Bind(2, seq++).Bind(3, v.t_s).Bind(4, v.status).Bind(5, v.converged).Bind(6, v.used_fallback);
+      s.Bind(7, v.iterations).Bind(8, v.solve_time_ms).Bind(9, v.cost).Bind(10, v.constraint_violation);
+      s.Run();
+    }
+  }
+  {
+    Statement s = c_->Prepare("INSERT INTO metric (episode_id, name, value, unit) VALUES (?,?,?,?)");
+    for (const auto& m : ep.metrics) {
+      s.Bind(1, id).Bind(2, m.name).Bind(3, m.value).Bind(4, m.unit);
+      s.Run();
+    }
+  }
+  tx.Commit();
+  return id;
+}
+
+QueryResult ResultStore::Query(const std::string& sql) {
+  QueryResult out;
+  Statement s = c_->Prepare(sql);
+  for (int i = 0; i < s.ColumnCount(); ++i) out.columns.push_back(s.ColumnName(i));
+  while (s.Step()) {
+    std::vector<SqlValue> row;
+    for (int i = 0; i < s.ColumnCount(); ++i) {
+      switch (s.ColumnType(i)) {
+        case Statement::Type::kNull: row.emplace_back(std::monostate{}); break;
+        case Statement::Type::kInteger: row.emplace_back(s.ColumnInt(i)); break;
+        case Statement::Type::kReal: row.emplace_back(s.ColumnDouble(i)); break;
+        default: row.emplace_back(s.ColumnText(i)); break;
+      }
+    }
+    out.rows.push_back(std::move(row));
+  }
+  return out;
+}
+
+}  // namespace tracer

@@ -1,0 +1,154 @@
+#pragma once
+// The result database: experiments, plugins, conditions, contexts, params,
+// episodes with their decision, solver and metric rows. Opening applies the
+// numbered migrations; a database from a newer schema, or a file that is not
+// a TRACER database, is refused with a StoreError before anything is written.
+
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <tuple>
+#include <variant>
+#include <vector>
+
+#include "core/layers/messages.h"
+
+namespace tracer {
+
+namespace store {
+class Connection;
+}
+
+struct ExperimentRecord {
+  std::string name;
+  std::string spec_file;
+  std::string spec_json;       ///< effective spec (after --set), canonical JSON
+  std::string spec_hash;       ///< SHA-256 of spec_json
+  std::string overrides_json;  ///< the --set overrides as a JSON array of strings
+  std::int64_t seed = 0;
+  std::string git_commit;
+  std::string tracer_version;
+  std::string constants_json;  ///< fixed constants (metrics etc.) in force
+};
+
+struct PluginRecord {
+  std::string name, layer, version, build_id, path, sha256;
+};
+
+struct ConditionRecord {
+  std::string name, objective_plugin, interaction_plugin, strategy_plugin;
+  std::array<double, 3> eta{1.0 / 3, 1.0 / 3, 1.0 / 3};
+  std::string spec_json;
+};
+
+struct ContextRecord {
+  std::string name, terrain_type;
+  std::int64_t terrain_seed = 0;
+  double friction = 1.0, payload_kg = 0.0;
+  std::string spec_json;
+};
+
+struct ParamRecord {
+  std::string scope, name, value_json, unit;
+};
+
+/// One decision step's row.
+struct DecisionRecord {
+  int step = 0;
+  double t_s = 0.0;
+  std::array<double, 3> beta{};
+  StrategyAction theta;
+  DecisionCosts costs;
+  double base_x_m = 0.0, base_y_m = 0.0, base_yaw_rad = 0.0;
+  double roll_rad = 0.0, pitch_rad = 0.0, goal_distance_m = 0.0;
+};
+
+struct MetricRecord {
+  std::string name;
+  double value = 0.0;
+  std::string unit;
+};
+
+/// A finished episode and all its rows, written in one transaction.
+struct EpisodeRecord {
+  std::int64_t experiment_id = 0, condition_id = 0, context_id = 0;
+  int repeat_index = 0;
+  std::int64_t seed = 0;
+  std::string status = "done";  ///< done | failed | timeout
+  EpisodeResult result;
+  double wall_time_s = 0.0;
+  std::vector<DecisionRecord> decisions;
+  std::vector<SolveRecord> solves;
+  std::vector<MetricRecord> metrics;
+};
+
+/// Ids of an experiment's rows, by name.
+struct ExperimentIds {
+  std::int64_t experiment_id = 0;
+  std::map<std::string, std::int64_t> condition_id, context_id;
+};
+
+/// A generic query result, for analysis code (no SQLite types leak out).
+using SqlValue = std::variant<std::monostate, std::int64_t, double, std::string>;
+struct QueryResult {
+  std::vector<std::string> columns;
+  std::vector<std::vector<SqlValue>> rows;
+};
+
+struct StoreInfo {
+  std::string path;
+  int schema_version = 0;
+  std::string journal_mode;
+  struct Experiment {
+    std::int64_t id;
+    std::string name, spec_hash, created_utc, git_commit;
+    std::int64_t conditions, contexts, episodes, episodes_failed, decisions;
+  };
+  std::vector<Experiment> experiments;
+};
+
+class ResultStore {
+ public:
+  enum class Access { kReadOnly, kReadWrite };
+
+  /// Opens (kReadWrite: creating and migrating as needed) the database.
+  /// Throws StoreError for a newer schema, a non-database file or a foreign
+  /// SQLite database, naming the file, expected and found.
+  static std::unique_ptr<ResultStore> Open(const std::filesystem::path& path, Access access);
+  ~ResultStore();
+
+  int schema_version() const { return schema_version_; }
+  StoreInfo Info();
+
+  /// The experiment with this spec hash, if stored.
+  std::optional<ExperimentIds> FindExperiment(const std::string& spec_hash);
+
+  /// Inserts an experiment with its plugins, conditions, contexts and params
+  /// in one transaction and returns the new ids.
+  ExperimentIds InsertExperiment(const ExperimentRecord& e, const std::vector<PluginRecord>& plugins,
+                                 const std::vector<ConditionRecord>& conditions,
+                                 const std::vector<ContextRecord>& contexts,
+                                 const std::vector<ParamRecord>& params);
+
+  /// (condition_id, context_id, repeat_index) of every stored episode.
+  std::vector<std::tuple<std::int64_t, std::int64_t, int>> CompletedEpisodes(std::int64_t experiment_id);
+
+  /// Writes the episode and all its rows in one transaction; returns its id.
+  std::int64_t WriteEpisode(const EpisodeRecord& episode);
+
+  /// Runs a read-only query (analysis). Throws StoreError on SQL errors.
+  QueryResult Query(const std::string& sql);
+
+ private:
+  ResultStore(std::unique_ptr<store::Connection> c, int version);
+  std::unique_ptr<store::Connection> c_;
+  int schema_version_;
+};
+
+/// "2026-12-14T19:53:00Z".
+std::string UtcNowIso8601();
+
+}  // namespace tracer

@@ -1,0 +1,195 @@
+#include "core/store/schema.h"
+
+namespace tracer::store {
+namespace {
+
+// Schema v1. STRICT tables, CHECK constraints on every enum, foreign keys
+// with cascades so that deleting an experiment removes its rows. An episode
+// and all its rows are written in one transaction, so a row in `episode`
+// means the episode is complete; unfinished episodes leave no trace.
+constexpr std::string_view kV1 = R"SQL(
+CREATE TABLE experiment (
+  experiment_id   INTEGER PRIMARY KEY,
+  name            TEXT NOT NULL,
+  spec_file       TEXT NOT NULL,
+  spec_json       TEXT NOT NULL,
+  spec_hash       TEXT NOT NULL UNIQUE CHECK (length(spec_hash) = 64),
+  overrides_json  TEXT NOT NULL,
+  seed            INTEGER NOT NULL,
+  git_commit      TEXT NOT NULL,
+  tracer_version  TEXT NOT NULL,
+  constants_json  TEXT NOT NULL,
+  created_utc     TEXT NOT NULL
+) STRICT;
+
+CREATE TABLE plugin (
+  plugin_id      INTEGER PRIMARY KEY,
+  experiment_id  INTEGER NOT NULL REFERENCES experiment(experiment_id) ON DELETE CASCADE,
+  name           TEXT NOT NULL,
+  layer          TEXT NOT NULL CHECK (layer IN ('objective', 'interaction', 'strategy', 'execution')),
+  version        TEXT NOT NULL,
+  build_id       TEXT NOT NULL,
+  path           TEXT NOT NULL,
+  sha256         TEXT NOT NULL CHECK (length(sha256) = 64),
+  UNIQUE (experiment_id, name)
+) STRICT;
+
+CREATE TABLE condition (
+  condition_id        INTEGER PRIMARY KEY,
+  experiment_id       INTEGER NOT NULL REFERENCES experiment(experiment_id) ON DELETE CASCADE,
+  name                TEXT NOT NULL,
+  objective_plugin    TEXT NOT NULL,
+  interaction_plugin  TEXT NOT NULL,
+  strategy_plugin     TEXT NOT NULL,
+  eta_m               REAL NOT NULL CHECK (eta_m >= 0 AND eta_m <= 1),
+  eta_s               REAL NOT NULL CHECK (eta_s >= 0 AND eta_s <= 1),
+  eta_e               REAL NOT NULL CHECK (eta_e >= 0 AND eta_e <= 1),
+  spec_json           TEXT NOT NULL,
+  UNIQUE (experiment_id, name)
+) STRICT;
+
+CREATE TABLE context (
+  context_id     INTEGER PRIMARY KEY,
+  experiment_id  INTEGER NOT NULL REFERENCES experiment(experiment_id) ON DELETE CASCADE,
+  name           TEXT NOT NULL,
+  terrain_type   TEXT NOT NULL,
+  terrain_seed   INTEGER NOT NULL,
+  friction       REAL NOT NULL CHECK (friction >= 0),
+  payload_kg     REAL NOT NULL CHECK (payload_kg >= 0),
+  spec_json      TEXT NOT NULL,
+  UNIQUE (experiment_id, name)
+) STRICT;
+
+CREATE TABLE param (
+  experiment_id  INTEGER NOT NULL REFERENCES experiment(experiment_id) ON DELETE CASCADE,
+  scope          TEXT NOT NULL,
+  name           TEXT NOT NULL,
+  value_json     TEXT NOT NULL,
+  unit           TEXT NOT NULL,
+  PRIMARY KEY (experiment_id, scope, name)
+) STRICT;
+
+CREATE TABLE episode (
+  episode_id            INTEGER PRIMARY KEY,
+  experiment_id         INTEGER NOT NULL REFERENCES experiment(experiment_id) ON DELETE CASCADE,
+  condition_id          INTEGER NOT NULL REFERENCES condition(condition_id) ON DELETE CASCADE,
+  context_id            INTEGER NOT NULL REFERENCES context(context_id) ON DELETE CASCADE,
+  repeat_index          INTEGER NOT NULL CHECK (repeat_index >= 0),
+  seed                  INTEGER NOT NULL,
+  status                TEXT NOT NULL CHECK (status IN ('done', 'failed', 'timeout')),
+  outcome               TEXT NOT NULL CHECK (outcome IN ('goal', 'fall', 'timeout', 'failed')),
+  success               INTEGER NOT NULL CHECK (success IN (0, 1)),
+  completion_time_s     REAL,
+  roll_rms_rad          REAL,
+  pitch_rms_rad         REAL,
+  energy_J              REAL,
+  n_decisions           INTEGER NOT NULL CHECK (n_decisions >= 0),
+  n_solves              INTEGER NOT NULL CHECK (n_solves >= 0),
+  n_solve_failures      INTEGER NOT NULL CHECK (n_solve_failures >= 0),
+  solve_time_median_ms  REAL,
+  failure_reason        TEXT,
+  wall_time_s           REAL NOT NULL CHECK (wall_time_s >= 0),
+  finished_utc          TEXT NOT NULL,
+  UNIQUE (experiment_id, condition_id, context_id, repeat_index)
+) STRICT;
+
+CREATE TABLE decision (
+  episode_id      INTEGER NOT NULL REFERENCES episode(episode_id) ON DELETE CASCADE,
+  step            INTEGER NOT NULL CHECK (step >= 0),
+  t_s             REAL NOT NULL,
+  beta_m          REAL NOT NULL,
+  beta_s          REAL NOT NULL,
+  beta_e          REAL NOT NULL,
+  v_x_mps         REAL NOT NULL,
+  omega_z_radps   REAL NOT NULL,
+  body_height_m   REAL NOT NULL,
+  swing_height_m  REAL,
+  gait_period_s   REAL,
+  duty_factor     REAL,
+  c_m             REAL NOT NULL,
+  c_s             REAL NOT NULL,
+  c_e             REAL NOT NULL,
+  c_aux           REAL NOT NULL,
+  c_posture       REAL NOT NULL,
+  c_traction      REAL NOT NULL,
+  reward          REAL NOT NULL,
+  base_x_m        REAL NOT NULL,
+  base_y_m        REAL NOT NULL,
+  base_yaw_rad    REAL NOT NULL,
+  roll_rad        REAL NOT NULL,
+  pitch_rad       REAL NOT NULL,
+  goal_distance_m REAL NOT NULL,
+  PRIMARY KEY (episode_id, step)
+) STRICT, WITHOUT ROWID;
+
+CREATE TABLE solver_stat (
+  episode_id            INTEGER NOT NULL REFERENCES episode(episode_id) ON DELETE CASCADE,
+  seq                   INTEGER NOT NULL CHECK (seq >= 0),
+  t_s                   REAL NOT NULL,
+  status                INTEGER NOT NULL,
+  converged             INTEGER NOT NULL CHECK (converged IN (0, 1)),
+  used_fallback         INTEGER NOT NULL CHECK (used_fallback IN (0, 1)),
+  iterations            INTEGER NOT NULL CHECK (iterations >= 0),
+  solve_time_ms         REAL NOT NULL,
+  cost                  REAL,
+  constraint_violation  REAL,
+  PRIMARY KEY (episode_id, seq)
+) STRICT, WITHOUT ROWID;
+
+CREATE TABLE metric (
+  episode_id  INTEGER NOT NULL REFERENCES episode(episode_id) ON DELETE CASCADE,
+  name        TEXT NOT NULL,
+  value       REAL,
+  unit        TEXT NOT NULL,
+  PRIMARY KEY (episode_id, name)
+) STRICT, WITHOUT ROWID;
+
+CREATE INDEX episode_by_condition ON episode(experiment_id, condition_id);
+CREATE INDEX episode_by_context ON episode(experiment_id, context_id);
+
+CREATE VIEW v_episode AS
+SELECT e.episode_id,
+       x.name AS experiment,
+       k.name AS condition,
+       c.name AS context,
+       c.terrain_seed AS context_seed,
+       e.repeat_index,
+       e.status,
+       e.outcome,
+       e.completion_time_s,
+       e.roll_rms_rad,
+       e.pitch_rms_rad,
+       e.energy_J,
+       e.n_decisions,
+       e.wall_time_s
+FROM episode e
+JOIN experiment x ON x.experiment_id = e.experiment_id
+JOIN condition k ON k.condition_id = e.condition_id
+JOIN context c ON c.context_id = e.context_id;
+
+CREATE VIEW v_decision AS
+SELECT d.episode_id,
+       k.name AS condition,
+       c.name AS context,
+       d.step,
+       d.t_s,
+       d.beta_m, d.beta_s, d.beta_e,
+       d.v_x_mps, d.omega_z_radps, d.body_height_m,
+       d.c_m, d.c_s, d.c_e, d.c_aux,
+       d.reward
+FROM decision d
+JOIN episode e ON e.episode_id = d.episode_id
+JOIN condition k ON k.condition_id = e.condition_id
+JOIN context c ON c.context_id = e.context_id;
+)SQL";
+
+}  // namespace
+
+const std::vector<Migration>& Migrations() {
+  static const std::vector<Migration> kAll = {{1, kV1}};
+  return kAll;
+}
+
+int CurrentSchemaVersion() { return Migrations().back().version; }
+
+}  // namespace tracer::store

@@ -1,0 +1,1 @@
+tracer_add_plugin(NAME anchor SOURCES anchor.cc)

@@ -1,0 +1,2 @@
+tracer_add_test(spec_test SOURCES spec_test.cc json_params_test.cc LIBS tracer_experiment)
+add_dependencies(spec_test tracer tracer_plugin_anchor tracer_plugin_none tracer_plugin_constant tracer_plugin_joint_pd)

@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Installs tracer into a scratch prefix, builds the example plugin in
+# tests/fixtures/out_of_tree_plugin against the installed package, and checks
+# that `tracer plugins --json` finds and loads it through TRACER_PLUGIN_PATH.
+set -euo pipefail
+SRC=$1
+BUILD=$2
+WORK=$(mktemp -d)
+trap 'rm -rf "$WORK"' EXIT
+
+cmake --install "$BUILD" --prefix "$WORK/prefix" >/dev/null
+cmake -S "$SRC/tests/fixtures/out_of_tree_plugin" -B "$WORK/build" \
+  -DCMAKE_PREFIX_PATH="$WORK/prefix" -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build "$WORK/build" >/dev/null
+test -f "$WORK/build/tracer_slow_walk.so" || { echo "FAIL: plugin not built"; exit 1; }
+
+out=$(TRACER_PLUGIN_PATH="$WORK/build" "$WORK/prefix/bin/tracer" plugins --json)
+echo "$out" | grep -q '"name": "slow_walk"' || { echo "FAIL: slow_walk not listed"; echo "$out"; exit 1; }
+echo "$out" | grep -q '"name": "top_speed_mps"' || { echo "FAIL: parameter not listed"; exit 1; }
+# The installed tracer also finds its own plugins in the install prefix.
+echo "$out" | grep -q '"name": "anchor"' || { echo "FAIL: installed plugins not found"; exit 1; }
+echo "out-of-tree plugin built against the installed package and loaded"

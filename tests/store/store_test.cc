@@ -1,0 +1,188 @@
+#include "core/store/result_store.h"
+
+#include <gtest/gtest.h>
+
+#include <sqlite3.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "core/common/error.h"
+#include "core/store/schema.h"
+
+namespace tracer {
+namespace {
+
+namespace fs = std::filesystem;
+
+class StoreTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("tracer_store_test_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  ExperimentIds InsertSmallExperiment(ResultStore& s) {
+    ExperimentRecord e;
+    e.name = "unit";
+    e.spec_file = "spec.json";
+    e.spec_json = "{}";
+    e.spec_hash = std::string(64, 'a');
+    e.overrides_json = "[]";
+    e.git_commit = "abc";
+    e.tracer_version = "0.1.0";
+    e.constants_json = "{}";
+    return s.InsertExperiment(e, {{"anchor", "objective", "1.0.0", "b", "/p/tracer_anchor.so", std::string(64, 'f')}},
+                              {{"balanced", "anchor", "none", "constant", {1.0 / 3, 1.0 / 3, 1.0 / 3}, "{}"}},
+                              {{"rough_1", "perlin", 11, 1.0, 0.0, "{}"}},
+                              {{"execution", "gain", "1.5", "1"}});
+  }
+
+  EpisodeRecord SmallEpisode(const ExperimentIds& ids) {
+    EpisodeRecord ep;
+    ep.experiment_id = ids.experiment_id;
+    ep.condition_id = ids.condition_id.at("balanced");
+    ep.context_id = ids.context_id.at("rough_1");
+    ep.seed = 7;
+    ep.result.outcome = EpisodeOutcome::kGoal;
+    ep.result.success = true;
+    ep.result.n_decisions = 2;
+    for (int i = 0; i < 2; ++i) {
+      DecisionRecord d;
+      d.step = i;
+      d.t_s = 0.2 * i;
+      d.beta = {1.0 / 3, 1.0 / 3, 1.0 / 3};
+      d.costs.c_motion = 0.25 * i;
+      ep.decisions.push_back(d);
+    }
+    ep.solves.push_back(SolveRecord{0.0, 0, true, false, 5, 1.2, 3.0, 1e-9});
+    ep.metrics.push_back({"clipped_torque_steps", 3, "1"});
+    return ep;
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(StoreTest, CreatesSchemaAtCurrentVersionInWalMode) {
+  auto s = ResultStore::Open(dir_ / "r.sqlite", ResultStore::Access::kReadWrite);
+  EXPECT_EQ(s->schema_version(), store::CurrentSchemaVersion());
+  const StoreInfo info = s->Info();
+  EXPECT_EQ(info.journal_mode, "wal");
+  EXPECT_TRUE(info.experiments.empty());
+}
+
+TEST_F(StoreTest, WritesEpisodeWithAllRowsAndViews) {
+  auto s = ResultStore::Open(dir_ / "r.sqlite", ResultStore::Access::kReadWrite);
+  const ExperimentIds ids = InsertSmallExperiment(*s);
+  s->WriteEpisode(SmallEpisode(ids));
+  const QueryResult ep = s->Query("SELECT condition, context, context_seed, outcome FROM v_episode");
+  ASSERT_EQ(ep.rows.size(), 1u);
+  EXPECT_EQ(std::get<std::string>(ep.rows[0][0]), "balanced");
+  EXPECT_EQ(std::get<std::int64_t>(ep.rows[0][2]), 11);
+  EXPECT_EQ(std::get<std::string>(ep.rows[0][3]), "goal");
+  const QueryResult dec = s->Query("SELECT step, c_m FROM v_decision ORDER BY step");
+  ASSERT_EQ(dec.rows.size(), 2u);
+  EXPECT_DOUBLE_EQ(std::get<double>(dec.rows[1][1]), 0.25);
+  EXPECT_EQ(s->CompletedEpisodes(ids.experiment_id).size(), 1u);
+  EXPECT_EQ(s->Info().experiments.at(0).decisions, 2);
+}
+
+TEST_F(StoreTest, DuplicateEpisodeIsRejectedAndLeavesNoPartialRows) {
+  auto s = ResultStore::Open(dir_ / "r.sqlite", ResultStore::Access::kReadWrite);
+  const ExperimentIds ids = InsertSmallExperiment(*s);
+  s->WriteEpisode(SmallEpisode(ids));
+  EXPECT_THROW(s->WriteEpisode(SmallEpisode(ids)), StoreError);
+  EXPECT_EQ(std::get<std::int64_t>(s->Query("SELECT count(*) FROM decision").rows[0][0]), 2);
+  EXPECT_EQ(std::get<std::int64_t>(s->Query("SELECT count(*) FROM solver_stat").rows[0][0]), 1);
+}
+
+TEST_F(StoreTest, CheckConstraintRejectsBadEnumWithoutPartialWrite) {
+  auto s = ResultStore::Open(dir_ / "r.sqlite", ResultStore::Access::kReadWrite);
+  const ExperimentIds ids = InsertSmallExperiment(*s);
+  EpisodeRecord ep = SmallEpisode(ids);
+  ep.status = "exploded";
+  EXPECT_THROW(s->WriteEpisode(ep), StoreError);
+  EXPECT_EQ(std::get<std::int64_t>(s->Query("SELECT count(*) FROM episode").rows[0][0]), 0);
+}
+
+TEST_F(StoreTest, RefusesNewerSchemaAndLeavesFileUntouched) {
+  const fs::path p = dir_ / "future.sqlite";
+  {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open(p.c_str(), &db), SQLITE_OK);
+    sqlite3_exec(db, "CREATE TABLE t(x); PRAGMA user_version = 99;", nullptr, nullptr, nullptr);
+    sqlite3_close(db);
+  }
+  const auto size_before = fs::file_size(p);
+  const auto time_before = fs::last_write_time(p);
+  try {
+    ResultStore::Open(p, ResultStore::Access::kReadWrite);
+    FAIL();
+  } catch (const StoreError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("future.sqlite"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("schema version 99 is newer"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("expected at most " + std::to_string(store::CurrentSchemaVersion())), std::string::npos);
+  }
+  EXPECT_EQ(fs::file_size(p), size_before);
+  EXPECT_EQ(fs::last_write_time(p), time_before);
+  EXPECT_FALSE(fs::exists(dir_ / "future.sqlite-wal"));
+}
+
+TEST_F(StoreTest, RefusesFileThatIsNotADatabase) {
+  const fs::path p = dir_ / "notes.sqlite";
+  std::ofstream(p) << "these are my notes, not a database\n";
+  try {
+    ResultStore::Open(p, ResultStore::Access::kReadWrite);
+    FAIL();
+  } catch (const StoreError& e) {
+    EXPECT_NE(std::string(e.what()).find("not an SQLite database"), std::string::npos) << e.what();
+  }
+  std::ifstream in(p);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "these are my notes, not a database");
+}
+
+TEST_F(StoreTest, RefusesForeignSqliteDatabase) {
+  const fs::path p = dir_ / "other.sqlite";
+  {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open(p.c_str(), &db), SQLITE_OK);
+    sqlite3_exec(db, "CREATE TABLE customers(name TEXT);", nullptr, nullptr, nullptr);
+    sqlite3_close(db);
+  }
+  EXPECT_THROW(ResultStore::Open(p, ResultStore::Access::kReadWrite), StoreError);
+}
+
+TEST_F(StoreTest, ReadOnlyOpenOfMissingFileFails) {
+  EXPECT_THROW(ResultStore::Open(dir_ / "missing.sqlite", ResultStore::Access::kReadOnly), StoreError);
+  EXPECT_FALSE(fs::exists(dir_ / "missing.sqlite"));
+}
+
+TEST_F(StoreTest, ReopenKeepsDataAndDoesNotRemigrate) {
+  const fs::path p = dir_ / "r.sqlite";
+  {
+    auto s = ResultStore::Open(p, ResultStore::Access::kReadWrite);
+    s->WriteEpisode(SmallEpisode(InsertSmallExperiment(*s)));
+  }
+  auto s = ResultStore::Open(p, ResultStore::Access::kReadOnly);
+  EXPECT_EQ(s->Info().experiments.size(), 1u);
+  ASSERT_TRUE(s->FindExperiment(std::string(64, 'a')).has_value());
+  EXPECT_EQ(s->FindExperiment(std::string(64, 'a'))->condition_id.count("balanced"), 1u);
+}
+
+TEST_F(StoreTest, NanIsStoredAsNull) {
+  auto s = ResultStore::Open(dir_ / "r.sqlite", ResultStore::Access::kReadWrite);
+  EpisodeRecord ep = SmallEpisode(InsertSmallExperiment(*s));
+  ep.result.energy_J = NAN;
+  s->WriteEpisode(ep);
+  const QueryResult r = s->Query("SELECT energy_J IS NULL FROM episode");
+  EXPECT_EQ(std::get<std::int64_t>(r.rows[0][0]), 1);
+}
+
+}  // namespace
+}  // namespace tracer
