@@ -18,7 +18,16 @@ case "${1:-main}" in
   test)
     ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$JOBS" ;;
   main)
-    exec "$BUILD_DIR/bin/tracer" main ;;
+    # The main job: everything the pipeline can do end to end today.
+    # Until the nmpc Execution and the trained policy land this is the smoke
+    # sweep (see README, "Status"); it becomes the Table I reproduction.
+    SPEC=${TRACER_MAIN_SPEC:-experiments/smoke.json}
+    DB=results/$(basename "$SPEC" .json).sqlite
+    rm -f "$DB" "$DB-wal" "$DB-shm"
+    "$BUILD_DIR/bin/tracer" validate "$SPEC"
+    "$BUILD_DIR/bin/tracer" run "$SPEC" --db "$DB"
+    "$BUILD_DIR/bin/tracer" db info "$DB"
+    "$BUILD_DIR/bin/tracer" bench sim --steps 10000 ;;
   *)
     echo "usage: ./run.sh [main|test|build]" >&2; exit 2 ;;
 esac

@@ -12,9 +12,13 @@ function(tracer_add_test name)
   gtest_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+# TRACER_SKIP_TEST_DIRS (a ;-list of folder names) leaves folders out, for
+# working on one part of the tree while another is half-written.
+set(TRACER_SKIP_TEST_DIRS "" CACHE STRING "test folders to leave out of the build")
 file(GLOB _test_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(d ${_test_dirs})
-  if(IS_DIRECTORY ${d} AND EXISTS ${d}/CMakeLists.txt)
+  get_filename_component(_name ${d} NAME)
+  if(IS_DIRECTORY ${d} AND EXISTS ${d}/CMakeLists.txt AND NOT _name IN_LIST TRACER_SKIP_TEST_DIRS)
     add_subdirectory(${d})
   endif()
 endforeach()

@@ -16,6 +16,8 @@ int main(int argc, char** argv) {
   tracer::cli::AddPluginsCommand(app, action);
   tracer::cli::AddValidateCommand(app, action);
   tracer::cli::AddDbCommand(app, action);
+  tracer::cli::AddRunCommand(app, action);
+  tracer::cli::AddBenchCommand(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

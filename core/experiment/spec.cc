@@ -186,11 +186,13 @@ void SpecParser::Parse(const json& doc, ExperimentSpec& spec) {
   spec.timing.VisitParams(top);
   top.EndGroup();
   // Structured members validated below; mark them known for the unknown-key check.
-  for (const char* k : {"execution", "contexts", "context_defaults", "conditions", "metrics"}) top.MarkKnown(k);
+  for (const char* k : {"execution", "contexts", "context_defaults", "conditions"}) top.MarkKnown(k);
+  top.BeginGroup("metrics", "cost constants (docs/metrics.md)");
+  spec.metrics.VisitParams(top);
+  top.EndGroup();
   top.ReportUnknownKeys();
-  if (doc.contains("metrics")) {
-    if (doc["metrics"].is_object()) spec.metrics = doc["metrics"];
-  }
+  if (!(spec.metrics.v_unsafe_mps > spec.metrics.v_db_mps))
+    Issue("/metrics/v_unsafe_mps", "a value above metrics.v_db_mps", FormatReal(spec.metrics.v_unsafe_mps));
 
   // Robot first: plugins are configured against it.
   if (!robot.empty()) {

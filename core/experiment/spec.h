@@ -15,6 +15,7 @@
 #include "core/common/error.h"
 #include "core/common/param.h"
 #include "core/layers/layer.h"
+#include "core/experiment/metrics.h"
 #include "core/model/terrain.h"
 
 namespace tracer {
@@ -74,7 +75,7 @@ struct ExperimentSpec {
   std::int64_t repeats = 1;
   TaskSpec task;
   TimingSpec timing;
-  nlohmann::json metrics = nlohmann::json::object();  ///< validated by the metrics module
+  MetricConstants metrics;          ///< the spec's "metrics" object over the defaults
   PluginChoice execution;
   std::vector<ConditionSpec> conditions;
   std::vector<ContextSpec> contexts;

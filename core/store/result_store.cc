@@ -199,17 +199,19 @@ std::int64_t ResultStore::WriteEpisode(const EpisodeRecord& ep) {
   std::int64_t id = 0;
   {
     Statement s = c_->Prepare(
-        "INSERT INTO episode (experiment_id, condition_id, context_id, repeat_index, seed, status, outcome, success, "
+        "INSERT INTO episode (episode_id, experiment_id, condition_id, context_id, repeat_index, seed, status, outcome, success, "
         "completion_time_s, roll_rms_rad, pitch_rms_rad, energy_J, n_decisions, n_solves, n_solve_failures, "
         "solve_time_median_ms, failure_reason, wall_time_s, finished_utc) "
-        "VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
-    s.Bind(1, ep.experiment_id).Bind(2, ep.condition_id).Bind(3, ep.context_id).Bind(4, ep.repeat_index);
-    s.Bind(5, ep.seed).Bind(6, ep.status).Bind(7, ToString(r.outcome)).Bind(8, r.success);
-    s.Bind(9, r.completion_time_s).Bind(10, r.roll_rms_rad).Bind(11, r.pitch_rms_rad).Bind(12, r.energy_J);
-    s.Bind(13, r.n_decisions).Bind(14, r.n_solves).Bind(15, r.n_solve_failures).Bind(16, r.solve_time_median_ms);
-    if (r.failure_reason.empty()) s.BindNull(17);
-    else s.Bind(17, r.failure_reason);
-    s.Bind(18, ep.wall_time_s).Bind(19, UtcNowIso8601());
+        "VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
+    if (ep.episode_id > 0) s.Bind(1, ep.episode_id);
+    else s.BindNull(1);
+    s.Bind(2, ep.experiment_id).Bind(3, ep.condition_id).Bind(4, ep.context_id).Bind(5, ep.repeat_index);
+    s.Bind(6, ep.seed).Bind(7, ep.status).Bind(8, ToString(r.outcome)).Bind(9, r.success);
+    s.Bind(10, r.completion_time_s).Bind(11, r.roll_rms_rad).Bind(12, r.pitch_rms_rad).Bind(13, r.energy_J);
+    s.Bind(14, r.n_decisions).Bind(15, r.n_solves).Bind(16, r.n_solve_failures).Bind(17, r.solve_time_median_ms);
+    if (r.failure_reason.empty()) s.BindNull(18);
+    else s.Bind(18, r.failure_reason);
+    s.Bind(19, ep.wall_time_s).Bind(20, UtcNowIso8601());
     s.Run();
     id = c_->LastInsertRowId();
   }

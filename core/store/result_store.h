@@ -74,6 +74,9 @@ struct MetricRecord {
 
 /// A finished episode and all its rows, written in one transaction.
 struct EpisodeRecord {
+  /// 0 = let SQLite choose; the runner sets a deterministic id (see
+  /// DeterministicEpisodeId) so parallel runs give identical rows.
+  std::int64_t episode_id = 0;
   std::int64_t experiment_id = 0, condition_id = 0, context_id = 0;
   int repeat_index = 0;
   std::int64_t seed = 0;
@@ -147,6 +150,12 @@ class ResultStore {
   std::unique_ptr<store::Connection> c_;
   int schema_version_;
 };
+
+/// experiment_id * 10^7 + trial_index + 1: the same trial of the same
+/// experiment always gets the same episode_id, whatever order episodes finish in.
+inline std::int64_t DeterministicEpisodeId(std::int64_t experiment_id, int trial_index) {
+  return experiment_id * 10'000'000 + trial_index + 1;
+}
 
 /// "2026-12-14T19:53:00Z".
 std::string UtcNowIso8601();

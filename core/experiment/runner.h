@@ -1,0 +1,66 @@
+#pragma once
+// A sweep: conditions × contexts × repeats, validated whole before the first
+// episode (LoadSpec), run by worker processes (Ipopt 3.11 is not
+// thread-safe), written by one writer, one transaction per episode.
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/experiment/spec.h"
+
+namespace tracer {
+
+class PluginRegistry;
+
+/// One episode to run.
+struct Trial {
+  int index = 0;           ///< position in the spec's deterministic order
+  int condition = 0;       ///< index into spec.conditions
+  int context = 0;         ///< index into spec.contexts
+  int repeat = 0;
+  std::int64_t seed = 0;   ///< EpisodeSeed(spec.seed, condition, context, repeat)
+};
+
+/// Every trial of the spec in order (condition-major, then context, then
+/// repeat), restricted to the named conditions/contexts when given. Throws
+/// InputError for a name that is not in the spec.
+std::vector<Trial> ExpandTrials(const ExperimentSpec& spec, const std::vector<std::string>& conditions,
+                                const std::vector<std::string>& contexts);
+
+struct RunProgress {
+  int finished = 0;        ///< episodes finished in this run
+  int to_run = 0;          ///< episodes this run will run
+  int failed = 0;          ///< of the finished, status != done
+  double elapsed_s = 0.0;
+  double eta_s = 0.0;      ///< estimate from the mean episode time so far
+  std::string last;        ///< "condition/context#repeat outcome"
+};
+
+struct RunOptions {
+  std::filesystem::path db;
+  int jobs = 1;                 ///< worker processes; 0 = run in this process (debugging)
+  bool resume = false;          ///< skip episodes already stored
+  std::vector<std::string> conditions, contexts;  ///< subsets (empty = all)
+  double episode_budget_s = 1800.0;  ///< per-episode wall-clock limit
+  std::function<void(const RunProgress&)> on_progress;  ///< called by the writer
+};
+
+struct RunSummary {
+  std::int64_t experiment_id = 0;
+  int trials = 0;     ///< in the (filtered) spec
+  int skipped = 0;    ///< already stored (resume)
+  int ran = 0;
+  int failed = 0;     ///< status failed or timeout
+};
+
+/// Runs the sweep into options.db. Throws InputError when the database
+/// already holds this experiment and resume is off, or on storage errors.
+RunSummary RunSweep(const ExperimentSpec& spec, PluginRegistry& registry, const RunOptions& options);
+
+/// The fixed constants in force for a spec, as stored in experiment.constants_json.
+std::string ConstantsJson(const ExperimentSpec& spec);
+
+}  // namespace tracer

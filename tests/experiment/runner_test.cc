@@ -1,0 +1,224 @@
+#include "core/experiment/runner.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "core/common/error.h"
+#include "core/experiment/episode.h"
+#include "core/experiment/metrics.h"
+#include "core/experiment/record_codec.h"
+#include "core/plugin/registry.h"
+#include "core/store/result_store.h"
+
+namespace tracer {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kSpec = fs::path(TRACER_SOURCE_DIR) / "tests/fixtures/specs/valid_minimal.json";
+
+// ---- the paper's cost formulas against closed forms -------------------------
+
+TEST(MetricsTest, TractionCostIsZeroInDeadBandAndOneAtUnsafeSlip) {
+  MetricConstants k;
+  EXPECT_DOUBLE_EQ(TractionCost(0.0, k), 0.0);
+  EXPECT_DOUBLE_EQ(TractionCost(0.002, k), 0.0);
+  EXPECT_DOUBLE_EQ(TractionCost(0.150, k), 1.0);
+  EXPECT_NEAR(TractionCost(0.076, k), 0.25, 1e-15);  // halfway between v_db and v_unsafe
+  EXPECT_DOUBLE_EQ(TractionCost(0.298, k), 4.0);     // not clipped above 1
+}
+
+TEST(MetricsTest, MotionCostClipsProgressAtVmax) {
+  MetricConstants k;
+  EXPECT_DOUBLE_EQ(MotionCost(0.0, k), 0.5);
+  EXPECT_DOUBLE_EQ(MotionCost(0.40, k), 0.0);
+  EXPECT_DOUBLE_EQ(MotionCost(0.80, k), 0.0);
+  EXPECT_DOUBLE_EQ(MotionCost(-0.40, k), 1.0);
+  EXPECT_DOUBLE_EQ(MotionCost(0.20, k), 0.25);
+}
+
+TEST(MetricsTest, PostureCostIsTheLargerSquaredRatio) {
+  MetricConstants k;
+  EXPECT_DOUBLE_EQ(PostureCost(0.0, 0.0, k), 0.0);
+  EXPECT_NEAR(PostureCost(-0.175, 0.0875, k), 0.25, 1e-15);
+  EXPECT_NEAR(PostureCost(0.0875, 0.35, k), 1.0, 1e-15);
+}
+
+TEST(MetricsTest, DecisionCostsAndRewardFollowThePaper) {
+  MetricConstants k;
+  DecisionMeter m(k);
+  // 100 steps, 0.2 J each = 20 J; foot 0 established with slip 0.076 half the time.
+  for (int i = 0; i < 100; ++i) m.AddStep(0.2, {i % 2 ? 0.076 : 0.0, 0, 0, 0}, {true, false, false, false}, i < 10);
+  const Conditioning beta({0.7, 0.15, 0.15});
+  const DecisionCosts c = m.Finish(/*d_prev*/ 2.0, /*d_now*/ 1.96, 0.2, 0.2, 0.0875, 0.0, 0.0, beta);
+  EXPECT_NEAR(c.c_motion, 0.5 * (1.0 - 0.2 / 0.4), 1e-12);     // v_prog 0.2 m/s
+  EXPECT_NEAR(c.c_traction, 0.125, 1e-12);                     // mean of 0 and 0.25
+  EXPECT_NEAR(c.c_posture, 0.0625, 1e-12);
+  EXPECT_NEAR(c.c_stability, 0.125, 1e-12);
+  EXPECT_NEAR(c.c_energy, 20.0 / (100.0 * 0.2 * 1.0), 1e-12);
+  EXPECT_NEAR(c.c_aux, 0.5 * 0.1, 1e-12);                      // 10 % of steps clipped
+  EXPECT_NEAR(c.reward, -(0.7 * c.c_motion + 0.15 * c.c_stability + 0.15 * c.c_energy) - c.c_aux, 1e-15);
+}
+
+TEST(MetricsTest, RmsMatchesHandComputedValue) {
+  EXPECT_DOUBLE_EQ(Rms({3.0, -4.0}), std::sqrt(12.5));
+  EXPECT_DOUBLE_EQ(Rms({}), 0.0);
+}
+
+// ---- seeds, codec ---------------------------------------------------------------
+
+TEST(EpisodeSeedTest, DependsOnlyOnItsInputs) {
+  EXPECT_EQ(EpisodeSeed(7, "balanced", "c1", 0), EpisodeSeed(7, "balanced", "c1", 0));
+  EXPECT_NE(EpisodeSeed(7, "balanced", "c1", 0), EpisodeSeed(7, "balanced", "c1", 1));
+  EXPECT_NE(EpisodeSeed(7, "balanced", "c1", 0), EpisodeSeed(7, "balanced", "c2", 0));
+  EXPECT_NE(EpisodeSeed(7, "balanced", "c1", 0), EpisodeSeed(7, "motion", "c1", 0));
+  EXPECT_NE(EpisodeSeed(7, "balanced", "c1", 0), EpisodeSeed(8, "balanced", "c1", 0));
+  EXPECT_GE(EpisodeSeed(7, "balanced", "c1", 0), 0);
+}
+
+TEST(RecordCodecTest, RoundTripIsBitExact) {
+  EpisodeRecord r;
+  r.seed = 123456789012345;
+  r.repeat_index = 2;
+  r.status = "failed";
+  r.result.outcome = EpisodeOutcome::kFall;
+  r.result.energy_J = 1.0 / 3.0;
+  r.result.failure_reason = "strategy layer: boom";
+  DecisionRecord d;
+  d.step = 4;
+  d.t_s = 0.8;
+  d.beta = {0.7, 0.15, 0.15};
+  d.theta.v_x_mps = 0.1 + 0.2;
+  d.theta.duty_factor = 0.65;
+  d.costs.reward = -std::acos(-1.0);
+  d.costs.c_traction = NAN;
+  r.decisions.push_back(d);
+  r.solves.push_back(SolveRecord{0.02, 1, false, true, 7, 1.25, 3.5, 1e-7});
+  r.metrics.push_back({"x", 2.5, "m"});
+  const EpisodeRecord back = DecodeEpisode(EncodeEpisode(r));
+  EXPECT_EQ(back.seed, r.seed);
+  EXPECT_EQ(back.status, "failed");
+  EXPECT_EQ(back.result.outcome, EpisodeOutcome::kFall);
+  EXPECT_EQ(back.result.energy_J, r.result.energy_J);
+  EXPECT_EQ(back.result.failure_reason, r.result.failure_reason);
+  ASSERT_EQ(back.decisions.size(), 1u);
+  EXPECT_EQ(back.decisions[0].theta.v_x_mps, d.theta.v_x_mps);
+  EXPECT_EQ(back.decisions[0].theta.duty_factor, 0.65);
+  EXPECT_FALSE(back.decisions[0].theta.swing_height_m.has_value());
+  EXPECT_EQ(back.decisions[0].costs.reward, d.costs.reward);
+  EXPECT_TRUE(std::isnan(back.decisions[0].costs.c_traction));
+  EXPECT_EQ(back.solves[0].iterations, 7);
+  EXPECT_TRUE(back.solves[0].used_fallback);
+  EXPECT_EQ(back.metrics[0].unit, "m");
+}
+
+// ---- sweeps --------------------------------------------------------------------
+
+class RunnerTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("tracer_runner_test_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  RunSummary Run(const fs::path& db, int jobs, bool resume = false, std::vector<std::string> contexts = {}) {
+    PluginRegistry registry{{fs::path(TRACER_PLUGIN_DIR)}};
+    const ExperimentSpec spec = LoadSpec(kSpec, {}, registry);
+    RunOptions o;
+    o.db = db;
+    o.jobs = jobs;
+    o.resume = resume;
+    o.contexts = std::move(contexts);
+    return RunSweep(spec, registry, o);
+  }
+
+  static std::string Dump(const fs::path& db, const std::string& sql) {
+    auto s = ResultStore::Open(db, ResultStore::Access::kReadOnly);
+    std::string out;
+    for (const auto& row : s->Query(sql).rows) {
+      for (const auto& v : row) {
+        if (std::holds_alternative<std::int64_t>(v)) out += std::to_string(std::get<std::int64_t>(v));
+        else if (std::holds_alternative<double>(v)) out += FormatBits(std::get<double>(v));
+        else if (std::holds_alternative<std::string>(v)) out += std::get<std::string>(v);
+        else out += "NULL";
+        out += "|";
+      }
+      out += "\n";
+    }
+    return out;
+  }
+  static std::string FormatBits(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%a", v);
+    return buf;
+  }
+
+  static constexpr const char* kEpisodeRows =
+      "SELECT episode_id, experiment, condition, context, context_seed, repeat_index, status, outcome, "
+      "completion_time_s, roll_rms_rad, pitch_rms_rad, energy_J, n_decisions FROM v_episode ORDER BY episode_id";
+  static constexpr const char* kDecisionRows = "SELECT * FROM v_decision ORDER BY episode_id, step";
+
+  fs::path dir_;
+};
+
+TEST_F(RunnerTest, ExpandsConditionsTimesContextsInSpecOrder) {
+  PluginRegistry registry{{fs::path(TRACER_PLUGIN_DIR)}};
+  const ExperimentSpec spec = LoadSpec(kSpec, {"repeats=2"}, registry);
+  const auto all = ExpandTrials(spec, {}, {});
+  ASSERT_EQ(all.size(), 8u);
+  EXPECT_EQ(all[3].condition, 0);
+  EXPECT_EQ(all[3].context, 1);
+  EXPECT_EQ(all[3].repeat, 1);
+  const auto some = ExpandTrials(spec, {"motion"}, {"c2"});
+  ASSERT_EQ(some.size(), 2u);
+  EXPECT_EQ(some[0].index, 6);  // indices keep the full sweep's numbering
+  EXPECT_THROW(ExpandTrials(spec, {"nope"}, {}), InputError);
+}
+
+TEST_F(RunnerTest, SameSpecGivesIdenticalRowsWhateverTheWorkerCount) {
+  Run(dir_ / "a.sqlite", 0);
+  Run(dir_ / "b.sqlite", 2);
+  const std::string a = Dump(dir_ / "a.sqlite", kDecisionRows);
+  EXPECT_FALSE(a.empty());
+  EXPECT_EQ(a, Dump(dir_ / "b.sqlite", kDecisionRows));
+  EXPECT_EQ(Dump(dir_ / "a.sqlite", kEpisodeRows), Dump(dir_ / "b.sqlite", kEpisodeRows));
+}
+
+TEST_F(RunnerTest, RecordsEveryDecisionAndEpisode) {
+  const RunSummary s = Run(dir_ / "r.sqlite", 1);
+  EXPECT_EQ(s.ran, 4);
+  EXPECT_EQ(s.failed, 0);
+  auto store = ResultStore::Open(dir_ / "r.sqlite", ResultStore::Access::kReadOnly);
+  // 1 s timeout at 0.2 s decisions: 5 decisions per episode.
+  const auto n = store->Query("SELECT count(*), min(step), max(step) FROM v_decision").rows[0];
+  EXPECT_EQ(std::get<std::int64_t>(n[0]), 20);
+  EXPECT_EQ(std::get<std::int64_t>(n[2]), 4);
+  const auto ep = store->Query("SELECT DISTINCT outcome, n_decisions FROM v_episode").rows;
+  ASSERT_EQ(ep.size(), 1u);
+  EXPECT_EQ(std::get<std::string>(ep[0][0]), "timeout");
+  // Provenance: plugins with hashes, params from the visitors.
+  EXPECT_EQ(std::get<std::int64_t>(store->Query("SELECT count(*) FROM plugin").rows[0][0]), 4);
+  EXPECT_EQ(std::get<std::string>(
+                store->Query("SELECT value_json FROM param WHERE scope = 'condition/balanced/strategy' AND "
+                             "name = 'v_x_mps'").rows[0][0]),
+            "0.2");
+}
+
+TEST_F(RunnerTest, ResumeRunsOnlyWhatIsMissingAndEndsEqualToAFullRun) {
+  Run(dir_ / "full.sqlite", 1);
+  const RunSummary part = Run(dir_ / "part.sqlite", 1, false, {"c1"});
+  EXPECT_EQ(part.ran, 2);
+  EXPECT_THROW(Run(dir_ / "part.sqlite", 1), InputError);  // stored episodes and no --resume
+  const RunSummary rest = Run(dir_ / "part.sqlite", 1, true);
+  EXPECT_EQ(rest.skipped, 2);
+  EXPECT_EQ(rest.ran, 2);
+  EXPECT_EQ(Dump(dir_ / "part.sqlite", kDecisionRows), Dump(dir_ / "full.sqlite", kDecisionRows));
+}
+
+}  // namespace
+}  // namespace tracer
