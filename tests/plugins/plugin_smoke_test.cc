@@ -1,0 +1,89 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "core/common/param_list.h"
+#include "core/experiment/json_params.h"
+#include "core/model/robot_model.h"
+#include "core/model/terrain.h"
+#include "core/plugin/registry.h"
+
+namespace tracer {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(PluginSmokeTest, EveryBuiltPluginConfiguresResetsAndRunsOneStep) {
+  PluginRegistry registry{{fs::path(TRACER_PLUGIN_DIR)}};
+  const auto problems = registry.DiscoverAll();
+  EXPECT_TRUE(problems.empty()) << problems.front();
+  const auto plugins = registry.Loaded();
+  ASSERT_GE(plugins.size(), 4u);
+
+  const RobotModel robot = RobotModel::FromUrdfFile(fs::path(TRACER_SOURCE_DIR) / "experiments/robots/go2.urdf");
+  const TerrainMap terrain = TerrainMap::Flat();
+  LayerConfig config;
+  config.robot = &robot;
+  config.spec_dir = fs::path(TRACER_SOURCE_DIR) / "experiments";
+  EpisodeSetup episode;
+  episode.terrain = &terrain;
+  episode.task.p_W_goal_m = {3.0, 0.0};
+
+  RobotState x;
+  x.q_rad = robot.home_q_rad();
+  x.qd_radps = Eigen::VectorXd::Zero(robot.num_joints());
+  x.p_W_base_m = {0.0, 0.0, robot.nominal_standing_height_m()};
+  x.foot_contact = {true, true, true, true};
+  Observation o;
+  o.goal_B_m = {3.0, 0.0};
+  o.goal_distance_m = 3.0;
+
+  for (const PluginDescriptor& d : plugins) {
+    SCOPED_TRACE(d.name);
+    LayerPtr<Layer> layer = registry.Create(d.name);
+    // Defaults must be valid: reading an empty object through the visitor
+    // reports nothing.
+    std::vector<ValidationIssue> issues;
+    JsonParamReader reader(nullptr, "defaults", "", &issues);
+    layer->VisitParams(reader);
+    EXPECT_TRUE(issues.empty());
+    ParamLister lister;
+    layer->VisitParams(lister);
+    for (const ParamEntry& e : lister.entries()) EXPECT_FALSE(e.description.empty()) << e.path;
+
+    layer->Configure(config);
+    layer->Reset(episode);
+    switch (d.layer) {
+      case LayerKind::kObjective: {
+        auto* obj = dynamic_cast<ObjectiveLayer*>(layer.get());
+        ASSERT_NE(obj, nullptr);
+        EXPECT_NO_THROW(obj->Select(episode.task, Preference::Balanced(), episode.context));
+        break;
+      }
+      case LayerKind::kInteraction: {
+        auto* inter = dynamic_cast<InteractionLayer*>(layer.get());
+        ASSERT_NE(inter, nullptr);
+        InteractionHistory h;
+        h.observations.push_back(o);
+        EXPECT_NO_THROW(inter->Infer(h));
+        break;
+      }
+      case LayerKind::kStrategy: {
+        auto* s = dynamic_cast<StrategyLayer*>(layer.get());
+        ASSERT_NE(s, nullptr);
+        EXPECT_TRUE(s->Act(o, episode.task, Conditioning::Balanced(), {}).IsFinite());
+        break;
+      }
+      case LayerKind::kExecution: {
+        auto* e = dynamic_cast<ExecutionLayer*>(layer.get());
+        ASSERT_NE(e, nullptr);
+        const JointTorques u = e->Control(x, StrategyAction{});
+        EXPECT_EQ(u.tau_Nm.size(), robot.num_joints());
+        break;
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace tracer
