@@ -60,6 +60,8 @@ include(cmake/TracerPlugin.cmake)
 
 add_subdirectory(core)
 add_subdirectory(plugins)
+add_subdirectory(analysis)
+add_subdirectory(core/cli)
 
 # Installed CMake package: headers and libraries a plugin builds against.
 include(CMakePackageConfigHelpers)

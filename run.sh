@@ -27,6 +27,8 @@ case "${1:-main}" in
     "$BUILD_DIR/bin/tracer" validate "$SPEC"
     "$BUILD_DIR/bin/tracer" run "$SPEC" --db "$DB"
     "$BUILD_DIR/bin/tracer" db info "$DB"
+    "$BUILD_DIR/bin/tracer" report table1 --db "$DB"
+    "$BUILD_DIR/bin/tracer" report pca --db "$DB"
     "$BUILD_DIR/bin/tracer" bench sim --steps 10000 ;;
   *)
     echo "usage: ./run.sh [main|test|build]" >&2; exit 2 ;;

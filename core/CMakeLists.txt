@@ -5,9 +5,10 @@
 #   tracer_sim    -> tracer_model         (the only Bullet code)
 #   tracer_store  -> tracer_core          (the only sqlite3.h code)
 #   tracer_experiment -> all of the above (specs, episode loop, runner)
-#   tracer (CLI)  -> tracer_experiment
-foreach(dir common model plugin sim store experiment cli)
+#   tracer (CLI)  -> tracer_experiment, tracer_analysis
+foreach(dir common model plugin sim store experiment)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
 endforeach()
+# core/cli is added from the top level after analysis/, which it links.

@@ -17,5 +17,6 @@ void AddValidateCommand(CLI::App& app, Action& action);
 void AddDbCommand(CLI::App& app, Action& action);
 void AddRunCommand(CLI::App& app, Action& action);
 void AddBenchCommand(CLI::App& app, Action& action);
+void AddReportCommand(CLI::App& app, Action& action);
 
 }  // namespace tracer::cli

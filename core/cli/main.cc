@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   tracer::cli::AddDbCommand(app, action);
   tracer::cli::AddRunCommand(app, action);
   tracer::cli::AddBenchCommand(app, action);
+  tracer::cli::AddReportCommand(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

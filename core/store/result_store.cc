@@ -254,9 +254,17 @@ std::int64_t ResultStore::WriteEpisode(const EpisodeRecord& ep) {
   return id;
 }
 
-QueryResult ResultStore::Query(const std::string& sql) {
+QueryResult ResultStore::Query(const std::string& sql, const std::map<std::string, SqlValue>& params) {
   QueryResult out;
   Statement s = c_->Prepare(sql);
+  for (const auto& [name, value] : params) {
+    const int i = s.ParameterIndex(name.c_str());
+    if (i == 0) continue;
+    if (std::holds_alternative<std::int64_t>(value)) s.Bind(i, std::get<std::int64_t>(value));
+    else if (std::holds_alternative<double>(value)) s.Bind(i, std::get<double>(value));
+    else if (std::holds_alternative<std::string>(value)) s.Bind(i, std::get<std::string>(value));
+    else s.BindNull(i);
+  }
   for (int i = 0; i < s.ColumnCount(); ++i) out.columns.push_back(s.ColumnName(i));
   while (s.Step()) {
     std::vector<SqlValue> row;

@@ -142,8 +142,10 @@ class ResultStore {
   /// Writes the episode and all its rows in one transaction; returns its id.
   std::int64_t WriteEpisode(const EpisodeRecord& episode);
 
-  /// Runs a read-only query (analysis). Throws StoreError on SQL errors.
-  QueryResult Query(const std::string& sql);
+  /// Runs a query (analysis). `params` bind named parameters such as
+  /// ":experiment"; names the statement does not use are ignored. Throws
+  /// StoreError on SQL errors.
+  QueryResult Query(const std::string& sql, const std::map<std::string, SqlValue>& params = {});
 
  private:
   ResultStore(std::unique_ptr<store::Connection> c, int version);

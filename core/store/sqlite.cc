@@ -50,6 +50,8 @@ Statement& Statement::BindNull(int i) {
   return *this;
 }
 
+int Statement::ParameterIndex(const char* name) const { return sqlite3_bind_parameter_index(stmt_, name); }
+
 bool Statement::Step() {
   const int rc = sqlite3_step(stmt_);
   if (rc == SQLITE_ROW) return true;

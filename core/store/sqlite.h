@@ -30,6 +30,8 @@ class Statement {
   Statement& Bind(int i, const std::string& v) { return Bind(i, std::string_view(v)); }
   Statement& Bind(int i, const std::optional<double>& v);
   Statement& BindNull(int i);
+  /// Index of a named parameter (":name"), 0 when the statement has none.
+  int ParameterIndex(const char* name) const;
 
   /// Steps once; true when a row is available. Throws StoreError on error.
   bool Step();

@@ -1,0 +1,172 @@
+// Table I from a small database built by hand, with known answers, and the
+// plain-SQL counts in analysis/sql/table1_counts.sql agreeing with the report.
+#include "analysis/table1.h"
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "analysis/sql_sources.h"
+#include "core/store/result_store.h"
+
+namespace tracer::analysis {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Cell {
+  double c_m, c_s, c_e, time, roll, pitch, energy, v_x, h;
+};
+
+class Table1Test : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("tracer_table1_test_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    db_ = dir_ / "t.sqlite";
+    auto store = ResultStore::Open(db_, ResultStore::Access::kReadWrite);
+    ExperimentRecord e;
+    e.name = "synthetic";
+    e.spec_file = "x.json";
+    e.spec_json = "{}";
+    e.spec_hash = std::string(64, 'b');
+    e.overrides_json = "[]";
+    e.constants_json = "{}";
+    std::vector<ConditionRecord> conds;
+    for (const char* k : {"fixed", "balanced", "motion", "stability", "energy"})
+      conds.push_back({k, "anchor", "none", "constant", {1.0 / 3, 1.0 / 3, 1.0 / 3}, "{}"});
+    std::vector<ContextRecord> ctxs;
+    for (int i = 0; i < 3; ++i) ctxs.push_back({"c" + std::to_string(i), "perlin", i, 1.0, 0.0, "{}"});
+    const ExperimentIds ids = store->InsertExperiment(e, {}, conds, ctxs, {{"timing", "dt_decision_s", "0.2", "s"}});
+    // Per context: balanced is the reference; motion is better in C̄_M in all
+    // three contexts, faster by 0.5 s in c0, by 0.1 s (a tie) in c1, slower in
+    // c2; stability better in C̄_S in c0 only; energy better in C̄_E in c0, c1.
+    auto put = [&](const std::string& k, int ctx, const Cell& v) {
+      EpisodeRecord ep;
+      ep.experiment_id = ids.experiment_id;
+      ep.condition_id = ids.condition_id.at(k);
+      ep.context_id = ids.context_id.at("c" + std::to_string(ctx));
+      ep.result.outcome = EpisodeOutcome::kGoal;
+      ep.result.completion_time_s = v.time;
+      ep.result.roll_rms_rad = v.roll;
+      ep.result.pitch_rms_rad = v.pitch;
+      ep.result.energy_J = v.energy;
+      for (int s = 0; s < 2; ++s) {
+        DecisionRecord d;
+        d.step = s;
+        // Two decisions whose mean is the cell value.
+        const double sign = s == 0 ? 1.0 : -1.0;
+        d.costs.c_motion = v.c_m + 0.01 * sign;
+        d.costs.c_stability = v.c_s;
+        d.costs.c_energy = v.c_e;
+        d.theta.v_x_mps = v.v_x;
+        d.theta.body_height_m = v.h;
+        ep.decisions.push_back(d);
+      }
+      store->WriteEpisode(ep);
+    };
+    for (int c = 0; c < 3; ++c) {
+      put("balanced", c, {0.30, 0.20, 0.50, 10.0, 0.05, 0.05, 100.0, 0.30, 0.28});
+      put("fixed", c, {0.35, 0.20, 0.40, 10.5, 0.05, 0.05, 90.0, 0.30, 0.28});
+    }
+    put("motion", 0, {0.20, 0.25, 0.60, 9.5, 0.06, 0.04, 110.0, 0.40, 0.30});
+    put("motion", 1, {0.25, 0.25, 0.60, 9.9, 0.06, 0.06, 110.0, 0.38, 0.30});
+    put("motion", 2, {0.28, 0.25, 0.60, 10.4, 0.06, 0.06, 110.0, 0.36, 0.30});
+    put("stability", 0, {0.40, 0.10, 0.50, 11.0, 0.04, 0.04, 95.0, 0.28, 0.26});
+    put("stability", 1, {0.40, 0.30, 0.50, 11.0, 0.04, 0.06, 95.0, 0.28, 0.26});
+    put("stability", 2, {0.40, 0.20, 0.50, 11.0, 0.04, 0.06, 95.0, 0.28, 0.26});
+    put("energy", 0, {0.45, 0.20, 0.30, 12.0, 0.05, 0.05, 80.0, 0.20, 0.25});
+    put("energy", 1, {0.45, 0.20, 0.40, 12.0, 0.05, 0.05, 120.0, 0.22, 0.25});
+    put("energy", 2, {0.45, 0.20, 0.60, 12.0, 0.05, 0.05, 80.0, 0.24, 0.25});
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_, db_;
+};
+
+TEST_F(Table1Test, CountsMatchTheConstructedDatabase) {
+  auto store = ResultStore::Open(db_, ResultStore::Access::kReadOnly);
+  const Table1 t = ComputeTable1(*store, "");
+  EXPECT_EQ(t.experiment, "synthetic");
+  ASSERT_EQ(t.rows.size(), 3u);
+  const ObjectiveRow& m = t.rows[0];
+  EXPECT_EQ(m.reward_side.better, 3);
+  EXPECT_EQ(m.reward_side.n_contexts, 3);
+  EXPECT_NEAR(m.reward_side.p_value, 0.25, 1e-15);  // 3/3 -> 2 * 1/8
+  EXPECT_EQ(m.argmin_count, 3);
+  ASSERT_EQ(m.physical.size(), 1u);
+  EXPECT_EQ(m.physical[0].better, 1);  // c0 faster by 0.5 s
+  EXPECT_EQ(m.physical[0].ties, 1);    // c1 faster by 0.1 s < one decision step
+  EXPECT_EQ(m.physical[0].worse, 1);
+  const ObjectiveRow& s = t.rows[1];
+  EXPECT_EQ(s.reward_side.better, 1);
+  EXPECT_EQ(s.reward_side.ties, 1);   // c2 equal C̄_S
+  EXPECT_EQ(s.argmin_count, 1);
+  EXPECT_EQ(s.physical[0].quantity, "pitch_rms_rad");
+  EXPECT_EQ(s.physical[0].better, 1);
+  EXPECT_EQ(s.physical[1].quantity, "roll_rms_rad");
+  EXPECT_EQ(s.physical[1].better, 3);
+  const ObjectiveRow& e = t.rows[2];
+  EXPECT_EQ(e.reward_side.better, 2);
+  EXPECT_EQ(e.physical[0].better, 2);
+  EXPECT_EQ(t.balanced_vs_fixed[0].better, 3);  // C̄_M 0.30 < 0.35
+  EXPECT_EQ(t.balanced_vs_fixed[2].better, 0);  // C̄_E 0.50 > 0.40
+  EXPECT_TRUE(t.missing.empty());
+}
+
+TEST_F(Table1Test, PlainSqlCountsAgreeWithTheReport) {
+  auto store = ResultStore::Open(db_, ResultStore::Access::kReadOnly);
+  const Table1 t = ComputeTable1(*store, "synthetic");
+  const QueryResult q = store->Query(std::string(sql::kTable1Counts), {{":experiment", std::string("synthetic")}});
+  ASSERT_EQ(q.rows.size(), 4u);
+  int i = 0;
+  for (const ObjectiveRow& r : t.rows)
+    for (const Comparison& c : r.physical) {
+      const auto& row = q.rows[i++];
+      SCOPED_TRACE(c.quantity);
+      EXPECT_EQ(std::get<std::string>(row[0]), r.objective);
+      EXPECT_EQ(std::get<std::string>(row[1]), c.quantity);
+      EXPECT_EQ(std::get<std::int64_t>(row[2]), c.n_contexts);
+      EXPECT_EQ(std::get<std::int64_t>(row[3]), r.reward_side.better);
+      EXPECT_EQ(std::get<std::int64_t>(row[4]), r.reward_side.ties);
+      EXPECT_EQ(std::get<std::int64_t>(row[5]), c.better);
+      EXPECT_EQ(std::get<std::int64_t>(row[6]), c.ties);
+    }
+}
+
+TEST_F(Table1Test, SqlFilesRunInTheSqlite3Shell) {
+  if (std::system("command -v sqlite3 >/dev/null 2>&1") != 0) GTEST_SKIP() << "sqlite3 shell not installed";
+  const fs::path out = dir_ / "counts.txt";
+  const std::string cmd = "sqlite3 -readonly " + db_.string() + " \".param set :experiment synthetic\" \".read " +
+                          std::string(TRACER_SOURCE_DIR) + "/analysis/sql/table1_counts.sql\" > " + out.string();
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  std::ifstream in(out);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  EXPECT_EQ(ss.str(),
+            "motion|completion_time_s|3|3|0|1|1\n"
+            "stability|pitch_rms_rad|3|1|1|1|0\n"
+            "stability|roll_rms_rad|3|1|1|3|0\n"
+            "energy|energy_J|3|2|0|2|0\n");
+}
+
+TEST_F(Table1Test, PcaDirectionsFollowTheConstructedActions) {
+  auto store = ResultStore::Open(db_, ResultStore::Access::kReadOnly);
+  const PcaReport p = ComputePca(ComputeTable1(*store, ""));
+  EXPECT_EQ(p.n_points, 12);
+  EXPECT_NEAR(p.explained_ratio.sum(), 1.0, 1e-12);
+  EXPECT_GT(p.pc1(0), 0.0);
+  // Motion raises v_x and h, energy lowers both: opposite directions.
+  EXPECT_LT(p.cos_m_e, -0.9);
+  // Hand-computed: motion direction = mean over contexts of normalised deltas.
+  const ActionBounds b;
+  const Eigen::Vector3d dm = (NormalizeAction({0.38, 0, 0.30}, b) - NormalizeAction({0.30, 0, 0.28}, b));
+  EXPECT_NEAR((p.directions.at("motion") - dm).norm(), 0.0, 1e-12);
+}
+
+}  // namespace
+}  // namespace tracer::analysis
