@@ -140,6 +140,10 @@ class EpisodeFactory {
 
 // ---- worker processes -------------------------------------------------------
 
+// The episode loop checks its own wall clock at every decision; the parent
+// kills a worker only when it overruns by this much (a hang inside a plugin).
+constexpr double kWatchdogGrace_s = 2.0;
+
 bool WriteAll(int fd, const void* data, std::size_t n) {
   const char* p = static_cast<const char*>(data);
   while (n > 0) {
@@ -258,7 +262,7 @@ class WorkerPool {
         }
         // Watchdog: a plugin that hangs cannot check the clock itself.
         if (w.trial >= 0 && !w.killed_for_budget &&
-            std::chrono::duration<double>(Clock::now() - w.started).count() > budget_s_ + 10.0) {
+            std::chrono::duration<double>(Clock::now() - w.started).count() > budget_s_ + kWatchdogGrace_s) {
           ::kill(w.pid, SIGKILL);
           w.killed_for_budget = true;
         }
