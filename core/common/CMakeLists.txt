@@ -10,6 +10,7 @@ add_library(tracer_core SHARED
 add_library(tracer::core ALIAS tracer_core)
 target_include_directories(tracer_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/tracer>)
 target_link_libraries(tracer_core PUBLIC Eigen3::Eigen)
 set_target_properties(tracer_core PROPERTIES EXPORT_NAME core)

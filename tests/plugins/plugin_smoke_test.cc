@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 
 #include "core/common/param_list.h"
 #include "core/experiment/json_params.h"
@@ -24,7 +25,6 @@ TEST(PluginSmokeTest, EveryBuiltPluginConfiguresResetsAndRunsOneStep) {
   const TerrainMap terrain = TerrainMap::Flat();
   LayerConfig config;
   config.robot = &robot;
-  config.spec_dir = fs::path(TRACER_SOURCE_DIR) / "experiments";
   EpisodeSetup episode;
   episode.terrain = &terrain;
   episode.task.p_W_goal_m = {3.0, 0.0};
@@ -38,15 +38,21 @@ TEST(PluginSmokeTest, EveryBuiltPluginConfiguresResetsAndRunsOneStep) {
   o.goal_B_m = {3.0, 0.0};
   o.goal_distance_m = 3.0;
 
+  // Plugins with required parameters (e.g. a policy file) get them from
+  // this fixture; every other plugin runs on its defaults.
+  const nlohmann::json smoke_params = nlohmann::json::parse(
+      std::ifstream(fs::path(TRACER_SOURCE_DIR) / "tests/fixtures/plugin_smoke_params.json"));
+  config.spec_dir = fs::path(TRACER_SOURCE_DIR);
+
   for (const PluginDescriptor& d : plugins) {
     SCOPED_TRACE(d.name);
     LayerPtr<Layer> layer = registry.Create(d.name);
-    // Defaults must be valid: reading an empty object through the visitor
-    // reports nothing.
+    const nlohmann::json params = smoke_params.value(d.name, nlohmann::json::object());
     std::vector<ValidationIssue> issues;
-    JsonParamReader reader(nullptr, "defaults", "", &issues);
+    JsonParamReader reader(&params, "plugin_smoke_params.json", "/" + d.name, &issues);
     layer->VisitParams(reader);
-    EXPECT_TRUE(issues.empty());
+    reader.ReportUnknownKeys();
+    EXPECT_TRUE(issues.empty()) << (issues.empty() ? "" : issues[0].ToString());
     ParamLister lister;
     layer->VisitParams(lister);
     for (const ParamEntry& e : lister.entries()) EXPECT_FALSE(e.description.empty()) << e.path;

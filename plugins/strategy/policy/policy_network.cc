@@ -1,0 +1,198 @@
+#include "plugins/strategy/policy/policy_network.h"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "core/common/check.h"
+#include "core/common/error.h"
+
+namespace tracer::policy {
+
+using nlohmann::json;
+
+const std::vector<std::string>& FeatureNames() {
+  static const std::vector<std::string> kNames = {
+      "goal_x_m", "goal_y_m", "goal_distance_m", "v_x_mps", "v_y_mps", "v_z_mps", "w_x_radps", "w_y_radps",
+      "w_z_radps", "roll_rad", "pitch_rad", "base_height_m", "scan_0_m", "scan_1_m", "scan_2_m", "scan_3_m",
+      "scan_4_m", "scan_5_m", "scan_6_m", "scan_7_m", "scan_8_m", "prev_v_x_mps", "prev_omega_z_radps",
+      "prev_body_height_m", "beta_m", "beta_s", "beta_e"};
+  return kNames;
+}
+
+Eigen::VectorXd Features(const Observation& o, const Conditioning& beta) {
+  Eigen::VectorXd f(kNumFeatures);
+  f << o.goal_B_m(0), o.goal_B_m(1), o.goal_distance_m, o.v_B_mps, o.w_B_radps, o.roll_rad, o.pitch_rad,
+      o.base_height_m, Eigen::VectorXd::Zero(9), o.previous_action.v_x_mps, o.previous_action.omega_z_radps,
+      o.previous_action.body_height_m, beta.motion(), beta.stability(), beta.energy();
+  for (std::size_t i = 0; i < 9 && i < o.height_scan_m.size(); ++i) f(12 + static_cast<int>(i)) = o.height_scan_m[i];
+  return f;
+}
+
+PolicyNetwork::PolicyNetwork(std::vector<int> hidden, ActionBounds bounds) : bounds_(bounds) {
+  sizes_.push_back(kNumFeatures);
+  for (int h : hidden) sizes_.push_back(h);
+  sizes_.push_back(3);
+  for (std::size_t l = 0; l + 1 < sizes_.size(); ++l) {
+    W_.push_back(Eigen::MatrixXd::Zero(sizes_[l + 1], sizes_[l]));
+    b_.push_back(Eigen::VectorXd::Zero(sizes_[l + 1]));
+  }
+  obs_mean_ = Eigen::VectorXd::Zero(kNumFeatures);
+  obs_std_ = Eigen::VectorXd::Ones(kNumFeatures);
+}
+
+namespace {
+
+class Reader {
+ public:
+  explicit Reader(std::string file) : file_(std::move(file)) {}
+  [[noreturn]] void Fail(const std::string& pointer, const std::string& expected, const json& found) const {
+    std::string f = found.dump();
+    if (f.size() > 60) f = f.substr(0, 57) + "...";
+    throw InputError(file_ + ": " + pointer + ": expected " + expected + ", found " + f);
+  }
+  const json& At(const json& j, const std::string& key, const std::string& pointer) const {
+    if (!j.is_object() || !j.contains(key)) Fail(pointer + "/" + key, "required key '" + key + "'", json(nullptr));
+    return j.at(key);
+  }
+  Eigen::VectorXd Vector(const json& j, int n, const std::string& pointer) const {
+    if (!j.is_array() || static_cast<int>(j.size()) != n) Fail(pointer, "an array of " + std::to_string(n) + " numbers", j);
+    Eigen::VectorXd v(n);
+    for (int i = 0; i < n; ++i) {
+      if (!j[i].is_number() || !std::isfinite(j[i].get<double>()))
+        Fail(pointer + "/" + std::to_string(i), "a finite number", j[i]);
+      v(i) = j[i].get<double>();
+    }
+    return v;
+  }
+  Eigen::MatrixXd Matrix(const json& j, int rows, int cols, const std::string& pointer) const {
+    if (!j.is_array() || static_cast<int>(j.size()) != rows)
+      Fail(pointer, "an array of " + std::to_string(rows) + " rows", j);
+    Eigen::MatrixXd m(rows, cols);
+    for (int r = 0; r < rows; ++r) m.row(r) = Vector(j[r], cols, pointer + "/" + std::to_string(r)).transpose();
+    return m;
+  }
+
+ private:
+  std::string file_;
+};
+
+}  // namespace
+
+PolicyNetwork PolicyNetwork::FromFile(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw InputError(file.string() + ": cannot read policy file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const json j = json::parse(ss.str(), nullptr, false);
+  if (j.is_discarded()) throw InputError(file.string() + ": policy file is not valid JSON");
+  return FromJson(j, file.string());
+}
+
+PolicyNetwork PolicyNetwork::FromJson(const json& j, const std::string& file) {
+  const Reader r(file);
+  if (!j.is_object()) r.Fail("", "a policy object", j);
+  const json& format = r.At(j, "format", "");
+  if (format != "tracer-policy-v1") r.Fail("/format", "\"tracer-policy-v1\"", format);
+  const json& hidden = r.At(j, "hidden", "");
+  if (!hidden.is_array()) r.Fail("/hidden", "an array of layer widths", hidden);
+  std::vector<int> widths;
+  for (std::size_t i = 0; i < hidden.size(); ++i) {
+    if (!hidden[i].is_number_integer() || hidden[i].get<int>() < 1 || hidden[i].get<int>() > 4096)
+      r.Fail("/hidden/" + std::to_string(i), "a width in [1, 4096]", hidden[i]);
+    widths.push_back(hidden[i].get<int>());
+  }
+  const json& features = r.At(j, "features", "");
+  if (features != json(FeatureNames())) r.Fail("/features", "the " + std::to_string(kNumFeatures) + " feature names of this build", features);
+  ActionBounds bounds;
+  const json& a = r.At(j, "action_bounds", "");
+  bounds.lower = r.Vector(r.At(a, "lower", "/action_bounds"), 3, "/action_bounds/lower");
+  bounds.upper = r.Vector(r.At(a, "upper", "/action_bounds"), 3, "/action_bounds/upper");
+  for (int i = 0; i < 3; ++i)
+    if (!(bounds.upper(i) > bounds.lower(i))) r.Fail("/action_bounds/upper/" + std::to_string(i), "a value above lower", bounds.upper(i));
+  PolicyNetwork p(widths, bounds);
+  const json& norm = r.At(j, "observation", "");
+  p.obs_mean_ = r.Vector(r.At(norm, "mean", "/observation"), kNumFeatures, "/observation/mean");
+  p.obs_std_ = r.Vector(r.At(norm, "std", "/observation"), kNumFeatures, "/observation/std");
+  for (int i = 0; i < kNumFeatures; ++i)
+    if (!(p.obs_std_(i) > 0)) r.Fail("/observation/std/" + std::to_string(i), "a positive number", p.obs_std_(i));
+  const json& layers = r.At(j, "layers", "");
+  if (!layers.is_array() || layers.size() != p.W_.size())
+    r.Fail("/layers", "an array of " + std::to_string(p.W_.size()) + " layers", layers);
+  for (std::size_t l = 0; l < p.W_.size(); ++l) {
+    const std::string ptr = "/layers/" + std::to_string(l);
+    p.W_[l] = r.Matrix(r.At(layers[l], "W", ptr), p.sizes_[l + 1], p.sizes_[l], ptr + "/W");
+    p.b_[l] = r.Vector(r.At(layers[l], "b", ptr), p.sizes_[l + 1], ptr + "/b");
+  }
+  if (j.contains("metadata")) p.metadata_ = j["metadata"];
+  return p;
+}
+
+json PolicyNetwork::ToJson() const {
+  json j;
+  j["format"] = "tracer-policy-v1";
+  j["hidden"] = std::vector<int>(sizes_.begin() + 1, sizes_.end() - 1);
+  j["features"] = FeatureNames();
+  j["action_bounds"] = {{"lower", {bounds_.lower(0), bounds_.lower(1), bounds_.lower(2)}},
+                        {"upper", {bounds_.upper(0), bounds_.upper(1), bounds_.upper(2)}}};
+  j["observation"]["mean"] = std::vector<double>(obs_mean_.data(), obs_mean_.data() + obs_mean_.size());
+  j["observation"]["std"] = std::vector<double>(obs_std_.data(), obs_std_.data() + obs_std_.size());
+  for (std::size_t l = 0; l < W_.size(); ++l) {
+    json W = json::array();
+    for (int r = 0; r < W_[l].rows(); ++r) {
+      json row = json::array();
+      for (int c = 0; c < W_[l].cols(); ++c) row.push_back(W_[l](r, c));
+      W.push_back(row);
+    }
+    j["layers"].push_back({{"W", W}, {"b", std::vector<double>(b_[l].data(), b_[l].data() + b_[l].size())}});
+  }
+  j["metadata"] = metadata_;
+  return j;
+}
+
+StrategyAction PolicyNetwork::Act(const Eigen::VectorXd& features) const {
+  TRACER_CHECK(features.size() == kNumFeatures);
+  Eigen::VectorXd h = (features - obs_mean_).cwiseQuotient(obs_std_);
+  for (std::size_t l = 0; l < W_.size(); ++l) {
+    h = W_[l] * h + b_[l];
+    if (l + 1 < W_.size()) h = h.array().tanh().matrix();
+  }
+  const Eigen::Vector3d unit = (h.array().tanh() + 1.0) * 0.5;
+  const Eigen::Vector3d theta = bounds_.lower + unit.cwiseProduct(bounds_.upper - bounds_.lower);
+  StrategyAction a;
+  a.v_x_mps = theta(0);
+  a.omega_z_radps = theta(1);
+  a.body_height_m = theta(2);
+  return a;
+}
+
+int PolicyNetwork::num_parameters() const {
+  int n = 0;
+  for (std::size_t l = 0; l < W_.size(); ++l) n += static_cast<int>(W_[l].size() + b_[l].size());
+  return n;
+}
+
+Eigen::VectorXd PolicyNetwork::Parameters() const {
+  Eigen::VectorXd theta(num_parameters());
+  int k = 0;
+  for (std::size_t l = 0; l < W_.size(); ++l) {
+    theta.segment(k, W_[l].size()) = Eigen::Map<const Eigen::VectorXd>(W_[l].data(), W_[l].size());
+    k += static_cast<int>(W_[l].size());
+    theta.segment(k, b_[l].size()) = b_[l];
+    k += static_cast<int>(b_[l].size());
+  }
+  return theta;
+}
+
+void PolicyNetwork::SetParameters(const Eigen::VectorXd& theta) {
+  TRACER_CHECK(theta.size() == num_parameters());
+  int k = 0;
+  for (std::size_t l = 0; l < W_.size(); ++l) {
+    Eigen::Map<Eigen::VectorXd>(W_[l].data(), W_[l].size()) = theta.segment(k, W_[l].size());
+    k += static_cast<int>(W_[l].size());
+    b_[l] = theta.segment(k, b_[l].size());
+    k += static_cast<int>(b_[l].size());
+  }
+}
+
+}  // namespace tracer::policy

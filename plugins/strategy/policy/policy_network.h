@@ -1,0 +1,69 @@
+#pragma once
+// The β-conditioned high-level policy π_HL(o, g, β, z) as data: a small MLP
+// with observation normalisation and a squashed, bounded output. The policy
+// file (JSON, format "tracer-policy-v1") holds weights, normalisation,
+// action bounds and provenance metadata. Shared by the `policy` Strategy
+// plugin and by `tracer train`.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include "core/layers/messages.h"
+
+namespace tracer::policy {
+
+/// Feature vector of the policy, in this order (kFeatureNames):
+/// goal_B x, y (m); goal distance (m); v_B x, y, z (m/s); w_B x, y, z
+/// (rad/s); roll, pitch (rad); base height above terrain (m); 9 terrain
+/// height-scan values (m, relative to the terrain under the base); previous
+/// Θ v_x, ω_z, h_body; β motion, stability, energy. 27 values.
+inline constexpr int kNumFeatures = 27;
+const std::vector<std::string>& FeatureNames();
+Eigen::VectorXd Features(const Observation& o, const Conditioning& beta);
+
+/// Output Θ = lower + (tanh(y) + 1)/2 · (upper − lower), per component
+/// [v_x_mps, omega_z_radps, body_height_m].
+struct ActionBounds {
+  Eigen::Vector3d lower{0.0, -0.5, 0.22};
+  Eigen::Vector3d upper{0.5, 0.5, 0.32};
+};
+
+class PolicyNetwork {
+ public:
+  /// Random-free construction: all weights zero (Θ = middle of the bounds).
+  PolicyNetwork(std::vector<int> hidden, ActionBounds bounds);
+
+  /// Parses a policy file; throws InputError naming the file, the JSON path,
+  /// expected and found (wrong format tag, shapes, non-finite numbers, ...).
+  static PolicyNetwork FromFile(const std::filesystem::path& file);
+  static PolicyNetwork FromJson(const nlohmann::json& j, const std::string& file);
+  nlohmann::json ToJson() const;
+
+  /// Θ for the feature vector. Deterministic, allocation-light.
+  StrategyAction Act(const Eigen::VectorXd& features) const;
+
+  /// All trainable numbers (weights then biases, layer by layer).
+  int num_parameters() const;
+  Eigen::VectorXd Parameters() const;
+  void SetParameters(const Eigen::VectorXd& theta);
+
+  Eigen::VectorXd& obs_mean() { return obs_mean_; }
+  Eigen::VectorXd& obs_std() { return obs_std_; }
+  const ActionBounds& bounds() const { return bounds_; }
+  nlohmann::json& metadata() { return metadata_; }
+  const nlohmann::json& metadata() const { return metadata_; }
+
+ private:
+  std::vector<int> sizes_;  ///< layer widths, inputs first, 3 outputs last
+  std::vector<Eigen::MatrixXd> W_;
+  std::vector<Eigen::VectorXd> b_;
+  Eigen::VectorXd obs_mean_, obs_std_;
+  ActionBounds bounds_;
+  nlohmann::json metadata_ = nlohmann::json::object();
+};
+
+}  // namespace tracer::policy

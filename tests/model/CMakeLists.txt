@@ -1,0 +1,2 @@
+tracer_add_test(robot_model_test SOURCES robot_model_test.cc LIBS tracer::model)
+tracer_add_test(terrain_test SOURCES terrain_test.cc LIBS tracer::model)
