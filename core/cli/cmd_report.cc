@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "analysis/report.h"
 #include "analysis/table1.h"
 #include "core/cli/commands.h"
 #include "core/common/error.h"
@@ -64,6 +65,26 @@ void AddReportCommand(CLI::App& app, Action& action) {
       const analysis::PcaReport p = analysis::ComputePca(t);
       if (b->format == "json") Emit(*b, "pca.json", analysis::RenderPcaJson(p) + "\n");
       else Emit(*b, "pca.md", analysis::RenderPcaMarkdown(p));
+      return 0;
+    };
+  });
+
+  auto* all = report->add_subcommand(
+      "all", "Everything: one self-contained offline HTML page with SVG figures, plus Markdown, CSV, JSON and SVG files");
+  auto c = std::make_shared<ReportArgs>();
+  all->add_option("--db", c->db, "Result database")->required();
+  all->add_option("--experiment", c->experiment, "Experiment name (default: the most recent)");
+  all->add_option("--out", c->out, "Output folder (default: results/report_<experiment>)");
+  all->callback([&action, c] {
+    action = [c]() -> int {
+      auto store = ResultStore::Open(c->db, ResultStore::Access::kReadOnly);
+      const analysis::ReportData data = analysis::LoadReportData(*store, c->experiment);
+      const std::filesystem::path out =
+          c->out.empty() ? analysis::DefaultReportDir(data.meta.name) : std::filesystem::path(c->out);
+      const auto files = analysis::WriteReport(data, out, c->db);
+      fmt::print("wrote {} files into {}/\n", files.size(), out.string());
+      for (std::size_t i = 1; i < files.size(); ++i) fmt::print("  {}\n", files[i].filename().string());
+      fmt::print("HTML report: {}\n", files.front().string());
       return 0;
     };
   });

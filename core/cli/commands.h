@@ -18,5 +18,6 @@ void AddDbCommand(CLI::App& app, Action& action);
 void AddRunCommand(CLI::App& app, Action& action);
 void AddBenchCommand(CLI::App& app, Action& action);
 void AddReportCommand(CLI::App& app, Action& action);
+void AddTrainCommand(CLI::App& app, Action& action);
 
 }  // namespace tracer::cli

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   tracer::cli::AddRunCommand(app, action);
   tracer::cli::AddBenchCommand(app, action);
   tracer::cli::AddReportCommand(app, action);
+  tracer::cli::AddTrainCommand(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -49,8 +49,8 @@ std::string LineColumn(const std::string& text, std::size_t byte) {
 
 class SpecParser {
  public:
-  SpecParser(std::string file, fs::path dir, PluginRegistry& registry)
-      : file_(std::move(file)), dir_(std::move(dir)), registry_(registry) {}
+  SpecParser(std::string file, fs::path dir, PluginRegistry& registry, SpecKind kind)
+      : file_(std::move(file)), dir_(std::move(dir)), registry_(registry), kind_(kind) {}
 
   void Parse(const json& doc, ExperimentSpec& spec);
   std::vector<ValidationIssue>& issues() { return issues_; }
@@ -67,6 +67,7 @@ class SpecParser {
   std::string file_;
   fs::path dir_;
   PluginRegistry& registry_;
+  SpecKind kind_;
   std::vector<ValidationIssue> issues_;
   std::unique_ptr<RobotModel> robot_;
   LayerConfig layer_config_;
@@ -187,6 +188,7 @@ void SpecParser::Parse(const json& doc, ExperimentSpec& spec) {
   top.EndGroup();
   // Structured members validated below; mark them known for the unknown-key check.
   for (const char* k : {"execution", "contexts", "context_defaults", "conditions"}) top.MarkKnown(k);
+  if (kind_ == SpecKind::kTraining) top.MarkKnown("training");
   top.BeginGroup("metrics", "cost constants (docs/metrics.md)");
   spec.metrics.VisitParams(top);
   top.EndGroup();
@@ -259,7 +261,9 @@ void SpecParser::Parse(const json& doc, ExperimentSpec& spec) {
   }
 
   auto cond_it = doc.find("conditions");
-  if (cond_it == doc.end() || !cond_it->is_array() || cond_it->empty()) {
+  if (kind_ == SpecKind::kTraining) {
+    if (cond_it != doc.end()) Issue("/conditions", "no conditions in a training spec (β is drawn per episode)", "an array");
+  } else if (cond_it == doc.end() || !cond_it->is_array() || cond_it->empty()) {
     Issue("/conditions", "a non-empty array of conditions", cond_it == doc.end() ? "nothing" : DescribeJson(*cond_it));
   } else {
     std::set<std::string> seen;
@@ -346,7 +350,8 @@ void ApplyOverrides(json& doc, const std::vector<std::string>& overrides, const 
   }
 }
 
-ExperimentSpec LoadSpec(const fs::path& file, const std::vector<std::string>& overrides, PluginRegistry& registry) {
+ExperimentSpec LoadSpec(const fs::path& file, const std::vector<std::string>& overrides, PluginRegistry& registry,
+                        SpecKind kind) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(file.string() + ": cannot read spec file (does it exist?)");
   std::stringstream buf;
@@ -371,7 +376,7 @@ ExperimentSpec LoadSpec(const fs::path& file, const std::vector<std::string>& ov
   spec.hash = Sha256Hex(spec.canonical_json);
 
   registry.DiscoverAll();  // broken files elsewhere are reported by `tracer plugins`
-  SpecParser parser(spec.file, spec.dir, registry);
+  SpecParser parser(spec.file, spec.dir, registry, kind);
   parser.Parse(doc, spec);
   for (auto& i : parser.issues()) issues.push_back(std::move(i));
   if (!issues.empty()) throw ValidationError(std::move(issues));

@@ -93,8 +93,11 @@ void ApplyOverrides(nlohmann::json& doc, const std::vector<std::string>& overrid
 /// with the robot model so that e.g. a broken policy file is found now).
 /// Throws ValidationError listing every problem, or InputError when the file
 /// cannot be read or parsed.
+/// kTraining: a `tracer train` spec — no `conditions`; a `training` object
+/// (validated by the trainer) instead.
+enum class SpecKind { kExperiment, kTraining };
 ExperimentSpec LoadSpec(const std::filesystem::path& file, const std::vector<std::string>& overrides,
-                        PluginRegistry& registry);
+                        PluginRegistry& registry, SpecKind kind = SpecKind::kExperiment);
 
 /// The fields of a context that the store keeps in typed columns.
 struct ContextSummary {

@@ -254,6 +254,34 @@ std::int64_t ResultStore::WriteEpisode(const EpisodeRecord& ep) {
   return id;
 }
 
+std::int64_t ResultStore::FindOrInsertTrainingRun(const std::string& name, const std::string& spec_json,
+                                                  const std::string& spec_hash, const std::string& algorithm,
+                                                  const std::string& options_json, const std::string& git_commit) {
+  {
+    Statement s = c_->Prepare("SELECT training_run_id FROM training_run WHERE spec_hash = ?");
+    s.Bind(1, spec_hash);
+    if (s.Step()) return s.ColumnInt(0);
+  }
+  Statement s = c_->Prepare(
+      "INSERT INTO training_run (name, spec_json, spec_hash, algorithm, options_json, git_commit, created_utc) "
+      "VALUES (?,?,?,?,?,?,?)");
+  s.Bind(1, name).Bind(2, spec_json).Bind(3, spec_hash).Bind(4, algorithm).Bind(5, options_json).Bind(6, git_commit);
+  s.Bind(7, UtcNowIso8601());
+  s.Run();
+  return c_->LastInsertRowId();
+}
+
+void ResultStore::WriteTrainingIteration(std::int64_t run_id, const TrainingIterationRecord& r) {
+  Transaction tx(*c_);
+  Statement s = c_->Prepare(
+      "INSERT OR REPLACE INTO training_iteration (training_run_id, iteration, mean_return, max_return, min_return, "
+      "episodes, falls, failures, step_norm, wall_time_s) VALUES (?,?,?,?,?,?,?,?,?,?)");
+  s.Bind(1, run_id).Bind(2, r.iteration).Bind(3, r.mean_return).Bind(4, r.max_return).Bind(5, r.min_return);
+  s.Bind(6, r.episodes).Bind(7, r.falls).Bind(8, r.failures).Bind(9, r.step_norm).Bind(10, r.wall_time_s);
+  s.Run();
+  tx.Commit();
+}
+
 QueryResult ResultStore::Query(const std::string& sql, const std::map<std::string, SqlValue>& params) {
   QueryResult out;
   Statement s = c_->Prepare(sql);

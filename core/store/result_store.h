@@ -142,6 +142,19 @@ class ResultStore {
   /// Writes the episode and all its rows in one transaction; returns its id.
   std::int64_t WriteEpisode(const EpisodeRecord& episode);
 
+  /// The training run with this spec hash, inserted when absent; returns its id.
+  std::int64_t FindOrInsertTrainingRun(const std::string& name, const std::string& spec_json,
+                                       const std::string& spec_hash, const std::string& algorithm,
+                                       const std::string& options_json, const std::string& git_commit);
+  struct TrainingIterationRecord {
+    int iteration = 0;
+    double mean_return = 0, max_return = 0, min_return = 0;
+    int episodes = 0, falls = 0, failures = 0;
+    double step_norm = 0, wall_time_s = 0;
+  };
+  /// Replaces the row of that iteration (a resumed run may redo the last one).
+  void WriteTrainingIteration(std::int64_t run_id, const TrainingIterationRecord& r);
+
   /// Runs a query (analysis). `params` bind named parameters such as
   /// ":experiment"; names the statement does not use are ignored. Throws
   /// StoreError on SQL errors.

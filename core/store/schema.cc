@@ -183,10 +183,38 @@ JOIN condition k ON k.condition_id = e.condition_id
 JOIN context c ON c.context_id = e.context_id;
 )SQL";
 
+// Schema v2: the training curve of `tracer train` (docs/training.md).
+constexpr std::string_view kV2 = R"SQL(
+CREATE TABLE training_run (
+  training_run_id  INTEGER PRIMARY KEY,
+  name             TEXT NOT NULL,
+  spec_json        TEXT NOT NULL,
+  spec_hash        TEXT NOT NULL UNIQUE CHECK (length(spec_hash) = 64),
+  algorithm        TEXT NOT NULL,
+  options_json     TEXT NOT NULL,
+  git_commit       TEXT NOT NULL,
+  created_utc      TEXT NOT NULL
+) STRICT;
+
+CREATE TABLE training_iteration (
+  training_run_id  INTEGER NOT NULL REFERENCES training_run(training_run_id) ON DELETE CASCADE,
+  iteration        INTEGER NOT NULL CHECK (iteration >= 0),
+  mean_return      REAL NOT NULL,
+  max_return       REAL NOT NULL,
+  min_return       REAL NOT NULL,
+  episodes         INTEGER NOT NULL CHECK (episodes >= 0),
+  falls            INTEGER NOT NULL CHECK (falls >= 0),
+  failures         INTEGER NOT NULL CHECK (failures >= 0),
+  step_norm        REAL NOT NULL,
+  wall_time_s      REAL NOT NULL CHECK (wall_time_s >= 0),
+  PRIMARY KEY (training_run_id, iteration)
+) STRICT, WITHOUT ROWID;
+)SQL";
+
 }  // namespace
 
 const std::vector<Migration>& Migrations() {
-  static const std::vector<Migration> kAll = {{1, kV1}};
+  static const std::vector<Migration> kAll = {{1, kV1}, {2, kV2}};
   return kAll;
 }
 

@@ -1,4 +1,4 @@
-#include "plugins/strategy/policy/policy_network.h"
+#include "core/learning/policy_network.h"
 
 #include <gtest/gtest.h>
 

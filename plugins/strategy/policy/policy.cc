@@ -5,7 +5,7 @@
 
 #include "core/common/error.h"
 #include "core/plugin/plugin_abi.h"
-#include "plugins/strategy/policy/policy_network.h"
+#include "core/learning/policy_network.h"
 
 namespace tracer::plugins {
 

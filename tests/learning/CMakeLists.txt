@@ -1,0 +1,2 @@
+tracer_add_test(learning_test SOURCES ars_test.cc trainer_test.cc LIBS tracer_training)
+add_dependencies(learning_test tracer_plugin_none tracer_plugin_joint_pd)
