@@ -5,3 +5,5 @@ add_dependencies(spec_test tracer tracer_plugin_policy tracer_plugin_anchor trac
 tracer_add_test(faults_test SOURCES faults_test.cc LIBS tracer_experiment)
 target_compile_definitions(faults_test PRIVATE FIXTURE_PLUGIN_DIR="${CMAKE_BINARY_DIR}/tests/fixture_plugins")
 add_dependencies(faults_test fixture_faulty_strategy tracer_plugin_anchor tracer_plugin_none tracer_plugin_joint_pd)
+tracer_add_test(kill_resume_test SOURCES kill_resume_test.cc LIBS tracer_store tracer_model)
+add_dependencies(kill_resume_test tracer tracer_plugin_anchor tracer_plugin_none tracer_plugin_constant tracer_plugin_joint_pd)
