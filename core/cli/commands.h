@@ -19,5 +19,6 @@ void AddRunCommand(CLI::App& app, Action& action);
 void AddBenchCommand(CLI::App& app, Action& action);
 void AddReportCommand(CLI::App& app, Action& action);
 void AddTrainCommand(CLI::App& app, Action& action);
+void AddBaselineCommand(CLI::App& app, Action& action);
 
 }  // namespace tracer::cli

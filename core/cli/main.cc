@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   tracer::cli::AddBenchCommand(app, action);
   tracer::cli::AddReportCommand(app, action);
   tracer::cli::AddTrainCommand(app, action);
+  tracer::cli::AddBaselineCommand(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

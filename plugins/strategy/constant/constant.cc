@@ -3,6 +3,12 @@
 // is the paper's Fixed baseline (IV-A).
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "core/common/error.h"
 
 #include "core/plugin/plugin_abi.h"
 
@@ -26,6 +32,28 @@ class ConstantStrategy final : public StrategyLayer {
     v.Visit({.name = "duty_factor", .unit = "1",
              .description = "stance fraction; 0 = Execution's nominal", .min = 0.0, .max = 0.95},
             duty_factor_);
+    v.Visit({.name = "file", .unit = "",
+             .description = "JSON with v_x_mps, omega_z_radps, body_height_m (e.g. `tracer baseline fixed`); "
+                            "overrides those three params when set"},
+            file_, {});
+  }
+
+  void DoConfigure(const LayerConfig& config) override {
+    if (file_.empty()) return;
+    const std::filesystem::path path =
+        std::filesystem::path(file_).is_absolute() ? std::filesystem::path(file_) : config.spec_dir / file_;
+    std::ifstream in(path);
+    if (!in) throw InputError(path.string() + ": cannot read constant command file");
+    const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+    auto read = [&](const char* key, double& field) {
+      if (j.is_discarded() || !j.contains(key) || !j[key].is_number())
+        throw InputError(path.string() + ": /" + key + ": expected a number, found " +
+                         (j.is_discarded() ? std::string("invalid JSON") : j.value(key, nlohmann::json()).dump()));
+      field = j[key].get<double>();
+    };
+    read("v_x_mps", v_x_mps_);
+    read("omega_z_radps", omega_z_radps_);
+    read("body_height_m", body_height_m_);
   }
 
   StrategyAction DoAct(const Observation&, const Task&, const Conditioning&, const InteractionLatent&) override {
@@ -40,6 +68,7 @@ class ConstantStrategy final : public StrategyLayer {
     return a;
   }
 
+  std::string file_;
   double v_x_mps_ = 0.3;
   double omega_z_radps_ = 0.0;
   double body_height_m_ = 0.28;
