@@ -488,7 +488,10 @@ RunSummary RunSweep(const ExperimentSpec& spec, PluginRegistry& registry, const 
     rec.condition_id = ids->condition_id.at(spec.conditions[t.condition].name);
     rec.context_id = ids->context_id.at(spec.contexts[t.context].name);
     rec.repeat_index = t.repeat;
+    const auto write_start = Clock::now();
     store->WriteEpisode(rec);
+    summary.write_time_s += std::chrono::duration<double>(Clock::now() - write_start).count();
+    summary.episode_wall_time_s += rec.wall_time_s;
     ++summary.ran;
     if (rec.status != "done") ++summary.failed;
     ++progress.finished;
@@ -521,6 +524,7 @@ RunSummary RunSweep(const ExperimentSpec& spec, PluginRegistry& registry, const 
     }
     ::sigaction(SIGPIPE, &previous, nullptr);
   }
+  summary.wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();
   return summary;
 }
 

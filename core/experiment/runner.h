@@ -54,6 +54,9 @@ struct RunSummary {
   int skipped = 0;    ///< already stored (resume)
   int ran = 0;
   int failed = 0;     ///< status failed or timeout
+  double wall_time_s = 0.0;          ///< whole sweep
+  double episode_wall_time_s = 0.0;  ///< Σ of the episodes' own wall times (all workers)
+  double write_time_s = 0.0;         ///< time the writer spent in database transactions
 };
 
 /// Runs the sweep into options.db. Throws InputError when the database
