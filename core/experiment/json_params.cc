@@ -46,6 +46,8 @@ std::string DidYouMean(const std::string& key, const std::vector<std::string>& c
     std::size_t d = EditDistance(key, c);
     // A key missing its unit suffix ("kp" for "kp_Nmprad") is a near miss too.
     if (key.size() >= 2 && c.rfind(key, 0) == 0) d = std::min<std::size_t>(d, 1);
+    // ...and so is a typo in the part before the suffix ("v_maxx" for "v_max_mps").
+    if (key.size() >= 4 && c.size() > key.size()) d = std::min(d, EditDistance(key, c.substr(0, key.size())) + 1);
     if (d < best_d) {
       best_d = d;
       best = c;

@@ -149,12 +149,14 @@ std::vector<std::string> PluginRegistry::DiscoverAll() {
 const PluginDescriptor& PluginRegistry::Resolve(const std::string& name, LayerKind layer,
                                                 const std::optional<fs::path>& explicit_path) {
   const PluginDescriptor* found = nullptr;
-  if (auto it = by_name_.find(name); it != by_name_.end()) {
-    found = &it->second->descriptor;
-  } else if (explicit_path) {
+  if (explicit_path) {
+    // An explicit file always counts: it must exist, and a different file of
+    // the same name already loaded is a duplicate (LoadFile checks both).
     found = &LoadFile(*explicit_path);
     if (found->name != name)
       throw PluginError(Field(found->path, "name", "'" + name + "' (as named in the spec)", "'" + found->name + "'"));
+  } else if (auto it = by_name_.find(name); it != by_name_.end()) {
+    found = &it->second->descriptor;
   } else {
     for (const fs::path& dir : search_path_) {
       const fs::path candidate = dir / ("tracer_" + name + ".so");

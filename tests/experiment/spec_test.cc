@@ -97,7 +97,7 @@ TEST_F(SpecTest, ReportsAllErrorsNotOnlyTheFirst) {
 // names the JSON pointer and a fragment of the message.
 TEST_F(SpecTest, EveryMalformedSpecIsRejectedAtItsPointer) {
   const json expected = json::parse(std::ifstream(kSpecs / "bad/expected.json"));
-  ASSERT_GE(expected.size(), 20u);
+  ASSERT_GE(expected.size(), 40u);
   for (const auto& [name, want] : expected.items()) {
     SCOPED_TRACE(name);
     const fs::path file = kSpecs / "bad" / (name + ".json");
