@@ -36,6 +36,7 @@ void AddRunCommand(CLI::App& app, Action& action) {
     int jobs = static_cast<int>(::sysconf(_SC_NPROCESSORS_ONLN));
     bool resume = false, dry_run = false, quiet = false;
     double budget_s = 1800.0;
+    int task_index = 0, task_count = 1;
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("SPEC", a->spec, "Experiment spec (JSON)")->required();
@@ -49,6 +50,9 @@ void AddRunCommand(CLI::App& app, Action& action) {
   cmd->add_option("--set", a->sets, "Override a spec value before validation: a.b.0.c=VALUE");
   cmd->add_option("--episode-budget-s", a->budget_s, "Wall-clock limit per episode")->check(CLI::PositiveNumber);
   cmd->add_flag("-q,--quiet", a->quiet, "No progress on stderr");
+  cmd->add_option("--task-index", a->task_index, "Shard: run trials with index % task-count == task-index")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--task-count", a->task_count, "Shard: number of shards")->check(CLI::PositiveNumber);
   cmd->callback([&action, a] {
     action = [a]() -> int {
       PluginRegistry registry;
@@ -66,8 +70,12 @@ void AddRunCommand(CLI::App& app, Action& action) {
       opt.conditions = SplitCommas(a->conditions);
       opt.contexts = SplitCommas(a->contexts);
       opt.episode_budget_s = a->budget_s;
+      opt.task_index = a->task_index;
+      opt.task_count = a->task_count;
       if (a->dry_run) {
-        const auto trials = ExpandTrials(spec, opt.conditions, opt.contexts);
+        std::vector<Trial> trials;
+        for (const Trial& t : ExpandTrials(spec, opt.conditions, opt.contexts))
+          if (t.index % opt.task_count == opt.task_index) trials.push_back(t);
         fmt::print("{} trials of experiment '{}' (spec {}):\n", trials.size(), spec.name, spec.hash.substr(0, 12));
         fmt::print("{:>5}  {:<16} {:<16} {:>6}  {}\n", "trial", "condition", "context", "repeat", "seed");
         for (const Trial& t : trials)

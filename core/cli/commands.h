@@ -20,5 +20,6 @@ void AddBenchCommand(CLI::App& app, Action& action);
 void AddReportCommand(CLI::App& app, Action& action);
 void AddTrainCommand(CLI::App& app, Action& action);
 void AddBaselineCommand(CLI::App& app, Action& action);
+void AddMergeCommand(CLI::App& app, Action& action);
 
 }  // namespace tracer::cli

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   tracer::cli::AddReportCommand(app, action);
   tracer::cli::AddTrainCommand(app, action);
   tracer::cli::AddBaselineCommand(app, action);
+  tracer::cli::AddMergeCommand(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

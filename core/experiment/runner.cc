@@ -447,7 +447,12 @@ ExperimentIds StoreExperiment(ResultStore& store, const ExperimentSpec& spec, Pl
 }  // namespace
 
 RunSummary RunSweep(const ExperimentSpec& spec, PluginRegistry& registry, const RunOptions& options) {
-  const std::vector<Trial> trials = ExpandTrials(spec, options.conditions, options.contexts);
+  if (options.task_count < 1 || options.task_index < 0 || options.task_index >= options.task_count)
+    throw InputError("--task-index/--task-count: expected 0 <= index < count, found " +
+                     std::to_string(options.task_index) + " and " + std::to_string(options.task_count));
+  std::vector<Trial> trials;
+  for (const Trial& t : ExpandTrials(spec, options.conditions, options.contexts))
+    if (t.index % options.task_count == options.task_index) trials.push_back(t);
   RunSummary summary;
   summary.trials = static_cast<int>(trials.size());
 

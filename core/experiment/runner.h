@@ -45,6 +45,11 @@ struct RunOptions {
   bool resume = false;          ///< skip episodes already stored
   std::vector<std::string> conditions, contexts;  ///< subsets (empty = all)
   double episode_budget_s = 1800.0;  ///< per-episode wall-clock limit
+  /// Shard contract (docs/scaling.md): run only trials whose index in the
+  /// full sweep satisfies index % task_count == task_index. Seeds and episode
+  /// ids never depend on the shard.
+  int task_index = 0;
+  int task_count = 1;
   std::function<void(const RunProgress&)> on_progress;  ///< called by the writer
 };
 

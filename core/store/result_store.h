@@ -155,6 +155,14 @@ class ResultStore {
   /// Replaces the row of that iteration (a resumed run may redo the last one).
   void WriteTrainingIteration(std::int64_t run_id, const TrainingIterationRecord& r);
 
+  /// Merges a shard database (written by `tracer run --task-index`) into this
+  /// one: the shard must be a TRACER database at this schema version holding
+  /// exactly one experiment whose spec hash is `expected_hash` (when not
+  /// empty). Ids are remapped; episodes already present are skipped, so
+  /// merging a shard twice adds nothing. One transaction per shard.
+  /// Returns (spec hash, episodes added). Throws StoreError naming the file.
+  std::pair<std::string, int> MergeShard(const std::filesystem::path& shard, const std::string& expected_hash);
+
   /// Runs a query (analysis). `params` bind named parameters such as
   /// ":experiment"; names the statement does not use are ignored. Throws
   /// StoreError on SQL errors.
