@@ -15,6 +15,7 @@ PACKAGES=(
   liburdfdom-dev libtinyxml-dev   # urdfdom headers include tinyxml
   libgtest-dev libgmock-dev
   libbenchmark-dev
+  chromium                 # headless: tests/analysis/report_test.cc renders the HTML report
 )
 
 missing=()

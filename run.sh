@@ -29,7 +29,11 @@ case "${1:-main}" in
     "$BUILD_DIR/bin/tracer" db info "$DB"
     "$BUILD_DIR/bin/tracer" report table1 --db "$DB"
     "$BUILD_DIR/bin/tracer" report pca --db "$DB"
-    "$BUILD_DIR/bin/tracer" bench sim --steps 10000 ;;
+    "$BUILD_DIR/bin/tracer" bench sim --steps 10000
+    # Everything in one offline page (SVG figures inline) plus md/csv/json/svg.
+    REPORT=results/report_$(basename "$SPEC" .json)
+    "$BUILD_DIR/bin/tracer" report all --db "$DB" --out "$REPORT"
+    echo "Open the report: file://$(pwd)/$REPORT/report.html" ;;
   *)
     echo "usage: ./run.sh [main|test|build]" >&2; exit 2 ;;
 esac

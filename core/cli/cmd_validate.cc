@@ -3,6 +3,7 @@
 #include "core/cli/commands.h"
 #include "core/common/error.h"
 #include "core/experiment/spec.h"
+#include "core/learning/trainer.h"
 #include "core/plugin/registry.h"
 
 namespace tracer::cli {
@@ -17,7 +18,13 @@ void AddValidateCommand(CLI::App& app, Action& action) {
     action = [file, sets]() -> int {
       PluginRegistry registry;
       try {
-        const ExperimentSpec spec = LoadSpec(*file, *sets, registry);
+        const SpecKind kind = DetectSpecKind(*file);
+        const ExperimentSpec spec = LoadSpec(*file, *sets, registry, kind);
+        if (kind == SpecKind::kTraining) {
+          learning::ParseTrainingOptions(spec);
+          fmt::print("{}: valid: training spec '{}', {} training contexts\n", *file, spec.name, spec.contexts.size());
+          return 0;
+        }
         fmt::print("{}: valid: experiment '{}', {} conditions x {} contexts x {} repeats = {} episodes\n", *file,
                    spec.name, spec.conditions.size(), spec.contexts.size(), spec.repeats,
                    spec.conditions.size() * spec.contexts.size() * static_cast<std::size_t>(spec.repeats));

@@ -383,6 +383,12 @@ ExperimentSpec LoadSpec(const fs::path& file, const std::vector<std::string>& ov
   return spec;
 }
 
+SpecKind DetectSpecKind(const fs::path& file) {
+  std::ifstream in(file);
+  const json doc = json::parse(in, nullptr, /*allow_exceptions=*/false);
+  return doc.is_object() && doc.contains("training") ? SpecKind::kTraining : SpecKind::kExperiment;
+}
+
 ContextSummary Summarize(TerrainContext& context) {
   ParamLister lister;
   context.VisitParams(lister);

@@ -99,6 +99,10 @@ enum class SpecKind { kExperiment, kTraining };
 ExperimentSpec LoadSpec(const std::filesystem::path& file, const std::vector<std::string>& overrides,
                         PluginRegistry& registry, SpecKind kind = SpecKind::kExperiment);
 
+/// kTraining when the file's top-level object has a "training" key, else
+/// kExperiment (also for unreadable files: LoadSpec then reports the problem).
+SpecKind DetectSpecKind(const std::filesystem::path& file);
+
 /// The fields of a context that the store keeps in typed columns.
 struct ContextSummary {
   std::string terrain_type;

@@ -39,7 +39,7 @@ void TrainingOptions::VisitParams(ParamVisitor& v) {
           episodes_per_direction);
   v.Visit({"step_size", "1", "ARS step size alpha", 1e-6, 10.0}, step_size);
   v.Visit({"noise", "1", "ARS perturbation scale nu", 1e-6, 10.0}, noise);
-  v.Visit({"hidden_width", "", "width of the tanh hidden layer", 1, 1024}, hidden_width);
+  v.Visit({"hidden_width", "", "width of the tanh hidden layer; 0 = a linear policy", 0, 1024}, hidden_width);
   v.Visit({"seed", "", "training seed (perturbations, contexts, beta draws)", 0, 9.0e15}, seed);
   v.Visit({.name = "output", .unit = "", .description = "policy file written, relative to the spec"}, output, {});
 }
@@ -287,7 +287,8 @@ TrainSummary Train(const ExperimentSpec& spec, const TrainingOptions& o, PluginR
   const RobotModel robot = RobotModel::FromUrdfFile(spec.robot);
   RolloutRunner runner(spec, registry, robot, run.episode_budget_s);
 
-  PolicyNetwork net({static_cast<int>(o.hidden_width)}, ActionBounds{});
+  PolicyNetwork net(o.hidden_width > 0 ? std::vector<int>{static_cast<int>(o.hidden_width)} : std::vector<int>{},
+                    ActionBounds{});
   RunningStats stats(kNumFeatures);
   int first_iteration = 0;
   double previous_wall_s = 0.0;

@@ -28,7 +28,7 @@ struct TrainingOptions {
   std::int64_t episodes_per_direction = 2;  ///< rollouts per ± evaluation (common random numbers)
   double step_size = 0.02;
   double noise = 0.03;
-  std::int64_t hidden_width = 16;           ///< one tanh hidden layer of this width
+  std::int64_t hidden_width = 0;            ///< one tanh hidden layer of this width; 0 = linear policy
   std::int64_t seed = 1;
   std::string output = "policies/go2_hl.json";  ///< relative to the spec
   void VisitParams(ParamVisitor& v);

@@ -1,0 +1,103 @@
+#pragma once
+// `tracer report all`: one self-contained offline HTML page (inline CSS and
+// SVG, no scripts, fonts or styles from anywhere else) plus the Markdown,
+// CSV, JSON and SVG files behind it. Everything is read from the database
+// through ResultStore::Query, with the SQL in analysis/sql/, and the numbers
+// come from ComputeTable1 / ComputePca, so the page, `tracer report table1`
+// and sqlite3 agree.
+
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "analysis/table1.h"
+#include "core/model/terrain.h"
+
+namespace tracer {
+class ResultStore;
+}
+
+namespace tracer::analysis {
+
+/// One episode's base path in the world frame W, from
+/// analysis/sql/trajectories.sql (the `decision` rows' base_x_m, base_y_m:
+/// the pose at the end of each decision).
+struct Trajectory {
+  std::string context, condition, outcome;
+  std::int64_t episode_id = 0;
+  int repeat_index = 0;
+  std::vector<double> t_s;                 ///< start time of each decision
+  std::vector<Eigen::Vector2d> p_W_base_m; ///< base (x, y) at the end of each decision
+};
+
+/// Start and goal of the point-goal task (the `param` rows with scope `task`).
+struct TaskGeometry {
+  /// The episode loop resets the base to the world origin
+  /// (core/experiment/episode.cc), so every path starts here.
+  Eigen::Vector2d p_W_start_m = Eigen::Vector2d::Zero();
+  Eigen::Vector2d p_W_goal_m = Eigen::Vector2d(3.0, 0.0);
+  double success_radius_m = 0.25;
+};
+
+/// Experiment metadata shown at the top of the page.
+struct ExperimentMeta {
+  std::string name, spec_file, spec_hash, git_commit, tracer_version, created_utc;
+  std::int64_t seed = 0;
+  std::int64_t episodes_done = 0, episodes_not_done = 0;
+};
+
+/// Everything the report shows, loaded once from the database.
+struct ReportData {
+  ExperimentMeta meta;
+  Table1 table1;
+  std::optional<PcaReport> pca;          ///< absent when it cannot be computed (see pca_note)
+  std::string pca_note;
+  std::vector<std::string> conditions;   ///< every condition, in spec order
+  std::map<std::string, std::vector<Trajectory>> trajectories;  ///< by context
+  std::map<std::string, TerrainContext> context_specs;          ///< by context, parsed from context.spec_json
+  std::map<std::string, TerrainMap> terrains;                   ///< by context, TerrainMap::FromContext
+  std::map<std::string, std::string> terrain_notes;             ///< by context, when a map could not be rebuilt
+  TaskGeometry task;
+};
+
+/// Loads the report of `experiment` (empty: the most recent). Throws
+/// InputError like ComputeTable1 (unknown experiment, missing condition).
+ReportData LoadReportData(ResultStore& store, const std::string& experiment);
+
+/// The per-context cells behind every count: one CSV row per
+/// (context, condition) with n, C̄_M, C̄_S, C̄_E, J and the mean action.
+std::string RenderCellsCsv(const Table1& t);
+
+/// One figure: its id (also the SVG root id), file name, heading, caption
+/// and the SVG document.
+struct Figure {
+  std::string id, file, title, caption, svg;
+};
+
+/// Colour of a condition in every figure: Okabe-Ito colours (safe for the
+/// common colour-vision deficiencies) fixed for the five Table I names,
+/// further names take the remaining ones in `all_conditions` order.
+std::string ConditionColour(const std::string& condition, const std::vector<std::string>& all_conditions);
+
+/// (a) Table I as grouped bars; (b) the PCA scatter; (c) per-context C̄ bars;
+/// (d) one trajectory plot per context, in context order.
+std::vector<Figure> BuildFigures(const ReportData& data);
+
+/// The HTML page; `database_label` names the database in the header.
+std::string RenderReportHtml(const ReportData& data, const std::vector<Figure>& figures,
+                             const std::string& database_label);
+
+/// Writes report.html, table1.md, table1.csv, table1.json, cells.csv,
+/// pca.md, pca.json (when the PCA exists) and every figure's SVG into
+/// `out_dir` (created). Returns the files written, report.html first.
+std::vector<std::filesystem::path> WriteReport(const ReportData& data, const std::filesystem::path& out_dir,
+                                               const std::string& database_label);
+
+/// Default output folder: results/report_<experiment>.
+std::filesystem::path DefaultReportDir(const std::string& experiment);
+
+}  // namespace tracer::analysis
