@@ -18,10 +18,11 @@ case "${1:-main}" in
   test)
     ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$JOBS" ;;
   main)
-    # The main job: everything the pipeline can do end to end today.
-    # Until the nmpc Execution and the trained policy land this is the smoke
-    # sweep (see README, "Status"); it becomes the Table I reproduction.
-    SPEC=${TRACER_MAIN_SPEC:-experiments/smoke.json}
+    # The main job: the paper's Table I study on the shipped defaults —
+    # experiments/table1.json (nine held-out rough contexts, five conditions,
+    # the nmpc Execution) with the shipped policy and Fixed command in
+    # experiments/policies/. TRACER_MAIN_SPEC picks another spec.
+    SPEC=${TRACER_MAIN_SPEC:-experiments/table1.json}
     DB=results/$(basename "$SPEC" .json).sqlite
     rm -f "$DB" "$DB-wal" "$DB-shm"
     "$BUILD_DIR/bin/tracer" validate "$SPEC"
@@ -29,7 +30,6 @@ case "${1:-main}" in
     "$BUILD_DIR/bin/tracer" db info "$DB"
     "$BUILD_DIR/bin/tracer" report table1 --db "$DB"
     "$BUILD_DIR/bin/tracer" report pca --db "$DB"
-    "$BUILD_DIR/bin/tracer" bench sim --steps 10000
     # Everything in one offline page (SVG figures inline) plus md/csv/json/svg.
     REPORT=results/report_$(basename "$SPEC" .json)
     "$BUILD_DIR/bin/tracer" report all --db "$DB" --out "$REPORT"

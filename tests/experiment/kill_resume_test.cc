@@ -12,6 +12,7 @@
 
 #include "core/model/portable_random.h"
 #include "core/store/result_store.h"
+#include "tests/support/db_rows.h"
 
 namespace tracer {
 namespace {
@@ -41,28 +42,9 @@ int Wait(pid_t pid) {
   return status;
 }
 
-std::string Rows(const fs::path& db, const std::string& sql) {
-  auto s = ResultStore::Open(db, ResultStore::Access::kReadOnly);
-  std::string out;
-  for (const auto& row : s->Query(sql).rows) {
-    for (const auto& v : row) {
-      if (std::holds_alternative<std::int64_t>(v)) out += std::to_string(std::get<std::int64_t>(v));
-      else if (std::holds_alternative<double>(v)) {
-        char b[32];
-        std::snprintf(b, sizeof b, "%a", std::get<double>(v));
-        out += b;
-      } else if (std::holds_alternative<std::string>(v)) out += std::get<std::string>(v);
-      out += "|";
-    }
-    out += "\n";
-  }
-  return out;
-}
-
-const char* kEpisodes =
-    "SELECT episode_id, experiment, condition, context, context_seed, repeat_index, status, outcome, "
-    "completion_time_s, roll_rms_rad, pitch_rms_rad, energy_J, n_decisions FROM v_episode ORDER BY episode_id";
-const char* kDecisions = "SELECT * FROM v_decision ORDER BY episode_id, step";
+using tracer::testing::DumpRows;
+const char* kEpisodes = tracer::testing::kEpisodeRowsSql;
+const char* kDecisions = tracer::testing::kDecisionRowsSql;
 
 TEST(KillResumeTest, TwentyRandomKillsThenResumeEqualAnUninterruptedRun) {
   const fs::path dir = fs::temp_directory_path() / ("tracer_kill_" + std::to_string(::getpid()));
@@ -72,8 +54,8 @@ TEST(KillResumeTest, TwentyRandomKillsThenResumeEqualAnUninterruptedRun) {
   const auto t0 = std::chrono::steady_clock::now();
   ASSERT_EQ(Wait(StartRun(reference, false)), 0);
   const double full_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const std::string want_episodes = Rows(reference, kEpisodes);
-  const std::string want_decisions = Rows(reference, kDecisions);
+  const std::string want_episodes = DumpRows(reference, kEpisodes);
+  const std::string want_decisions = DumpRows(reference, kDecisions);
   ASSERT_FALSE(want_decisions.empty());
 
   SplitMix64 rng(2026);
@@ -95,8 +77,8 @@ TEST(KillResumeTest, TwentyRandomKillsThenResumeEqualAnUninterruptedRun) {
     ASSERT_EQ(Wait(StartRun(db, true)), 0);
     auto s = ResultStore::Open(db, ResultStore::Access::kReadOnly);
     EXPECT_EQ(std::get<std::string>(s->Query("PRAGMA integrity_check").rows[0][0]), "ok");
-    EXPECT_EQ(Rows(db, kEpisodes), want_episodes);
-    EXPECT_EQ(Rows(db, kDecisions), want_decisions);
+    EXPECT_EQ(DumpRows(db, kEpisodes), want_episodes);
+    EXPECT_EQ(DumpRows(db, kDecisions), want_decisions);
   }
   EXPECT_GE(killed_mid_run, 10) << "most kills should land while the run is still going";
   fs::remove_all(dir);

@@ -11,6 +11,7 @@
 #include "core/experiment/record_codec.h"
 #include "core/plugin/registry.h"
 #include "core/store/result_store.h"
+#include "tests/support/db_rows.h"
 
 namespace tracer {
 namespace {
@@ -137,31 +138,9 @@ class RunnerTest : public ::testing::Test {
     return RunSweep(spec, registry, o);
   }
 
-  static std::string Dump(const fs::path& db, const std::string& sql) {
-    auto s = ResultStore::Open(db, ResultStore::Access::kReadOnly);
-    std::string out;
-    for (const auto& row : s->Query(sql).rows) {
-      for (const auto& v : row) {
-        if (std::holds_alternative<std::int64_t>(v)) out += std::to_string(std::get<std::int64_t>(v));
-        else if (std::holds_alternative<double>(v)) out += FormatBits(std::get<double>(v));
-        else if (std::holds_alternative<std::string>(v)) out += std::get<std::string>(v);
-        else out += "NULL";
-        out += "|";
-      }
-      out += "\n";
-    }
-    return out;
-  }
-  static std::string FormatBits(double v) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%a", v);
-    return buf;
-  }
-
-  static constexpr const char* kEpisodeRows =
-      "SELECT episode_id, experiment, condition, context, context_seed, repeat_index, status, outcome, "
-      "completion_time_s, roll_rms_rad, pitch_rms_rad, energy_J, n_decisions FROM v_episode ORDER BY episode_id";
-  static constexpr const char* kDecisionRows = "SELECT * FROM v_decision ORDER BY episode_id, step";
+  static std::string Dump(const fs::path& db, const std::string& sql) { return testing::DumpRows(db, sql); }
+  static constexpr const char* kEpisodeRows = testing::kEpisodeRowsSql;
+  static constexpr const char* kDecisionRows = testing::kDecisionRowsSql;
 
   fs::path dir_;
 };

@@ -9,26 +9,14 @@
 #include "core/experiment/runner.h"
 #include "core/plugin/registry.h"
 #include "core/store/result_store.h"
+#include "tests/support/db_rows.h"
 
 namespace tracer {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string Rows(const fs::path& db, const std::string& sql) {
-  auto s = ResultStore::Open(db, ResultStore::Access::kReadOnly);
-  std::string out;
-  for (const auto& row : s->Query(sql).rows) {
-    for (const auto& v : row) {
-      if (std::holds_alternative<std::int64_t>(v)) out += std::to_string(std::get<std::int64_t>(v));
-      else if (std::holds_alternative<double>(v)) out += std::to_string(std::get<double>(v));
-      else if (std::holds_alternative<std::string>(v)) out += std::get<std::string>(v);
-      out += "|";
-    }
-    out += "\n";
-  }
-  return out;
-}
+using tracer::testing::DumpRows;
 
 TEST(ShardMergeTest, MergedShardsEqualASingleRun) {
   const fs::path dir = fs::temp_directory_path() / ("tracer_shards_" + std::to_string(::getpid()));
@@ -56,12 +44,10 @@ TEST(ShardMergeTest, MergedShardsEqualASingleRun) {
   EXPECT_EQ(merged->MergeShard(dir / "shard1.sqlite", spec.hash).second, 0);  // idempotent
   merged.reset();
 
-  const char* episodes =
-      "SELECT episode_id, experiment, condition, context, context_seed, repeat_index, status, outcome, "
-      "completion_time_s, roll_rms_rad, pitch_rms_rad, energy_J, n_decisions FROM v_episode ORDER BY episode_id";
-  EXPECT_EQ(Rows(dir / "merged.sqlite", episodes), Rows(dir / "single.sqlite", episodes));
-  EXPECT_EQ(Rows(dir / "merged.sqlite", "SELECT * FROM v_decision ORDER BY episode_id, step"),
-            Rows(dir / "single.sqlite", "SELECT * FROM v_decision ORDER BY episode_id, step"));
+  using tracer::testing::kDecisionRowsSql;
+  using tracer::testing::kEpisodeRowsSql;
+  EXPECT_EQ(DumpRows(dir / "merged.sqlite", kEpisodeRowsSql), DumpRows(dir / "single.sqlite", kEpisodeRowsSql));
+  EXPECT_EQ(DumpRows(dir / "merged.sqlite", kDecisionRowsSql), DumpRows(dir / "single.sqlite", kDecisionRowsSql));
 
   const ExperimentSpec other = LoadSpec(file, {"seed=99"}, registry);
   RunOptions o;

@@ -1,0 +1,482 @@
+#include "plugins/execution/nmpc/nmpc_controller.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Geometry>
+
+#include "core/common/check.h"
+#include "core/common/error.h"
+#include "core/model/robot_model.h"
+#include "core/model/rotation.h"
+#include "core/model/terrain.h"
+#include "plugins/execution/nmpc/swing.h"
+
+namespace tracer::nmpc {
+namespace {
+
+double WrapToPi(double a) { return std::remainder(a, 2.0 * M_PI); }
+
+// Unit vector along `heading` in the plane orthogonal to n.
+Eigen::Vector3d TangentAlong(const Eigen::Vector3d& n, double heading_rad) {
+  const Eigen::Vector3d h(std::cos(heading_rad), std::sin(heading_rad), 0.0);
+  Eigen::Vector3d t = h - h.dot(n) * n;
+  if (t.norm() < 1e-6) t = n.unitOrthogonal();
+  return t.normalized();
+}
+
+}  // namespace
+
+RigidBodyInertia SrbInertiaLumpedAtHips(const RobotModel& model) {
+  struct PointMass {
+    double m;
+    Eigen::Vector3d p;
+  };
+  const InertialData& trunk = model.bodies()[0].inertial;
+  std::vector<PointMass> legs;
+  double mass = trunk.mass_kg;
+  Eigen::Vector3d moment = trunk.mass_kg * trunk.p_L_com_m;  // trunk frame L = B
+  for (int b = 1; b < model.num_bodies(); ++b) {
+    const BodyData& body = model.bodies()[b];
+    const int leg = model.joint(body.joint).leg;
+    legs.push_back({body.inertial.mass_kg, model.HipPosition_B(leg)});
+    mass += body.inertial.mass_kg;
+    moment += body.inertial.mass_kg * model.HipPosition_B(leg);
+  }
+  RigidBodyInertia out;
+  out.mass_kg = mass;
+  out.p_B_com_m = moment / mass;
+  // Parallel-axis theorem: I about c of a mass m at p adds m(|r|² 1 − r rᵀ), r = p − c.
+  const auto shift = [&](double m, const Eigen::Vector3d& p) -> Eigen::Matrix3d {
+    const Eigen::Vector3d r = p - out.p_B_com_m;
+    return m * (r.squaredNorm() * Eigen::Matrix3d::Identity() - r * r.transpose());
+  };
+  out.I_com_B_kgm2 = trunk.I_com_L_kgm2 + shift(trunk.mass_kg, trunk.p_L_com_m);
+  for (const PointMass& pm : legs) out.I_com_B_kgm2 += shift(pm.m, pm.p);
+  return out;
+}
+
+SrbParams SrbParamsFor(const RobotModel& model, double payload_kg) {
+  const RigidBodyInertia body = SrbInertiaLumpedAtHips(payload_kg > 0.0 ? model.WithTrunkPayload(payload_kg) : model);
+  SrbParams p;
+  p.mass_kg = body.mass_kg;
+  p.inertia_B_kgm2 = body.I_com_B_kgm2;
+  return p;
+}
+
+SolverOptions SolverOptionsFor(const NmpcParams& p) {
+  SolverOptions o;
+  o.linear_solver = ParseLinearSolverKind(p.linear_solver);
+  o.swing_leg_forces = ParseSwingLegForces(p.swing_leg_forces);
+  o.max_iterations = static_cast<int>(p.max_iterations);
+  o.tolerance = p.tolerance;
+  o.mu_init_warm = p.mu_init;
+  o.max_solve_time_ms = p.max_solve_time_ms;
+  o.warm_start = p.warm_start;
+  o.rollout_warm_start = p.warm_start_rollout;
+  o.tune_allocator = p.tune_allocator;
+  o.ldlt_library = p.ldlt_library;
+  return o;
+}
+
+struct LegMemory {
+  bool stance = true;
+  Eigen::Vector3d p_W_liftoff = Eigen::Vector3d::Zero();  ///< foot centre at the last lift-off
+};
+
+struct NmpcController::Impl {
+  // Run (Configure).
+  const RobotModel* robot = nullptr;
+  double dt_sim_s = 0.002;
+  Eigen::Vector3d p_B_com = Eigen::Vector3d::Zero();
+  std::array<Eigen::Vector2d, kNumLegs> hip_xy_B;
+  std::array<double, kNumLegs> foot_radius_m{};
+  std::array<std::array<int, 3>, kNumLegs> joint_index{};
+  JointGuard guard;
+  GaitKind gait_kind = GaitKind::kTrot;
+  GaitTiming nominal_timing;
+  SolverOptions solver_options;
+  NlpShape shape;
+  int steps_per_solve = 10;
+
+  // Episode (Reset).
+  const TerrainMap* terrain = nullptr;
+  TerrainMap flat = TerrainMap::Flat();
+  double model_mass_kg = 0.0;
+  double mu = 0.5;
+  GaitScheduler gait;
+  FootholdPlanner planner;
+  std::array<LegMemory, kNumLegs> legs;
+  long tick = 0;
+  long last_solve_tick = -1;
+  double yaw_unwrapped = 0.0;
+  NlpData data;
+  std::vector<SolveRecord> records;
+
+  double GroundReference(const Eigen::Vector2d& p_xy, double yaw) const {
+    // Mean terrain height under the trunk and its nominal footprint: the
+    // "terrain under the trunk" of the height command, without its bumps.
+    const Eigen::Rotation2Dd R(yaw);
+    double sum = terrain->HeightAt(p_xy.x(), p_xy.y());
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      const Eigen::Vector2d p = p_xy + R * hip_xy_B[leg];
+      sum += terrain->HeightAt(p.x(), p.y());
+    }
+    return sum / (kNumLegs + 1);
+  }
+};
+
+NmpcController::NmpcController() : impl_(std::make_unique<Impl>()) {}
+NmpcController::~NmpcController() = default;
+
+void NmpcController::DoVisitParams(ParamVisitor& v) {
+  NmpcParams& p = params_;
+  v.Visit({.name = "gait", .unit = "", .description = "periodic gait"}, p.gait, {"trot", "pace", "crawl"});
+  v.Visit({.name = "gait_period_s", .unit = "s", .description = "cycle when Θ has none; 0 = the gait's nominal",
+           .min = 0.0, .max = 2.0},
+          p.gait_period_s);
+  v.Visit({.name = "duty_factor", .unit = "1", .description = "stance fraction when Θ has none; 0 = nominal",
+           .min = 0.0, .max = 0.95},
+          p.duty_factor);
+  v.Visit({.name = "swing_height_m", .unit = "m", .description = "swing apex when Θ has none", .min = 0.0, .max = 0.2},
+          p.swing_height_m);
+  v.Visit({.name = "mpc_rate_hz", .unit = "Hz", .description = "NMPC re-solve rate", .min = 10.0, .max = 500.0},
+          p.mpc_rate_hz);
+  v.Visit({.name = "horizon_stages", .unit = "1", .description = "NMPC stages N (horizon N·stage_dt_s)", .min = 2,
+           .max = 50},
+          p.horizon_stages);
+  v.Visit({.name = "stage_dt_s", .unit = "s", .description = "NMPC node spacing", .min = 0.005, .max = 0.05},
+          p.stage_dt_s);
+  v.Visit({.name = "friction_coefficient", .unit = "1", .description = "μ of the friction pyramid (upper bound)",
+           .min = 0.05, .max = 2.0},
+          p.friction_coefficient);
+  v.Visit({.name = "friction_safety", .unit = "1",
+           .description = "μ is at most this fraction of the context's friction", .min = 0.1, .max = 1.0},
+          p.friction_safety);
+  v.Visit({.name = "max_normal_force_factor", .unit = "1", .description = "f_max per foot in robot weights",
+           .min = 0.2, .max = 5.0},
+          p.max_normal_force_factor);
+  v.Visit({.name = "use_context_payload", .unit = "", .description = "add the context's payload to the model mass"},
+          p.use_context_payload);
+
+  v.BeginGroup("weights", "NMPC cost weights, 1/unit² of each tracked quantity");
+  CostWeights& w = p.weights;
+  v.Visit({.name = "position_xy", .unit = "1/m^2", .description = "drift from the commanded path", .min = 1e-6, .max = 1e6},
+          w.position_xy);
+  v.Visit({.name = "height", .unit = "1/m^2", .description = "trunk height", .min = 1e-6, .max = 1e6}, w.height);
+  v.Visit({.name = "velocity_xy", .unit = "1/(m/s)^2", .description = "horizontal velocity", .min = 1e-6, .max = 1e6},
+          w.velocity_xy);
+  v.Visit({.name = "velocity_z", .unit = "1/(m/s)^2", .description = "vertical velocity", .min = 1e-6, .max = 1e6},
+          w.velocity_z);
+  v.Visit({.name = "roll_pitch", .unit = "1/rad^2", .description = "level posture", .min = 1e-6, .max = 1e6},
+          w.roll_pitch);
+  v.Visit({.name = "yaw", .unit = "1/rad^2", .description = "heading along the yaw-rate command", .min = 1e-6, .max = 1e6},
+          w.yaw);
+  v.Visit({.name = "angular_rate_xy", .unit = "1/(rad/s)^2", .description = "roll and pitch rates", .min = 1e-6,
+           .max = 1e6},
+          w.angular_rate_xy);
+  v.Visit({.name = "yaw_rate", .unit = "1/(rad/s)^2", .description = "yaw-rate tracking", .min = 1e-6, .max = 1e6},
+          w.yaw_rate);
+  v.Visit({.name = "force", .unit = "1", .description = "force coefficients about the static split (body weights)",
+           .min = 1e-6, .max = 1e6},
+          w.force);
+  v.Visit({.name = "terminal_factor", .unit = "1", .description = "state weights at the last node ×", .min = 1.0,
+           .max = 100.0},
+          w.terminal_factor);
+  v.EndGroup();
+
+  v.BeginGroup("foothold", "Raibert + capture-point foothold heuristic");
+  v.Visit({.name = "capture_gain", .unit = "1", .description = "× √(h/g) on the velocity error", .min = 0.0, .max = 3.0},
+          p.foothold.capture_gain);
+  v.Visit({.name = "max_capture_offset_m", .unit = "m", .description = "clip of the capture-point term", .min = 0.0,
+           .max = 0.3},
+          p.foothold.max_capture_offset_m);
+  v.Visit({.name = "max_step_offset_m", .unit = "m", .description = "clip of the offset from the hip", .min = 0.0,
+           .max = 0.5},
+          p.foothold.max_step_offset_m);
+  v.EndGroup();
+
+  v.BeginGroup("swing", "swing-leg task-space control");
+  v.Visit({.name = "kp_Npm", .unit = "N/m", .description = "stiffness", .min = 0.0, .max = 1e5}, p.swing.kp_Npm);
+  v.Visit({.name = "kd_Nspm", .unit = "N·s/m", .description = "damping", .min = 0.0, .max = 1e4}, p.swing.kd_Nspm);
+  v.Visit({.name = "feedforward_mass_kg", .unit = "kg", .description = "acceleration feed-forward mass", .min = 0.0,
+           .max = 5.0},
+          p.swing.feedforward_mass_kg);
+  v.EndGroup();
+
+  v.BeginGroup("solver", "Ipopt and its linear solver");
+  v.Visit({.name = "linear_solver", .unit = "", .description = "KKT solver: this plugin's LDLᵀ or Ipopt's MUMPS"},
+          p.linear_solver, {"ldlt", "mumps"});
+  v.Visit({.name = "swing_leg_forces", .unit = "",
+           .description = "swing legs: zero force map (constant structure) or bounds at zero"},
+          p.swing_leg_forces, {"zero_force_map", "bounded_at_zero"});
+  v.Visit({.name = "max_iterations", .unit = "1", .description = "Ipopt iterations per solve", .min = 1, .max = 500},
+          p.max_iterations);
+  v.Visit({.name = "tolerance", .unit = "1", .description = "Ipopt tol", .min = 1e-10, .max = 1.0}, p.tolerance);
+  v.Visit({.name = "mu_init", .unit = "1", .description = "initial barrier parameter of warm starts", .min = 1e-10,
+           .max = 1.0},
+          p.mu_init);
+  v.Visit({.name = "max_solve_time_ms", .unit = "ms",
+           .description = "wall-clock hang guard per solve (a tight one makes results load-dependent)", .min = 0.1,
+           .max = 1e5},
+          p.max_solve_time_ms);
+  v.Visit({.name = "warm_start", .unit = "", .description = "warm-start from the shifted previous solution"},
+          p.warm_start);
+  v.Visit({.name = "warm_start_rollout", .unit = "",
+           .description = "warm start re-simulates the shifted forces from the new state (dynamics-feasible)"},
+          p.warm_start_rollout);
+  v.Visit({.name = "ldlt_library", .unit = "",
+           .description = "path of libtracer_nmpc_ldlt.so; empty = the build's or next to the plugin"},
+          p.ldlt_library, {});
+  v.Visit({.name = "tune_allocator", .unit = "",
+           .description = "keep glibc from returning heap to the kernel between solves (process-wide)"},
+          p.tune_allocator);
+  v.EndGroup();
+}
+
+void NmpcController::DoConfigure(const LayerConfig& config) {
+  TRACER_CHECK_MSG(config.robot != nullptr, "nmpc: Configure needs a robot model");
+  Impl& m = *impl_;
+  const NmpcParams& p = params_;
+  const RobotModel& robot = *config.robot;
+  if (robot.num_joints() != kNumLegs * 3)
+    throw InputError("nmpc: expected a quadruped with 12 actuated joints, model '" + robot.name() + "' has " +
+                     std::to_string(robot.num_joints()));
+  m.robot = &robot;
+  m.dt_sim_s = config.dt_sim_s;
+
+  // Everything robot-specific comes from the model.
+  // The state estimate refers to the true centre of mass (legs where they are).
+  m.p_B_com = robot.HomeCompositeInertia_B().p_B_com_m;
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    m.hip_xy_B[leg] = robot.NominalFootPosition_B(leg).head<2>();
+    m.foot_radius_m[leg] = robot.foot_radius_m(leg);
+    for (int j = 0; j < 3; ++j) m.joint_index[leg][j] = robot.JointIndex(leg, j);
+  }
+  m.guard.lower_rad = robot.lower_limits_rad();
+  m.guard.upper_rad = robot.upper_limits_rad();
+  m.guard.effort_Nm = robot.effort_limits_Nm();
+
+  m.gait_kind = ParseGaitKind(p.gait);
+  m.nominal_timing = NominalTiming(m.gait_kind);
+  if (p.gait_period_s > 0.0) m.nominal_timing.period_s = p.gait_period_s;
+  if (p.duty_factor > 0.0) m.nominal_timing.duty_factor = p.duty_factor;
+
+  m.shape = NlpShape{static_cast<int>(p.horizon_stages), p.stage_dt_s};
+  m.steps_per_solve = std::max(1, static_cast<int>(std::lround(1.0 / (p.mpc_rate_hz * m.dt_sim_s))));
+  m.solver_options = SolverOptionsFor(p);
+  m.planner = FootholdPlanner(p.foothold);
+  solver_.reset();  // rebuilt at Reset with this run's settings
+}
+
+void NmpcController::DoReset(const EpisodeSetup& episode) {
+  Impl& m = *impl_;
+  TRACER_CHECK_MSG(m.robot != nullptr, "nmpc: Reset before Configure");
+  m.terrain = episode.terrain != nullptr ? episode.terrain : &m.flat;
+  const double payload = params_.use_context_payload ? episode.context.payload_kg : 0.0;
+  const SrbParams srb = SrbParamsFor(*m.robot, payload);
+  // Friction: never plan with more than a safe fraction of the ground's.
+  m.mu = std::min(params_.friction_coefficient, params_.friction_safety * episode.context.friction);
+
+  if (!solver_ || std::abs(srb.mass_kg - m.model_mass_kg) > 1e-9) {
+    solver_ = std::make_unique<NmpcSolver>(srb, m.shape, params_.weights, m.solver_options);
+    m.model_mass_kg = srb.mass_kg;
+  }
+  solver_->Reset();
+  m.gait = GaitScheduler(m.gait_kind);
+  m.gait.Reset(0.0);
+  m.tick = 0;
+  m.last_solve_tick = -1;
+  m.records.clear();
+  snapshot_ = ControllerSnapshot{};
+}
+
+// ---------------------------------------------------------------------------
+// One control tick, step by step.
+
+namespace {
+
+// What the tick knows about the trunk.
+struct TrunkEstimate {
+  Eigen::Matrix3d R_WB;
+  Eigen::Vector3d r_com_W;  ///< trunk origin → CoM, world frame
+  State x0;                 ///< the NMPC's state (CoM, rpy with unwrapped yaw, body rates)
+  double yaw = 0.0;         ///< unwrapped
+};
+
+// What the tick knows about each leg.
+struct LegsNow {
+  std::array<Eigen::Vector3d, kNumLegs> q, qd, p_B_foot, p_W_foot;
+  std::array<Eigen::Matrix3d, kNumLegs> J_B;
+};
+
+}  // namespace
+
+JointTorques NmpcController::DoControl(const RobotState& x, const StrategyAction& theta) {
+  Impl& m = *impl_;
+  TRACER_CHECK_MSG(m.robot != nullptr && solver_ != nullptr, "nmpc: Control before Configure and Reset");
+  const RobotModel& robot = *m.robot;
+  const int N = m.shape.num_stages;
+  const double dt = m.shape.dt_s;
+
+  // ---- Gait timing: Θ's optional fields when present (kept sane), else nominal.
+  GaitTiming timing = m.nominal_timing;
+  if (theta.gait_period_s) timing.period_s = std::clamp(*theta.gait_period_s, 0.2, 2.0);
+  if (theta.duty_factor) timing.duty_factor = std::clamp(*theta.duty_factor, 0.3, 0.95);
+  const double swing_height = std::max(0.0, theta.swing_height_m.value_or(params_.swing_height_m));
+  m.gait.Advance(m.tick == 0 ? 0.0 : m.dt_sim_s, timing);
+  const double swing_s = m.gait.swing_duration_s();
+
+  // ---- Trunk: the single-rigid-body state x0 refers to the centre of mass.
+  TrunkEstimate trunk;
+  trunk.R_WB = x.q_WB.normalized().toRotationMatrix();
+  const Eigen::Vector3d rpy = RollPitchYaw(trunk.R_WB);
+  m.yaw_unwrapped = m.tick == 0 ? rpy.z() : m.yaw_unwrapped + WrapToPi(rpy.z() - m.yaw_unwrapped);
+  trunk.yaw = m.yaw_unwrapped;
+  trunk.r_com_W = trunk.R_WB * m.p_B_com;
+  trunk.x0.segment<3>(StateIndex::kPos) = x.p_W_base_m + trunk.r_com_W;
+  trunk.x0.segment<3>(StateIndex::kVel) = x.v_W_base_mps + x.w_W_base_radps.cross(trunk.r_com_W);
+  trunk.x0.segment<3>(StateIndex::kRpy) << rpy.x(), rpy.y(), trunk.yaw;
+  trunk.x0.segment<3>(StateIndex::kOmega) = trunk.R_WB.transpose() * x.w_W_base_radps;
+
+  // ---- Legs: kinematics, and the lift-off point of each new swing.
+  LegsNow legs;
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    for (int j = 0; j < 3; ++j) {
+      legs.q[leg](j) = x.q_rad(m.joint_index[leg][j]);
+      legs.qd[leg](j) = x.qd_radps(m.joint_index[leg][j]);
+    }
+    legs.p_B_foot[leg] = robot.FootPosition_B(leg, legs.q[leg]);
+    legs.J_B[leg] = robot.FootJacobian_B(leg, legs.q[leg]);
+    legs.p_W_foot[leg] = x.p_W_base_m + trunk.R_WB * legs.p_B_foot[leg];
+    const bool stance = m.gait.InStance(leg);
+    if (m.tick == 0 || (m.legs[leg].stance && !stance)) m.legs[leg].p_W_liftoff = legs.p_W_foot[leg];
+    m.legs[leg].stance = stance;
+  }
+
+  // ---- Footholds of every leg's next touchdown (re-planned every tick).
+  std::array<Foothold, kNumLegs> foothold;
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    FootholdQuery q;
+    q.p_W_base_xy_m = x.p_W_base_m.head<2>();
+    q.yaw_rad = trunk.yaw;
+    q.v_W_xy_mps = trunk.x0.segment<2>(StateIndex::kVel);
+    q.v_x_ref_mps = theta.v_x_mps;
+    q.omega_z_ref_radps = theta.omega_z_radps;
+    q.time_to_touchdown_s =
+        m.legs[leg].stance ? m.gait.TimeToLiftoff(leg) + swing_s : m.gait.TimeToTouchdown(leg);
+    q.stance_duration_s = m.gait.stance_duration_s();
+    q.height_m = theta.body_height_m;
+    q.p_B_hip_xy_m = m.hip_xy_B[leg];
+    q.foot_radius_m = m.foot_radius_m[leg];
+    foothold[leg] = m.planner.Plan(q, *m.terrain);
+  }
+
+  // ---- NMPC, at its own rate.
+  if (m.last_solve_tick < 0 || m.tick - m.last_solve_tick >= m.steps_per_solve) {
+    NlpData& d = m.data;
+    d.x0 = trunk.x0;
+    d.x_ref.resize(N);
+    d.contacts.resize(N);
+    d.friction_coefficient = m.mu;
+    d.max_normal_force_N =
+        params_.max_normal_force_factor * m.model_mass_kg * solver_->nlp().params().gravity_W_mps2.norm();
+    // Reference: the command integrated along the horizon, the height
+    // command above the terrain under the footprint, a level trunk.
+    Eigen::Vector2d p_xy = trunk.x0.segment<2>(StateIndex::kPos);
+    double ground_prev = m.GroundReference(x.p_W_base_m.head<2>(), trunk.yaw);
+    for (int k = 0; k < N; ++k) {
+      const double t_node = (k + 1) * dt;
+      const double yaw_k = trunk.yaw + theta.omega_z_radps * t_node;
+      const Eigen::Vector2d v_xy = theta.v_x_mps * Eigen::Vector2d(std::cos(yaw_k), std::sin(yaw_k));
+      p_xy += v_xy * dt;
+      const double ground = m.GroundReference(p_xy - trunk.r_com_W.head<2>(), yaw_k);
+      State r = State::Zero();
+      r.segment<2>(StateIndex::kPos) = p_xy;
+      r(StateIndex::kPos + 2) = ground + theta.body_height_m + m.p_B_com.z();
+      r.segment<2>(StateIndex::kVel) = v_xy;
+      r(StateIndex::kVel + 2) = (ground - ground_prev) / dt;
+      r(StateIndex::kRpy + 2) = yaw_k;
+      r(StateIndex::kOmega + 2) = theta.omega_z_radps;
+      d.x_ref[k] = r;
+      ground_prev = ground;
+
+      // Contacts: a leg in the stance it is in now pushes where its foot is;
+      // a later stance pushes at its planned foothold.
+      const double t_stage = k * dt;
+      for (int leg = 0; leg < kNumLegs; ++leg) {
+        ContactNode& c = d.contacts[k][leg];
+        c.in_stance = m.gait.InStanceAfter(leg, t_stage);
+        const bool current_stance = m.legs[leg].stance && m.gait.TimeToLiftoff(leg) > t_stage;
+        if (current_stance) {
+          const Eigen::Vector3d& p = legs.p_W_foot[leg];
+          c.n_W = m.terrain->NormalAt(p.x(), p.y());
+          c.p_W_foot = p - m.foot_radius_m[leg] * c.n_W;
+        } else {
+          c.n_W = foothold[leg].n_W;
+          c.p_W_foot = foothold[leg].p_W_ground_m;
+        }
+        c.t1_W = TangentAlong(c.n_W, yaw_k);
+      }
+    }
+    const double elapsed = m.last_solve_tick < 0 ? 0.0 : (m.tick - m.last_solve_tick) * m.dt_sim_s;
+    const SolveOutcome out = solver_->Solve(d, elapsed);
+    m.last_solve_tick = m.tick;
+    SolveRecord rec;
+    rec.t_s = x.t_s;
+    rec.status = out.status;
+    rec.converged = out.converged;
+    rec.used_fallback = out.used_fallback;
+    rec.iterations = out.iterations;
+    rec.solve_time_ms = out.solve_time_ms;
+    rec.cost = out.cost;
+    rec.constraint_violation = out.constraint_violation;
+    m.records.push_back(rec);
+    if (observer_) observer_(d, out);
+  }
+
+  // ---- Torques: planned forces for stance legs, the swing spline for the others.
+  const int stage = std::clamp(static_cast<int>((m.tick - m.last_solve_tick) * m.dt_sim_s / dt + 1e-9), 0, N - 1);
+  Eigen::VectorXd tau = Eigen::VectorXd::Zero(robot.num_joints());
+  const Eigen::Matrix3d& R_WB = trunk.R_WB;
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    Eigen::Vector3d tau_leg;
+    snapshot_.stance[leg] = m.legs[leg].stance;
+    snapshot_.foothold_W[leg] = foothold[leg].p_W_foot_m;
+    if (m.legs[leg].stance) {
+      Eigen::Vector3d f = solver_->PlannedForceW(stage, leg);
+      // A leg that touched down since the solve was planned as swing for
+      // this stage; the plan's next stage has it in stance.
+      if (f.isZero(0.0) && stage + 1 < N) f = solver_->PlannedForceW(stage + 1, leg);
+      tau_leg = StanceTorque(legs.J_B[leg], R_WB, f);
+      snapshot_.force_W[leg] = f;
+    } else {
+      const SwingSample s = SwingTrajectory(m.legs[leg].p_W_liftoff, foothold[leg].p_W_foot_m, swing_height, swing_s,
+                                            m.gait.SwingProgress(leg));
+      // The spline is in the world; the leg tracks it relative to the trunk.
+      const Eigen::Vector3d r_W = s.p_m - x.p_W_base_m;
+      const Eigen::Vector3d p_des_B = R_WB.transpose() * r_W;
+      const Eigen::Vector3d v_des_B = R_WB.transpose() * (s.v_mps - x.v_W_base_mps - x.w_W_base_radps.cross(r_W));
+      const Eigen::Vector3d a_des_B = R_WB.transpose() * s.a_mps2;
+      tau_leg = SwingTorque(legs.J_B[leg], legs.p_B_foot[leg], legs.J_B[leg] * legs.qd[leg], p_des_B, v_des_B,
+                            a_des_B, params_.swing);
+      snapshot_.swing_target_W[leg] = s.p_m;
+      snapshot_.force_W[leg].setZero();
+    }
+    for (int j = 0; j < 3; ++j) tau(m.joint_index[leg][j]) = tau_leg(j);
+  }
+  snapshot_.srb_state = trunk.x0;
+  ++m.tick;
+
+  JointTorques u;
+  u.tau_Nm = m.guard.Apply(tau, x.q_rad, x.qd_radps);
+  return u;
+}
+
+std::vector<SolveRecord> NmpcController::DoTakeSolveRecords() {
+  std::vector<SolveRecord> out;
+  out.swap(impl_->records);
+  return out;
+}
+
+}  // namespace tracer::nmpc

@@ -1,0 +1,89 @@
+// A representative subset of issue 4's closed-loop checks, short enough for
+// every ctest run. The full grids are in nmpc_closed_loop_grid.cc.
+
+#include <gtest/gtest.h>
+
+#include "closed_loop_cases.h"
+
+namespace tracer::nmpc {
+namespace {
+
+using testing::ExpectTracksOnFlatGround;
+using testing::ExpectWalksOnRoughTerrain;
+using testing::Flat;
+using testing::Robot;
+using testing::Rough;
+
+TEST(NmpcClosedLoopTest, TracksATurningCommandOnFlatGround) {
+  ExpectTracksOnFlatGround("go2", 0.3, 0.5, 0.24, /*duration_s=*/5.0);
+}
+
+TEST(NmpcClosedLoopTest, StandsStillAtTheTallHeight) { ExpectTracksOnFlatGround("go2", 0.0, 0.0, 0.28, 4.0); }
+
+TEST(NmpcClosedLoopTest, WalksThreeMetresOnRoughTerrain) { ExpectWalksOnRoughTerrain("go2", Rough(1)); }
+
+TEST(NmpcClosedLoopTest, WalksOnRoughTerrainWithFrictionHalf) {
+  ExpectWalksOnRoughTerrain("go2", Rough(2, /*friction=*/0.5), 1.5);
+}
+
+TEST(NmpcClosedLoopTest, WalksOnRoughTerrainWithAThreeKilogramPayload) {
+  ExpectWalksOnRoughTerrain("go2", Rough(3, 1.0, /*payload_kg=*/3.0), 1.5);
+}
+
+TEST(NmpcClosedLoopTest, AliengoWalksWithTheSameParameters) { ExpectWalksOnRoughTerrain("aliengo", Rough(4), 1.5); }
+
+TEST(NmpcClosedLoopTest, CrawlWalksOnFlatGround) {
+  NmpcParams p;
+  p.gait = "crawl";
+  WalkOptions w;
+  w.command.v_x_mps = 0.2;
+  w.duration_s = 4.0;
+  const WalkResult r = RunWalk(Robot("go2"), Flat(), p, w);
+  EXPECT_FALSE(r.fell) << r.fall_reason;
+  EXPECT_GT(r.distance_m, 0.5);
+}
+
+TEST(NmpcClosedLoopTest, MumpsRemainsSelectableAndWalks) {
+  NmpcParams p;
+  p.linear_solver = "mumps";
+  WalkOptions w;
+  w.command.v_x_mps = 0.3;
+  w.duration_s = 2.0;
+  const WalkResult r = RunWalk(Robot("go2"), Flat(), p, w);
+  EXPECT_FALSE(r.fell) << r.fall_reason;
+  EXPECT_GT(r.distance_m, 0.4);
+}
+
+TEST(NmpcClosedLoopTest, TheSameWalkTwiceGivesTheSameTrajectory) {
+  WalkOptions w;
+  w.command.v_x_mps = 0.3;
+  w.command.omega_z_radps = 0.2;
+  w.duration_s = 1.5;
+  const WalkResult a = RunWalk(Robot("go2"), Rough(5), {}, w);
+  const WalkResult b = RunWalk(Robot("go2"), Rough(5), {}, w);
+  ASSERT_EQ(a.solves.size(), b.solves.size());
+  EXPECT_EQ(a.distance_m, b.distance_m);
+  for (std::size_t i = 0; i < a.solves.size(); ++i) {
+    EXPECT_EQ(a.solves[i].iterations, b.solves[i].iterations) << i;
+    EXPECT_EQ(a.solves[i].cost, b.solves[i].cost) << i;
+  }
+}
+
+TEST(NmpcBenchTest, ReportsSaneStatisticsOnAShortWalk) {
+  const NmpcBenchResult r = RunNmpcBench(Robot("go2"), {}, /*walk_s=*/1.0, /*repeats=*/1);
+  EXPECT_GT(r.solves, 40);
+  EXPECT_GT(r.median_ms, 0.0);
+  EXPECT_GE(r.p99_ms, r.median_ms);
+  EXPECT_GT(r.median_cpu_ms, 0.0);
+  EXPECT_GE(r.p99_cpu_ms, r.median_cpu_ms);
+  EXPECT_GT(r.mean_iterations, 0.5);
+  EXPECT_GE(r.converged_fraction, 0.99);
+  EXPECT_NEAR(r.horizon_s, 0.24, 1e-12);
+  const ClosedLoopBenchResult c = RunClosedLoopBench(Robot("go2"), {}, /*sim_s=*/1.0);
+  EXPECT_FALSE(c.fell);
+  EXPECT_NEAR(c.mpc_hz, 50.0, 1.0);
+  EXPECT_GT(c.realtime_factor, 0.0);
+}
+
+}  // namespace
+}  // namespace tracer::nmpc
