@@ -43,12 +43,16 @@ void AddReportCommand(CLI::App& app, Action& action) {
 
   auto* t1 = report->add_subcommand("table1", "Table I: interface-level comparison, sign tests, per-context values");
   auto a = std::make_shared<ReportArgs>();
-  AddCommon(t1, a, {"md", "csv", "json"});
+  AddCommon(t1, a, {"md", "html", "csv", "json"});
   t1->callback([&action, a] {
     action = [a]() -> int {
       auto store = ResultStore::Open(a->db, ResultStore::Access::kReadOnly);
       const analysis::Table1 t = analysis::ComputeTable1(*store, a->experiment);
-      if (a->format == "csv") Emit(*a, "table1.csv", analysis::RenderTable1Csv(t));
+      if (a->format == "html") {
+        // The self-contained page of `report all` (Table I with its figures).
+        const analysis::ReportData data = analysis::LoadReportData(*store, a->experiment);
+        Emit(*a, "table1.html", analysis::RenderReportHtml(data, analysis::BuildFigures(data), a->db));
+      } else if (a->format == "csv") Emit(*a, "table1.csv", analysis::RenderTable1Csv(t));
       else if (a->format == "json") Emit(*a, "table1.json", analysis::RenderTable1Json(t) + "\n");
       else Emit(*a, "table1.md", analysis::RenderTable1Markdown(t));
       return 0;

@@ -21,5 +21,6 @@ void AddReportCommand(CLI::App& app, Action& action);
 void AddTrainCommand(CLI::App& app, Action& action);
 void AddBaselineCommand(CLI::App& app, Action& action);
 void AddMergeCommand(CLI::App& app, Action& action);
+void AddSubmitCommand(CLI::App&, Action&);
 
 }  // namespace tracer::cli

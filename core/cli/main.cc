@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   tracer::cli::AddTrainCommand(app, action);
   tracer::cli::AddBaselineCommand(app, action);
   tracer::cli::AddMergeCommand(app, action);
+  tracer::cli::AddSubmitCommand(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
