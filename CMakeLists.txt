@@ -18,6 +18,7 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(TRACER_PLUGIN_OUTPUT_DIR ${CMAKE_BINARY_DIR}/plugins)
 
 option(TRACER_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(TRACER_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only; implies ASan + UBSan)" OFF)
 option(TRACER_BUILD_TESTS "Build the test suite" ON)
 
 add_compile_options(-Wall -Wextra)
@@ -26,9 +27,22 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
   # `"literal" + std::string` (GCC bug 105651, fixed in 13).
   add_compile_options(-Wno-restrict)
 endif()
-if(TRACER_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+if(TRACER_SANITIZE OR TRACER_FUZZ)
+  # Any UBSan report fails the process (and so the test), like an ASan report.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # GCC 12-14 report false -Wmaybe-uninitialized inside libstdc++'s <regex>
+    # under -fsanitize=address (GCC bug 105616).
+    add_compile_options(-Wno-maybe-uninitialized)
+  endif()
+endif()
+if(TRACER_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "TRACER_FUZZ=ON needs clang: configure with -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  # Coverage instrumentation everywhere; only the fuzz targets link libFuzzer.
+  add_compile_options(-fsanitize=fuzzer-no-link -g)
 endif()
 
 include(GNUInstallDirs)

@@ -11,10 +11,11 @@ namespace tracer::cli {
 void AddTrainCommand(CLI::App& app, Action& action) {
   auto* cmd = app.add_subcommand("train", "Train the beta-conditioned high-level policy (ARS) on training contexts");
   struct Args {
-    std::string spec, db, checkpoints;
+    std::string spec, db, checkpoints, shard_dir;
     std::vector<std::string> sets;
     int jobs = static_cast<int>(::sysconf(_SC_NPROCESSORS_ONLN));
-    bool resume = false, quiet = false;
+    int task_index = -1, task_count = 0;
+    bool resume = false, quiet = false, gather = false;
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("SPEC", a->spec, "Training spec (JSON)")->required();
@@ -24,6 +25,18 @@ void AddTrainCommand(CLI::App& app, Action& action) {
   cmd->add_flag("--resume", a->resume, "Continue from the checkpoint");
   cmd->add_option("--set", a->sets, "Override a spec value before validation: a.b.0.c=VALUE");
   cmd->add_flag("-q,--quiet", a->quiet, "No progress on stderr");
+  auto* index = cmd->add_option("--task-index", a->task_index,
+                                "Sharded ARS: evaluate only this task's rollouts (index % N == I) of the next "
+                                "iteration and write them to --shard-dir; no update")
+                    ->check(CLI::NonNegativeNumber);
+  auto* count = cmd->add_option("--task-count", a->task_count, "Number of tasks N of a sharded iteration")
+                    ->check(CLI::PositiveNumber);
+  auto* gather = cmd->add_flag("--gather", a->gather,
+                               "Sharded ARS: read the N task results of the next iteration and apply the update");
+  cmd->add_option("--shard-dir", a->shard_dir, "Where task results go (default <checkpoints>/shards)");
+  index->needs(count)->excludes(gather);
+  gather->needs(count);
+  count->excludes("--resume");
   cmd->callback([&action, a] {
     action = [a]() -> int {
       PluginRegistry registry;
@@ -43,11 +56,33 @@ void AddTrainCommand(CLI::App& app, Action& action) {
                                                   : std::filesystem::path(a->checkpoints);
       run.jobs = a->jobs;
       run.resume = a->resume;
+      run.task_count = std::max(1, a->task_count);
+      run.task_index = std::max(0, a->task_index);
+      run.shard_dir = a->shard_dir.empty() ? run.checkpoint_dir / "shards" : std::filesystem::path(a->shard_dir);
+      if (a->task_index >= 0 && a->task_index >= a->task_count) {
+        fmt::print(stderr, "error: --task-index {} is not below --task-count {}\n", a->task_index, a->task_count);
+        return 2;
+      }
       if (!a->quiet)
         run.on_progress = [](const learning::TrainProgress& p) {
           fmt::print(stderr, "[iteration {}/{}] mean return {:.3f}  max {:.3f}  falls {}/{}  elapsed {:.0f} s  eta {:.0f} s\n",
                      p.iteration, p.iterations, p.mean_return, p.max_return, p.falls, p.episodes, p.elapsed_s, p.eta_s);
         };
+      if (a->task_index >= 0) {
+        const learning::TrainSummary s = learning::EvaluateShard(spec, options, registry, run);
+        if (s.iterations_done >= options.iterations)
+          fmt::print("training already has {} iterations: nothing to evaluate\n", s.iterations_done);
+        else
+          fmt::print("evaluated task {} of {} of iteration {} in {:.1f} s; results in {}\n", run.task_index,
+                     run.task_count, s.iterations_done, s.wall_time_s, run.shard_dir.string());
+        return 0;
+      }
+      if (a->gather) {
+        const int done = learning::GatherShards(spec, options, registry, run).iterations_done;
+        fmt::print("{} iterations done; policy written to {}\n", done,
+                   (spec.dir / options.output).string());
+        return 0;
+      }
       const learning::TrainSummary s = learning::Train(spec, options, registry, run);
       fmt::print("trained {} iterations in {:.0f} s; policy written to {}\n", s.iterations_done, s.wall_time_s,
                  s.policy_file.string());

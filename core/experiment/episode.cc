@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 
 #include "core/common/check.h"
@@ -62,7 +63,49 @@ double Median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+std::string Format(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
+}
+
 }  // namespace
+
+std::string PhysicsViolation(const World& world, const PhysicsBounds& b) {
+  const RobotState x = world.TrueState();
+  const RobotModel& model = world.model();
+  const double v = x.v_W_base_mps.norm();
+  if (v > b.max_base_speed_mps)
+    return "exploding velocity: trunk at " + Format(v) + " m/s, bound " + Format(b.max_base_speed_mps) + " m/s";
+  const double w = x.w_W_base_radps.norm();
+  if (w > b.max_base_rate_radps)
+    return "exploding velocity: trunk turning at " + Format(w) + " rad/s, bound " + Format(b.max_base_rate_radps) +
+           " rad/s";
+  const Eigen::VectorXd limits = model.velocity_limits_radps();
+  for (int j = 0; j < static_cast<int>(x.qd_radps.size()); ++j) {
+    const double bound = std::max(b.min_joint_speed_radps, b.joint_speed_factor * limits[j]);
+    if (std::abs(x.qd_radps[j]) > bound)
+      return "exploding velocity: joint " + std::to_string(j) + " (" + model.joints()[j].name + ") at " +
+             Format(std::abs(x.qd_radps[j])) + " rad/s, bound " + Format(bound) + " rad/s";
+  }
+  const TerrainMap& terrain = world.terrain();
+  for (int leg = 0; leg < 4; ++leg) {
+    const Eigen::Vector3d& p = world.Feet()[leg].p_W_foot_m;
+    if (!terrain.Contains(p.x(), p.y())) continue;
+    const double depth = terrain.HeightAt(p.x(), p.y()) - (p.z() - model.foot_radius_m(leg));
+    if (depth > b.max_penetration_m)
+      return "interpenetration: foot " + model.leg(leg).name + " " + Format(depth) +
+             " m below the terrain surface, bound " + Format(b.max_penetration_m) + " m";
+  }
+  const Eigen::Vector3d& p = x.p_W_base_m;
+  if (terrain.Contains(p.x(), p.y())) {
+    const double depth = terrain.HeightAt(p.x(), p.y()) - p.z();
+    if (depth > b.max_penetration_m)
+      return "interpenetration: trunk origin " + Format(depth) + " m below the terrain surface, bound " +
+             Format(b.max_penetration_m) + " m";
+  }
+  return {};
+}
 
 std::int64_t EpisodeSeed(std::int64_t experiment_seed, const std::string& condition, const std::string& context,
                          int repeat) {
@@ -178,6 +221,13 @@ EpisodeRecord RunEpisode(const EpisodeInputs& in, const EpisodeLayers& layers) {
         world.Step(u);
         if (!world.state_finite()) {
           finish_failed("simulation: non-finite state (" + world.non_finite_reason() + ")", "failed");
+          ended = true;
+          break;
+        }
+        // Checked before the fall test: a blown-up simulation usually also
+        // "falls", and must not be recorded as an ordinary fall.
+        if (const std::string why = PhysicsViolation(world); !why.empty()) {
+          finish_failed("simulation: " + why + " at t = " + Format(world.time_s()) + " s", "failed");
           ended = true;
           break;
         }

@@ -33,6 +33,8 @@ struct EpisodeLayers {
   ExecutionLayer* execution = nullptr;
 };
 
+class World;
+
 struct EpisodeInputs {
   const RobotModel* robot = nullptr;
   TerrainContext context;
@@ -47,6 +49,28 @@ struct EpisodeInputs {
   /// process can say which layer a crashed worker was in.
   char* stage_slot = nullptr;
 };
+
+/// Generous bounds on the physical state, checked after every physics step.
+/// A real quadruped never comes near them (the Go2's joints are limited to
+/// 16-30 rad/s, a trunk falling from standing height reaches ~3 m/s); beyond
+/// them the simulation has blown up (absurd torques or contact parameters)
+/// and the episode's numbers mean nothing, so it ends as `failed` with the
+/// reason (docs/reliability.md).
+struct PhysicsBounds {
+  double max_base_speed_mps = 50.0;      ///< |v| of the trunk origin
+  double max_base_rate_radps = 200.0;    ///< |ω| of the trunk
+  /// Joint j: max(min_joint_speed_radps, joint_speed_factor × its URDF velocity limit).
+  double min_joint_speed_radps = 200.0;
+  double joint_speed_factor = 10.0;
+  /// Interpenetration: the lowest point of a foot sphere, or the trunk
+  /// origin, this far below the terrain surface (only where there is terrain:
+  /// off the grid there is no ground to penetrate).
+  double max_penetration_m = 0.05;
+};
+
+/// Empty when the world's true state is within `bounds`; else what is not,
+/// e.g. "exploding velocity: joint 2 (FL_calf_joint) at 812 rad/s, bound 200 rad/s".
+std::string PhysicsViolation(const World& world, const PhysicsBounds& bounds = {});
 
 /// Runs one episode. Returns the record without database ids. The layers
 /// must be configured (VisitParams + Configure); Reset is called here.

@@ -205,8 +205,11 @@ std::string DescribeExit(int status) {
 
 class WorkerPool {
  public:
-  WorkerPool(int jobs, EpisodeFactory& factory, const std::vector<Trial>& trials, double budget_s)
-      : factory_(factory), trials_(trials), budget_s_(budget_s) {
+  /// `still_to_run(i)` is asked before trial i is handed to a worker; false
+  /// drops it (another run writing the same database stored it meanwhile).
+  WorkerPool(int jobs, EpisodeFactory& factory, const std::vector<Trial>& trials, double budget_s,
+             std::function<bool(int)> still_to_run)
+      : factory_(factory), trials_(trials), budget_s_(budget_s), still_to_run_(std::move(still_to_run)) {
     const std::size_t bytes = static_cast<std::size_t>(jobs) * kStageSlotSize;
     void* mem = ::mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
     TRACER_CHECK_MSG(mem != MAP_FAILED, "mmap of worker stage slots failed: " << std::strerror(errno));
@@ -218,16 +221,23 @@ class WorkerPool {
   }
 
   ~WorkerPool() {
-    for (Worker& w : workers_) Stop(w);
+    // Run returns only when every worker is idle; a busy worker here means
+    // Run is unwinding (the writer failed, e.g. disk full): kill it instead
+    // of waiting for its episode to finish, whose result would be lost anyway.
+    for (Worker& w : workers_) {
+      if (w.pid >= 0 && w.trial >= 0) ::kill(w.pid, SIGKILL);
+      Stop(w);
+    }
     ::munmap(slots_, slots_bytes_);
   }
 
   /// Runs every trial index in `queue`; `on_result` gets (trial index, record).
   void Run(std::deque<int> queue, const std::function<void(int, EpisodeRecord)>& on_result) {
+    int next = -1;
     for (Worker& w : workers_)
-      if (!queue.empty()) {
+      if (Next(queue, next)) {
         Spawn(w);
-        Assign(w, queue);
+        Assign(w, next);
       }
     for (;;) {
       std::vector<pollfd> fds;
@@ -246,9 +256,9 @@ class WorkerPool {
           if (!Receive(w)) {
             on_result(w.trial, CrashRecord(w));
             w.trial = -1;
-            if (!queue.empty()) {
+            if (Next(queue, next)) {
               Spawn(w);
-              Assign(w, queue);
+              Assign(w, next);
             }
             continue;
           }
@@ -257,7 +267,7 @@ class WorkerPool {
             EpisodeRecord rec = DecodeEpisode(TakeMessage(w));
             w.trial = -1;
             on_result(trial, std::move(rec));
-            if (!queue.empty()) Assign(w, queue);
+            if (Next(queue, next)) Assign(w, next);
           }
         }
         // Watchdog: a plugin that hangs cannot check the clock itself.
@@ -301,9 +311,21 @@ class WorkerPool {
     w.pid = -1;
   }
 
-  void Assign(Worker& w, std::deque<int>& queue) {
-    w.trial = queue.front();
-    queue.pop_front();
+  // Pops the next trial that is still to run; false when none is left.
+  bool Next(std::deque<int>& queue, int& out) {
+    while (!queue.empty()) {
+      const int i = queue.front();
+      queue.pop_front();
+      if (!still_to_run_ || still_to_run_(i)) {
+        out = i;
+        return true;
+      }
+    }
+    return false;
+  }
+
+  void Assign(Worker& w, int trial) {
+    w.trial = trial;
     w.started = Clock::now();
     w.killed_for_budget = false;
     w.inbox.clear();
@@ -364,6 +386,7 @@ class WorkerPool {
   EpisodeFactory& factory_;
   const std::vector<Trial>& trials_;
   double budget_s_;
+  std::function<bool(int)> still_to_run_;
   std::vector<Worker> workers_;
   char* slots_ = nullptr;
   std::size_t slots_bytes_ = 0;
@@ -486,6 +509,21 @@ RunSummary RunSweep(const ExperimentSpec& spec, PluginRegistry& registry, const 
   progress.to_run = static_cast<int>(queue.size());
   const auto start = Clock::now();
 
+  auto trial_name = [&](const Trial& t) {
+    return spec.conditions[t.condition].name + "/" + spec.contexts[t.context].name + "#" + std::to_string(t.repeat);
+  };
+  // Another run may be writing this database at once (docs/reliability.md):
+  // a trial it stored since `done` was read is not run again.
+  auto still_to_run = [&](int trial_index) {
+    const Trial& t = trials.at(static_cast<std::size_t>(trial_index));
+    if (!store->HasEpisode(ids->experiment_id, ids->condition_id.at(spec.conditions[t.condition].name),
+                           ids->context_id.at(spec.contexts[t.context].name), t.repeat))
+      return true;
+    ++summary.skipped;
+    --progress.to_run;
+    return false;
+  };
+
   auto on_result = [&](int trial_index, EpisodeRecord rec) {
     const Trial& t = trials.at(static_cast<std::size_t>(trial_index));
     rec.episode_id = DeterministicEpisodeId(ids->experiment_id, t.index);
@@ -494,8 +532,22 @@ RunSummary RunSweep(const ExperimentSpec& spec, PluginRegistry& registry, const 
     rec.context_id = ids->context_id.at(spec.contexts[t.context].name);
     rec.repeat_index = t.repeat;
     const auto write_start = Clock::now();
-    store->WriteEpisode(rec);
+    std::int64_t written = 0;
+    try {
+      written = store->WriteEpisode(rec, ResultStore::IfStored::kSkip);
+    } catch (const StoreError& e) {
+      // The transaction rolled back: nothing of this episode is stored and
+      // every episode committed before is intact.
+      throw StoreError(std::string(e.what()) + "\n  while storing episode " + trial_name(t) +
+                       ": nothing of it was written; the episodes stored before (" + std::to_string(summary.ran) +
+                       " by this run) are intact. Fix the cause (e.g. free disk space) and rerun with --resume.");
+    }
     summary.write_time_s += std::chrono::duration<double>(Clock::now() - write_start).count();
+    if (written == 0) {  // another run stored it while this one ran it: identical rows, keep theirs
+      ++summary.skipped;
+      --progress.to_run;
+      return;
+    }
     summary.episode_wall_time_s += rec.wall_time_s;
     ++summary.ran;
     if (rec.status != "done") ++summary.failed;
@@ -503,8 +555,7 @@ RunSummary RunSweep(const ExperimentSpec& spec, PluginRegistry& registry, const 
     progress.failed = summary.failed;
     progress.elapsed_s = std::chrono::duration<double>(Clock::now() - start).count();
     progress.eta_s = progress.elapsed_s / progress.finished * (progress.to_run - progress.finished);
-    progress.last = spec.conditions[t.condition].name + "/" + spec.contexts[t.context].name + "#" +
-                    std::to_string(t.repeat) + " " + ToString(rec.result.outcome) +
+    progress.last = trial_name(t) + " " + ToString(rec.result.outcome) +
                     (rec.status != "done" ? " (" + rec.status + ": " + rec.result.failure_reason + ")" : "");
     if (options.on_progress) options.on_progress(progress);
   };
@@ -514,20 +565,24 @@ RunSummary RunSweep(const ExperimentSpec& spec, PluginRegistry& registry, const 
     while (!queue.empty()) {
       const int i = queue.front();
       queue.pop_front();
-      on_result(i, factory.Run(trials[static_cast<std::size_t>(i)], slot, options.episode_budget_s));
+      if (still_to_run(i))
+        on_result(i, factory.Run(trials[static_cast<std::size_t>(i)], slot, options.episode_budget_s));
     }
   } else {
     // A worker that dies must not take the writer with it through SIGPIPE.
-    struct sigaction ignore {};
-    ignore.sa_handler = SIG_IGN;
-    struct sigaction previous {};
-    ::sigaction(SIGPIPE, &ignore, &previous);
-    {
-      const int jobs = std::min<int>(options.jobs, std::max<int>(1, static_cast<int>(queue.size())));
-      WorkerPool pool(jobs, factory, trials, options.episode_budget_s);
-      pool.Run(queue, on_result);
-    }
-    ::sigaction(SIGPIPE, &previous, nullptr);
+    // Restored also when the writer fails (RAII).
+    struct IgnoreSigpipe {
+      struct sigaction previous {};
+      IgnoreSigpipe() {
+        struct sigaction ignore {};
+        ignore.sa_handler = SIG_IGN;
+        ::sigaction(SIGPIPE, &ignore, &previous);
+      }
+      ~IgnoreSigpipe() { ::sigaction(SIGPIPE, &previous, nullptr); }
+    } ignore_sigpipe;
+    const int jobs = std::min<int>(options.jobs, std::max<int>(1, static_cast<int>(queue.size())));
+    WorkerPool pool(jobs, factory, trials, options.episode_budget_s, still_to_run);
+    pool.Run(queue, on_result);
   }
   summary.wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();
   return summary;

@@ -294,6 +294,15 @@ void SpecParser::Parse(const json& doc, ExperimentSpec& spec) {
   }
 }
 
+bool IsUtf8(const std::string& s) {
+  try {
+    (void)json(s).dump();
+    return true;
+  } catch (const json::type_error&) {
+    return false;
+  }
+}
+
 }  // namespace
 
 void ApplyOverrides(json& doc, const std::vector<std::string>& overrides, const std::string& file,
@@ -306,6 +315,14 @@ void ApplyOverrides(json& doc, const std::vector<std::string>& overrides, const 
     }
     const std::string path = o.substr(0, eq);
     const std::string text = o.substr(eq + 1);
+    // A key or string that is not UTF-8 would make every later dump() of the
+    // document throw json::type_error (found by tests/fuzz/fuzz_spec_parser.cc).
+    if (!IsUtf8(o)) {
+      const std::string shown = json(o).dump(-1, ' ', false, json::error_handler_t::replace);  // quoted
+      issues->push_back({file, "--set " + shown.substr(1, shown.size() - 2), "an override in UTF-8 text",
+                         "bytes that are not UTF-8", {}});
+      continue;
+    }
     json value = json::parse(text, nullptr, /*allow_exceptions=*/false);
     if (value.is_discarded()) value = text;  // not JSON: a plain string
 
@@ -325,7 +342,9 @@ void ApplyOverrides(json& doc, const std::vector<std::string>& overrides, const 
         break;
       }
       if (node->is_array()) {
-        const bool numeric = tok.find_first_not_of("0123456789") == std::string::npos;
+        // At most 9 digits: std::stoul throws out_of_range beyond 2^64, and
+        // no spec has 10^9 items.
+        const bool numeric = tok.find_first_not_of("0123456789") == std::string::npos && tok.size() <= 9;
         if (!numeric || std::stoul(tok) >= node->size()) {
           issues->push_back({file, pointer + "/" + tok,
                              "an index below " + std::to_string(node->size()) + " (--set " + path + ")",
@@ -356,13 +375,21 @@ ExperimentSpec LoadSpec(const fs::path& file, const std::vector<std::string>& ov
   if (!in) throw InputError(file.string() + ": cannot read spec file (does it exist?)");
   std::stringstream buf;
   buf << in.rdbuf();
-  const std::string text = buf.str();
+  return LoadSpecText(buf.str(), file, overrides, registry, kind);
+}
+
+ExperimentSpec LoadSpecText(const std::string& text, const fs::path& file, const std::vector<std::string>& overrides,
+                            PluginRegistry& registry, SpecKind kind) {
   json doc;
   try {
     doc = json::parse(text);
   } catch (const json::parse_error& e) {
     throw InputError(file.string() + ": not valid JSON at " + LineColumn(text, e.byte ? e.byte - 1 : 0) + ": " +
                      e.what());
+  } catch (const json::exception& e) {
+    // E.g. out_of_range 406 for 1e999 (found by tests/fuzz/fuzz_spec_parser.cc):
+    // not a parse_error, and it escaped as an "internal error".
+    throw InputError(file.string() + ": not valid JSON: " + e.what());
   }
 
   ExperimentSpec spec;

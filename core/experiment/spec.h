@@ -99,6 +99,14 @@ enum class SpecKind { kExperiment, kTraining };
 ExperimentSpec LoadSpec(const std::filesystem::path& file, const std::vector<std::string>& overrides,
                         PluginRegistry& registry, SpecKind kind = SpecKind::kExperiment);
 
+/// LoadSpec of a document already in memory (`text`), as if read from
+/// `file`: messages name `file` and relative paths (robot, policy files,
+/// plugin paths) resolve against its folder; `file` itself is never read.
+/// The entry point of the spec-parser fuzz target (tests/fuzz).
+ExperimentSpec LoadSpecText(const std::string& text, const std::filesystem::path& file,
+                            const std::vector<std::string>& overrides, PluginRegistry& registry,
+                            SpecKind kind = SpecKind::kExperiment);
+
 /// kTraining when the file's top-level object has a "training" key, else
 /// kExperiment (also for unreadable files: LoadSpec then reports the problem).
 SpecKind DetectSpecKind(const std::filesystem::path& file);

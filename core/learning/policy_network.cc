@@ -1,6 +1,7 @@
 #include "core/learning/policy_network.h"
 
 #include <cmath>
+#include <cstdint>
 #include <fstream>
 #include <sstream>
 
@@ -97,10 +98,28 @@ PolicyNetwork PolicyNetwork::FromJson(const json& j, const std::string& file) {
   const json& hidden = r.At(j, "hidden", "");
   if (!hidden.is_array()) r.Fail("/hidden", "an array of layer widths", hidden);
   std::vector<int> widths;
+  // Read as int64: get<int>() would wrap 2^32 + 5 to an accepted 5.
   for (std::size_t i = 0; i < hidden.size(); ++i) {
-    if (!hidden[i].is_number_integer() || hidden[i].get<int>() < 1 || hidden[i].get<int>() > 4096)
+    if (!hidden[i].is_number_integer() || hidden[i].get<std::int64_t>() < 1 || hidden[i].get<std::int64_t>() > 4096)
       r.Fail("/hidden/" + std::to_string(i), "a width in [1, 4096]", hidden[i]);
-    widths.push_back(hidden[i].get<int>());
+    widths.push_back(static_cast<int>(hidden[i].get<std::int64_t>()));
+  }
+  // The network is allocated before its weights are read: bound its size
+  // first, so that a short file ("hidden": [4096, 4096, ...]) is an error,
+  // not gigabytes of zeros (docs/reliability.md, "Fuzzing").
+  {
+    constexpr double kMaxParameters = 1 << 24;
+    double n = 0, previous = kNumFeatures;
+    for (int w : widths) {
+      n += previous * w + w;
+      previous = w;
+    }
+    n += previous * 3 + 3;
+    if (n > kMaxParameters)
+      r.Fail("/hidden",
+             "layer widths giving at most 16777216 parameters (found " +
+                 std::to_string(static_cast<long long>(n)) + ")",
+             hidden);
   }
   const json& features = r.At(j, "features", "");
   if (features != json(FeatureNames())) r.Fail("/features", "the " + std::to_string(kNumFeatures) + " feature names of this build", features);

@@ -42,6 +42,10 @@ void TrainingOptions::VisitParams(ParamVisitor& v) {
   v.Visit({"hidden_width", "", "width of the tanh hidden layer; 0 = a linear policy", 0, 1024}, hidden_width);
   v.Visit({"seed", "", "training seed (perturbations, contexts, beta draws)", 0, 9.0e15}, seed);
   v.Visit({.name = "output", .unit = "", .description = "policy file written, relative to the spec"}, output, {});
+  v.Visit({.name = "objective",
+           .unit = "",
+           .description = "episode score: mean_cost = -N_max beta.Cbar - sum C_aux (N_max = timeout/dt_decision); sum = sum_t r_t"},
+          objective, {"mean_cost", "sum"});
 }
 
 TrainingOptions ParseTrainingOptions(const ExperimentSpec& spec) {
@@ -113,10 +117,34 @@ std::array<double, 3> DrawBeta(SplitMix64& rng, int episode) {
   return {e[0] / s, e[1] / s, 1.0 - e[0] / s - e[1] / s};
 }
 
+}  // namespace
+
+double EpisodeScore(const std::vector<DecisionRecord>& decisions, const std::array<double, 3>& beta,
+                    const std::string& objective, double horizon_decisions) {
+  if (decisions.empty()) return 0.0;
+  double score = 0.0;
+  if (objective == "sum") {
+    for (const DecisionRecord& d : decisions) score += d.costs.reward;
+    return score;
+  }
+  double c_m = 0, c_s = 0, c_e = 0;
+  for (const DecisionRecord& d : decisions) {
+    c_m += d.costs.c_motion;
+    c_s += d.costs.c_stability;
+    c_e += d.costs.c_energy;
+    score -= d.costs.c_aux;
+  }
+  const double n = static_cast<double>(decisions.size());
+  return score - horizon_decisions * (beta[0] * c_m + beta[1] * c_s + beta[2] * c_e) / n;
+}
+
+namespace {
+
 class RolloutRunner {
  public:
-  RolloutRunner(const ExperimentSpec& spec, PluginRegistry& registry, const RobotModel& robot, double budget_s)
-      : spec_(spec), registry_(registry), robot_(robot), budget_s_(budget_s) {
+  RolloutRunner(const ExperimentSpec& spec, PluginRegistry& registry, const RobotModel& robot, double budget_s,
+                std::string objective)
+      : spec_(spec), registry_(registry), robot_(robot), budget_s_(budget_s), objective_(std::move(objective)) {
     config_.robot = &robot_;
     config_.dt_sim_s = spec.timing.dt_sim_s;
     config_.dt_decision_s = spec.timing.dt_decision_s;
@@ -148,7 +176,8 @@ class RolloutRunner {
       in.seed = r.seed;
       in.wall_budget_s = budget_s_;
       const EpisodeRecord rec = RunEpisode(in, {&objective, interaction.get(), &strategy, execution.get()});
-      for (const DecisionRecord& d : rec.decisions) out.episode_return += d.costs.reward;
+      out.episode_return = EpisodeScore(rec.decisions, r.beta, objective_,
+                                        std::ceil(spec_.task.timeout_s / spec_.timing.dt_decision_s - 1e-9));
       out.fell = rec.result.outcome == EpisodeOutcome::kFall;
       out.failed = rec.status != "done";
       if (out.failed) out.episode_return -= spec_.metrics.fall_penalty;  // never reward a crash
@@ -164,6 +193,7 @@ class RolloutRunner {
   PluginRegistry& registry_;
   const RobotModel& robot_;
   double budget_s_;
+  std::string objective_;
   LayerConfig config_;
 };
 
@@ -255,6 +285,21 @@ json StatsJson(const RunningStats& s) {
           {"m2", std::vector<double>(s.m2.data(), s.m2.data() + s.m2.size())}};
 }
 
+// Throws json::exception on a missing or mistyped field, InputError on a
+// vector of the wrong length (`file` names where it came from).
+RunningStats StatsFromJson(const json& j, const std::string& file) {
+  RunningStats s(kNumFeatures);
+  s.count = j.at("count").get<double>();
+  const auto mean = j.at("mean").get<std::vector<double>>();
+  const auto m2 = j.at("m2").get<std::vector<double>>();
+  if (mean.size() != kNumFeatures || m2.size() != kNumFeatures)
+    throw InputError(file + ": observation statistics of " + std::to_string(mean.size()) + " features; expected " +
+                     std::to_string(kNumFeatures));
+  s.mean = Eigen::Map<const Eigen::VectorXd>(mean.data(), kNumFeatures);
+  s.m2 = Eigen::Map<const Eigen::VectorXd>(m2.data(), kNumFeatures);
+  return s;
+}
+
 void WriteAtomically(const fs::path& file, const std::string& text) {
   fs::create_directories(file.parent_path());
   const fs::path tmp = file.string() + ".tmp";
@@ -275,139 +320,331 @@ std::string MachineDescription() {
 
 }  // namespace
 
-TrainSummary Train(const ExperimentSpec& spec, const TrainingOptions& o, PluginRegistry& registry,
-                   const TrainRunOptions& run) {
-  const auto start = Clock::now();
-  // A run is identified by its spec without training.iterations, so that a
-  // finished run can be extended with --resume --set training.iterations=N.
-  json identity = spec.effective;
-  if (identity.contains("training")) identity["training"].erase("iterations");
-  const std::string run_key = Sha256Hex(identity.dump());
-  if (!run.db.parent_path().empty()) fs::create_directories(run.db.parent_path());
-  const RobotModel robot = RobotModel::FromUrdfFile(spec.robot);
-  RolloutRunner runner(spec, registry, robot, run.episode_budget_s);
+namespace {
 
-  PolicyNetwork net(o.hidden_width > 0 ? std::vector<int>{static_cast<int>(o.hidden_width)} : std::vector<int>{},
-                    ActionBounds{});
-  RunningStats stats(kNumFeatures);
-  int first_iteration = 0;
+// The trainer's state between iterations: what checkpoint.json holds.
+struct TrainerState {
+  PolicyNetwork net;
+  RunningStats stats{kNumFeatures};
+  int iterations_done = 0;
   double previous_wall_s = 0.0;
-  const fs::path checkpoint = run.checkpoint_dir / "checkpoint.json";
-  if (run.resume && fs::exists(checkpoint)) {
-    const json c = json::parse(std::ifstream(checkpoint));
-    if (c.at("spec_hash") != run_key)
-      throw InputError(checkpoint.string() + ": checkpoint of another spec (hash " +
-                       c.at("spec_hash").get<std::string>().substr(0, 12) + "); expected " + run_key.substr(0, 12));
-    net = PolicyNetwork::FromJson(c.at("policy"), checkpoint.string());
-    stats.count = c.at("stats").at("count").get<double>();
-    stats.mean = Eigen::Map<const Eigen::VectorXd>(c["stats"]["mean"].get<std::vector<double>>().data(), kNumFeatures);
-    stats.m2 = Eigen::Map<const Eigen::VectorXd>(c["stats"]["m2"].get<std::vector<double>>().data(), kNumFeatures);
-    first_iteration = c.at("iterations_done").get<int>();
-    previous_wall_s = c.value("wall_time_s", 0.0);
+};
+
+// One ARS iteration's rollouts, all derived from (seed, iteration).
+struct IterationPlan {
+  int iteration = 0;
+  ArsBatch batch;
+  std::vector<PolicyNetwork> nets;  ///< [θ, θ+νδ_0, θ−νδ_0, θ+νδ_1, ...]
+  std::vector<Rollout> rollouts;
+};
+
+// Everything one training run shares across its iterations (or across the
+// shard and gather invocations of one iteration).
+class ArsTraining {
+ public:
+  ArsTraining(const ExperimentSpec& spec, const TrainingOptions& o, PluginRegistry& registry,
+              const TrainRunOptions& run)
+      : spec_(spec), o_(o), run_(run), robot_(RobotModel::FromUrdfFile(spec.robot)),
+        runner_(spec, registry, robot_, run.episode_budget_s, o.objective),
+        ars_{static_cast<int>(o.directions), static_cast<int>(o.top_directions), o.step_size, o.noise} {
+    // A run is identified by its spec without training.iterations, so that a
+    // finished run can be extended with --resume --set training.iterations=N.
+    json identity = spec.effective;
+    if (identity.contains("training")) identity["training"].erase("iterations");
+    run_key_ = Sha256Hex(identity.dump());
+    checkpoint_ = run.checkpoint_dir / "checkpoint.json";
   }
 
-  auto store = ResultStore::Open(run.db, ResultStore::Access::kReadWrite);
-  ParamLister lister;
-  TrainingOptions copy = o;
-  copy.VisitParams(lister);
-  json options_json = json::object();
-  for (const auto& e : lister.entries()) options_json[e.path] = json::parse(e.value);
-#ifdef TRACER_GIT_COMMIT
-  const std::string commit = TRACER_GIT_COMMIT;
-#else
-  const std::string commit = "unknown";
-#endif
-  const std::int64_t run_id =
-      store->FindOrInsertTrainingRun(spec.name, spec.canonical_json, run_key, "ARS V2-t", options_json.dump(), commit);
+  const std::string& run_key() const { return run_key_; }
+  RolloutRunner& runner() { return runner_; }
 
-  const ArsOptions ars{static_cast<int>(o.directions), static_cast<int>(o.top_directions), o.step_size, o.noise};
-  const fs::path policy_file = spec.dir / o.output;
-  TrainSummary summary;
-  summary.policy_file = policy_file;
-  for (int it = first_iteration; it < o.iterations; ++it) {
-    const auto it_start = Clock::now();
-    // Everything random in iteration `it` derives from (seed, it): a resumed
-    // run redoes exactly the iteration it was killed in.
-    SplitMix64 rng(MixSeed(static_cast<std::uint64_t>(o.seed), static_cast<std::uint64_t>(it)));
-    const ArsBatch batch = DrawBatch(net.num_parameters(), ars.directions, rng);
-    net.obs_mean() = stats.mean;
-    net.obs_std() = stats.Std();
-    std::vector<PolicyNetwork> nets{net};
-    for (const Eigen::VectorXd& d : batch.deltas) {
-      PolicyNetwork plus = net, minus = net;
-      plus.SetParameters(net.Parameters() + o.noise * d);
-      minus.SetParameters(net.Parameters() - o.noise * d);
-      nets.push_back(plus);
-      nets.push_back(minus);
+  // A fresh state, or the checkpoint's when `from_checkpoint` and one exists.
+  TrainerState LoadState(bool from_checkpoint) const {
+    TrainerState st{PolicyNetwork(o_.hidden_width > 0 ? std::vector<int>{static_cast<int>(o_.hidden_width)}
+                                                      : std::vector<int>{},
+                                  ActionBounds{})};
+    if (!from_checkpoint || !fs::exists(checkpoint_)) return st;
+    const json c = json::parse(std::ifstream(checkpoint_));
+    if (c.at("spec_hash") != run_key_)
+      throw InputError(checkpoint_.string() + ": checkpoint of another spec (hash " +
+                       c.at("spec_hash").get<std::string>().substr(0, 12) + "); expected " + run_key_.substr(0, 12));
+    st.net = PolicyNetwork::FromJson(c.at("policy"), checkpoint_.string());
+    st.stats = StatsFromJson(c.at("stats"), checkpoint_.string());
+    st.iterations_done = c.at("iterations_done").get<int>();
+    st.previous_wall_s = c.value("wall_time_s", 0.0);
+    return st;
+  }
+
+  // Everything random in iteration `it` derives from (seed, it): a resumed
+  // run redoes exactly the iteration it was killed in, and every shard of a
+  // sharded iteration draws the same rollouts.
+  IterationPlan Plan(TrainerState& st) const {
+    IterationPlan plan;
+    plan.iteration = st.iterations_done;
+    SplitMix64 rng(MixSeed(static_cast<std::uint64_t>(o_.seed), static_cast<std::uint64_t>(plan.iteration)));
+    plan.batch = DrawBatch(st.net.num_parameters(), ars_.directions, rng);
+    st.net.obs_mean() = st.stats.mean;
+    st.net.obs_std() = st.stats.Std();
+    plan.nets.push_back(st.net);
+    for (const Eigen::VectorXd& d : plan.batch.deltas) {
+      PolicyNetwork plus = st.net, minus = st.net;
+      plus.SetParameters(st.net.Parameters() + o_.noise * d);
+      minus.SetParameters(st.net.Parameters() - o_.noise * d);
+      plan.nets.push_back(plus);
+      plan.nets.push_back(minus);
     }
-    std::vector<Rollout> rollouts;
-    for (int k = 0; k < ars.directions; ++k)
-      for (int e = 0; e < o.episodes_per_direction; ++e) {
+    for (int k = 0; k < ars_.directions; ++k)
+      for (int e = 0; e < o_.episodes_per_direction; ++e) {
         // Common random numbers: + and − see the same context, β and seed.
         Rollout r;
         r.direction = k;
-        r.context = static_cast<int>(rng.UniformBelow(spec.contexts.size()));
-        r.beta = DrawBeta(rng, k * static_cast<int>(o.episodes_per_direction) + e + it);
+        r.context = static_cast<int>(rng.UniformBelow(spec_.contexts.size()));
+        r.beta = DrawBeta(rng, k * static_cast<int>(o_.episodes_per_direction) + e + plan.iteration);
         r.seed = rng.Next() >> 1;
         r.sign = +1;
-        rollouts.push_back(r);
+        plan.rollouts.push_back(r);
         r.sign = -1;
-        rollouts.push_back(r);
+        plan.rollouts.push_back(r);
       }
-    const std::vector<RolloutResult> results = RunAll(runner, nets, rollouts, run.jobs);
-    std::vector<double> r_plus(ars.directions, 0.0), r_minus(ars.directions, 0.0);
+    return plan;
+  }
+
+  // The ARS update from every rollout's result, then the curve row and the
+  // checkpoint (policy with the statistics it will be used with, and the
+  // trainer state, each written atomically). Returns the curve row.
+  ResultStore::TrainingIterationRecord Apply(TrainerState& st, const IterationPlan& plan,
+                                             const std::vector<RolloutResult>& results, double iteration_wall_s,
+                                             double session_wall_s) {
+    std::vector<double> r_plus(ars_.directions, 0.0), r_minus(ars_.directions, 0.0);
     ResultStore::TrainingIterationRecord rec;
-    rec.iteration = it;
+    rec.iteration = plan.iteration;
     rec.max_return = -1e300;
     rec.min_return = 1e300;
-    for (std::size_t i = 0; i < rollouts.size(); ++i) {
+    for (std::size_t i = 0; i < plan.rollouts.size(); ++i) {
       const double ret = results[i].episode_return;
-      (rollouts[i].sign > 0 ? r_plus : r_minus)[rollouts[i].direction] += ret / o.episodes_per_direction;
-      rec.mean_return += ret / rollouts.size();
+      (plan.rollouts[i].sign > 0 ? r_plus : r_minus)[plan.rollouts[i].direction] += ret / o_.episodes_per_direction;
+      rec.mean_return += ret / plan.rollouts.size();
       rec.max_return = std::max(rec.max_return, ret);
       rec.min_return = std::min(rec.min_return, ret);
       rec.falls += results[i].fell;
       rec.failures += results[i].failed;
-      stats.Merge(results[i].stats);
+      st.stats.Merge(results[i].stats);
     }
-    rec.episodes = static_cast<int>(rollouts.size());
-    const Eigen::VectorXd step = ArsStep(batch, r_plus, r_minus, ars);
-    net.SetParameters(net.Parameters() + step);
+    rec.episodes = static_cast<int>(plan.rollouts.size());
+    const Eigen::VectorXd step = ArsStep(plan.batch, r_plus, r_minus, ars_);
+    st.net.SetParameters(st.net.Parameters() + step);
     rec.step_norm = step.norm();
-    rec.wall_time_s = std::chrono::duration<double>(Clock::now() - it_start).count();
-    store->WriteTrainingIteration(run_id, rec);
+    rec.wall_time_s = iteration_wall_s;
+    Store().WriteTrainingIteration(RunId(), rec);
 
-    // Checkpoint: the policy (with the statistics it will be used with) and
-    // the trainer state, each written atomically.
-    net.obs_mean() = stats.mean;
-    net.obs_std() = stats.Std();
-    const double wall = previous_wall_s + std::chrono::duration<double>(Clock::now() - start).count();
-    net.metadata() = {{"training_spec", spec.file},       {"training_spec_hash", spec.hash},
-                      {"git_commit", commit},             {"algorithm", "ARS V2-t"},
-                      {"iterations_done", it + 1},        {"training_wall_time_s", wall},
-                      {"machine", MachineDescription()},  {"training_contexts", spec.contexts.size()}};
-    WriteAtomically(policy_file, net.ToJson().dump(1) + "\n");
-    WriteAtomically(checkpoint, json{{"spec_hash", run_key},
-                                     {"iterations_done", it + 1},
-                                     {"wall_time_s", wall},
-                                     {"policy", net.ToJson()},
-                                     {"stats", StatsJson(stats)}}
-                                    .dump());
-    summary.iterations_done = it + 1;
-    if (run.on_progress) {
-      TrainProgress p;
-      p.iteration = it + 1;
-      p.iterations = static_cast<int>(o.iterations);
-      p.mean_return = rec.mean_return;
-      p.max_return = rec.max_return;
-      p.falls = rec.falls;
-      p.episodes = rec.episodes;
-      p.elapsed_s = std::chrono::duration<double>(Clock::now() - start).count();
-      p.eta_s = p.elapsed_s / (it + 1 - first_iteration) * (o.iterations - it - 1);
-      run.on_progress(p);
+    st.iterations_done = plan.iteration + 1;
+    st.net.obs_mean() = st.stats.mean;
+    st.net.obs_std() = st.stats.Std();
+    const double wall = st.previous_wall_s + session_wall_s;
+    st.net.metadata() = {{"training_spec", spec_.file},       {"training_spec_hash", spec_.hash},
+                         {"git_commit", Commit()},            {"algorithm", "ARS V2-t"},
+                         {"iterations_done", st.iterations_done}, {"training_wall_time_s", wall},
+                         {"machine", MachineDescription()},   {"training_contexts", spec_.contexts.size()}};
+    WriteAtomically(spec_.dir / o_.output, st.net.ToJson().dump(1) + "\n");
+    WriteAtomically(checkpoint_, json{{"spec_hash", run_key_},
+                                      {"iterations_done", st.iterations_done},
+                                      {"wall_time_s", wall},
+                                      {"policy", st.net.ToJson()},
+                                      {"stats", StatsJson(st.stats)}}
+                                     .dump());
+    return rec;
+  }
+
+  void Report(const ResultStore::TrainingIterationRecord& rec, int first_iteration, double elapsed_s) const {
+    if (!run_.on_progress) return;
+    TrainProgress p;
+    p.iteration = rec.iteration + 1;
+    p.iterations = static_cast<int>(o_.iterations);
+    p.mean_return = rec.mean_return;
+    p.max_return = rec.max_return;
+    p.falls = rec.falls;
+    p.episodes = rec.episodes;
+    p.elapsed_s = elapsed_s;
+    p.eta_s = elapsed_s / (rec.iteration + 1 - first_iteration) * (o_.iterations - rec.iteration - 1);
+    run_.on_progress(p);
+  }
+
+  fs::path ShardFile(int iteration, int task_index) const {
+    return run_.shard_dir / ("iteration_" + std::to_string(iteration) + ".task_" + std::to_string(task_index) + "_of_" +
+                             std::to_string(run_.task_count) + ".json");
+  }
+
+ private:
+  static std::string Commit() {
+#ifdef TRACER_GIT_COMMIT
+    return TRACER_GIT_COMMIT;
+#else
+    return "unknown";
+#endif
+  }
+
+  ResultStore& Store() {
+    if (!store_) {
+      if (!run_.db.parent_path().empty()) fs::create_directories(run_.db.parent_path());
+      store_ = ResultStore::Open(run_.db, ResultStore::Access::kReadWrite);
+    }
+    return *store_;
+  }
+
+  std::int64_t RunId() {
+    if (run_id_ < 0) {
+      ParamLister lister;
+      TrainingOptions copy = o_;
+      copy.VisitParams(lister);
+      json options_json = json::object();
+      for (const auto& e : lister.entries()) options_json[e.path] = json::parse(e.value);
+      run_id_ = Store().FindOrInsertTrainingRun(spec_.name, spec_.canonical_json, run_key_, "ARS V2-t",
+                                                options_json.dump(), Commit());
+    }
+    return run_id_;
+  }
+
+  const ExperimentSpec& spec_;
+  const TrainingOptions& o_;
+  const TrainRunOptions& run_;
+  const RobotModel robot_;
+  RolloutRunner runner_;
+  const ArsOptions ars_;
+  std::string run_key_;
+  fs::path checkpoint_;
+  std::unique_ptr<ResultStore> store_;
+  std::int64_t run_id_ = -1;
+};
+
+json RolloutResultJson(std::size_t index, const RolloutResult& r) {
+  return {{"index", index},   {"return", r.episode_return}, {"fell", r.fell},
+          {"failed", r.failed}, {"stats", StatsJson(r.stats)}};
+}
+
+double Seconds(Clock::time_point since) { return std::chrono::duration<double>(Clock::now() - since).count(); }
+
+}  // namespace
+
+TrainSummary Train(const ExperimentSpec& spec, const TrainingOptions& o, PluginRegistry& registry,
+                   const TrainRunOptions& run) {
+  const auto start = Clock::now();
+  ArsTraining training(spec, o, registry, run);
+  TrainerState st = training.LoadState(run.resume);
+  const int first_iteration = st.iterations_done;
+  TrainSummary summary;
+  summary.policy_file = spec.dir / o.output;
+  summary.iterations_done = st.iterations_done;
+  while (st.iterations_done < o.iterations) {
+    const auto it_start = Clock::now();
+    const IterationPlan plan = training.Plan(st);
+    const std::vector<RolloutResult> results = RunAll(training.runner(), plan.nets, plan.rollouts, run.jobs);
+    const auto rec = training.Apply(st, plan, results, Seconds(it_start), Seconds(start));
+    summary.iterations_done = st.iterations_done;
+    training.Report(rec, first_iteration, Seconds(start));
+  }
+  summary.wall_time_s = st.previous_wall_s + Seconds(start);
+  return summary;
+}
+
+TrainSummary EvaluateShard(const ExperimentSpec& spec, const TrainingOptions& o, PluginRegistry& registry,
+                           const TrainRunOptions& run) {
+  TRACER_CHECK(run.task_count >= 1 && run.task_index >= 0 && run.task_index < run.task_count);
+  const auto start = Clock::now();
+  ArsTraining training(spec, o, registry, run);
+  TrainerState st = training.LoadState(true);
+  TrainSummary summary;
+  summary.iterations_done = st.iterations_done;
+  summary.policy_file = spec.dir / o.output;
+  if (st.iterations_done >= o.iterations) return summary;  // training finished: nothing to evaluate
+  const IterationPlan plan = training.Plan(st);
+  // This shard's rollouts: index % task_count == task_index, as for `tracer run`.
+  std::vector<std::size_t> mine;
+  std::vector<Rollout> subset;
+  for (std::size_t i = static_cast<std::size_t>(run.task_index); i < plan.rollouts.size();
+       i += static_cast<std::size_t>(run.task_count)) {
+    mine.push_back(i);
+    subset.push_back(plan.rollouts[i]);
+  }
+  const std::vector<RolloutResult> results = RunAll(training.runner(), plan.nets, subset, run.jobs);
+  json rows = json::array();
+  for (std::size_t k = 0; k < mine.size(); ++k) rows.push_back(RolloutResultJson(mine[k], results[k]));
+  WriteAtomically(training.ShardFile(plan.iteration, run.task_index),
+                  json{{"spec_hash", training.run_key()},
+                       {"iteration", plan.iteration},
+                       {"task_index", run.task_index},
+                       {"task_count", run.task_count},
+                       {"rollouts", plan.rollouts.size()},
+                       {"wall_time_s", Seconds(start)},
+                       {"results", rows}}
+                      .dump() +
+                      "\n");
+  summary.wall_time_s = Seconds(start);
+  return summary;
+}
+
+TrainSummary GatherShards(const ExperimentSpec& spec, const TrainingOptions& o, PluginRegistry& registry,
+                          const TrainRunOptions& run) {
+  TRACER_CHECK(run.task_count >= 1);
+  const auto start = Clock::now();
+  ArsTraining training(spec, o, registry, run);
+  TrainerState st = training.LoadState(true);
+  TrainSummary summary;
+  summary.iterations_done = st.iterations_done;
+  summary.policy_file = spec.dir / o.output;
+  if (st.iterations_done >= o.iterations) return summary;
+  const IterationPlan plan = training.Plan(st);
+  std::vector<RolloutResult> results(plan.rollouts.size());
+  std::vector<bool> seen(plan.rollouts.size(), false);
+  double slowest_shard_s = 0.0;
+  for (int t = 0; t < run.task_count; ++t) {
+    const fs::path file = training.ShardFile(plan.iteration, t);
+    std::ifstream in(file);
+    if (!in)
+      throw InputError(file.string() + ": missing: run `tracer train " + spec.file + " --task-index " +
+                       std::to_string(t) + " --task-count " + std::to_string(run.task_count) +
+                       "` for iteration " + std::to_string(plan.iteration) + " first");
+    json j;
+    try {
+      j = json::parse(in);
+    } catch (const json::exception& e) {
+      throw InputError(file.string() + ": not a shard result (" + e.what() + ")");
+    }
+    auto expect = [&](const char* key, const json& want) {
+      if (!j.contains(key) || j[key] != want)
+        throw InputError(file.string() + ": /" + key + ": expected " + want.dump() + ", found " +
+                         (j.contains(key) ? j[key].dump() : "nothing") + " (a shard of another run or iteration)");
+    };
+    expect("spec_hash", training.run_key());
+    expect("iteration", plan.iteration);
+    expect("task_index", t);
+    expect("task_count", run.task_count);
+    expect("rollouts", plan.rollouts.size());
+    try {
+      slowest_shard_s = std::max(slowest_shard_s, j.value("wall_time_s", 0.0));
+      for (const json& row : j.at("results")) {
+        const std::size_t i = row.at("index").get<std::size_t>();
+        if (i >= results.size() || i % static_cast<std::size_t>(run.task_count) != static_cast<std::size_t>(t) || seen[i])
+          throw InputError(file.string() + ": rollout " + std::to_string(i) + " does not belong to task " +
+                           std::to_string(t) + " or appears twice");
+        seen[i] = true;
+        RolloutResult& r = results[i];
+        r.episode_return = row.at("return").get<double>();
+        r.fell = row.at("fell").get<int>();
+        r.failed = row.at("failed").get<int>();
+        r.stats = StatsFromJson(row.at("stats"), file.string());
+      }
+    } catch (const json::exception& e) {
+      throw InputError(file.string() + ": /results: not a list of rollout results (" + e.what() + ")");
     }
   }
-  summary.wall_time_s = previous_wall_s + std::chrono::duration<double>(Clock::now() - start).count();
+  for (std::size_t i = 0; i < seen.size(); ++i)
+    if (!seen[i])
+      throw InputError(training.ShardFile(plan.iteration, static_cast<int>(i % run.task_count)).string() +
+                       ": rollout " + std::to_string(i) + " is missing");
+  const auto rec = training.Apply(st, plan, results, slowest_shard_s + Seconds(start), slowest_shard_s + Seconds(start));
+  training.Report(rec, plan.iteration, Seconds(start));
+  summary.iterations_done = st.iterations_done;
+  summary.wall_time_s = st.previous_wall_s + slowest_shard_s + Seconds(start);
   return summary;
 }
 

@@ -1,17 +1,19 @@
 #pragma once
 // `tracer train`: trains the β-conditioned π_HL with ARS (ars.h) on the
 // spec's training contexts, with β drawn over the simplex (including the
-// four anchors) per episode and the paper's reward r_t = −β·C − C_aux summed
-// over the episode. Rollouts run in worker processes; every iteration is a
+// four anchors) per episode and the paper's reward r_t = −β·C − C_aux
+// (episode score: TrainingOptions::objective). Rollouts run in worker processes; every iteration is a
 // checkpoint (policy file + state), resumable, and a row of the training
 // curve in SQLite. docs/training.md explains the choices.
 
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <string>
 
 #include "core/common/param.h"
+#include "core/store/result_store.h"
 #include "core/experiment/spec.h"
 
 namespace tracer {
@@ -31,6 +33,13 @@ struct TrainingOptions {
   std::int64_t hidden_width = 0;            ///< one tanh hidden layer of this width; 0 = linear policy
   std::int64_t seed = 1;
   std::string output = "policies/go2_hl.json";  ///< relative to the spec
+  /// What ARS maximises per episode (docs/training.md, "Training objective"):
+  /// "mean_cost": −N_max β·C̄ − Σ_t C_aux,t — the β-weighted costs averaged
+  ///   over the episode's decisions exactly as the paper's C̄_i and held at
+  ///   that rate over the full horizon (N_max = ⌈timeout / Δt_HL⌉ decisions),
+  ///   the β-independent task terms (fall, timeout, goal, torque limits) summed;
+  /// "sum": Σ_t r_t, the plain undiscounted return.
+  std::string objective = "mean_cost";
   void VisitParams(ParamVisitor& v);
 };
 
@@ -51,6 +60,10 @@ struct TrainRunOptions {
   bool resume = false;
   double episode_budget_s = 1800.0;
   std::function<void(const TrainProgress&)> on_progress;
+  /// Sharded population evaluation (EvaluateShard / GatherShards): this
+  /// invocation's task, the number of tasks, and where shard results go.
+  int task_index = 0, task_count = 1;
+  std::filesystem::path shard_dir;
 };
 
 struct TrainSummary {
@@ -59,7 +72,27 @@ struct TrainSummary {
   double wall_time_s = 0;
 };
 
+/// The score ARS maximises for one episode under `objective` (see
+/// TrainingOptions::objective); `horizon_decisions` is N_max. Exposed for tests.
+double EpisodeScore(const std::vector<DecisionRecord>& decisions, const std::array<double, 3>& beta,
+                    const std::string& objective, double horizon_decisions);
+
 TrainSummary Train(const ExperimentSpec& spec, const TrainingOptions& options, PluginRegistry& registry,
                    const TrainRunOptions& run);
+
+/// Sharded ARS (docs/scaling.md): one iteration's population of rollouts is
+/// evaluated by `run.task_count` independent tasks (any machines sharing the
+/// checkpoint folder), then gathered into the update. EvaluateShard runs the
+/// rollouts with index % task_count == task_index of the iteration that
+/// follows the checkpoint (iteration 0 without one) and writes their results
+/// to run.shard_dir; nothing else changes. GatherShards reads every task's
+/// file for that iteration, refuses missing, foreign or duplicated results,
+/// and applies the update exactly as Train does (same policy, bit for bit),
+/// writing the curve row and the checkpoint. Both return at once when the
+/// checkpoint already has training.iterations iterations.
+TrainSummary EvaluateShard(const ExperimentSpec& spec, const TrainingOptions& options, PluginRegistry& registry,
+                           const TrainRunOptions& run);
+TrainSummary GatherShards(const ExperimentSpec& spec, const TrainingOptions& options, PluginRegistry& registry,
+                          const TrainRunOptions& run);
 
 }  // namespace tracer::learning

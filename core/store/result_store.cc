@@ -1,8 +1,15 @@
 #include "core/store/result_store.h"
 
+#include <unistd.h>
+
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <ctime>
 #include <fstream>
+#include <optional>
+#include <thread>
+#include <tuple>
 
 #include "core/common/error.h"
 #include "core/store/schema.h"
@@ -37,15 +44,18 @@ bool LooksLikeSqlite(const fs::path& p) {
   return in.gcount() == 16 && std::string(head, 15) == "SQLite format 3";
 }
 
-void Migrate(Connection& c, const std::string& path, int from) {
+void Migrate(Connection& c, int from) {
   for (const auto& m : store::Migrations()) {
     if (m.version <= from) continue;
     Transaction tx(c);
+    // Two runs creating the same database at once both read version 0
+    // before either migrated: re-read under the write lock and skip what
+    // the other one applied (else: "table experiment already exists").
+    if (c.QueryInt("PRAGMA user_version") >= m.version) continue;
     c.Exec(m.sql);
     c.Exec("PRAGMA user_version = " + std::to_string(m.version));
     tx.Commit();
   }
-  (void)path;
 }
 
 }  // namespace
@@ -61,27 +71,109 @@ std::unique_ptr<ResultStore> ResultStore::Open(const fs::path& path, Access acce
   if (exists && !LooksLikeSqlite(path))
     throw StoreError(p + ": expected a TRACER SQLite database, found a file that is not an SQLite database");
 
-  auto c = std::make_unique<Connection>(
-      p, access == Access::kReadOnly ? Connection::Mode::kReadOnly : Connection::Mode::kReadWriteCreate);
-  const int version = static_cast<int>(c->QueryInt("PRAGMA user_version"));
+  const fs::path folder = path.has_parent_path() ? path.parent_path() : fs::path(".");
   const int current = store::CurrentSchemaVersion();
-  if (version > current)
-    throw StoreError(p + ": database schema version " + std::to_string(version) +
-                     " is newer than this tracer supports (expected at most " + std::to_string(current) +
-                     "); upgrade tracer. The file was not modified.");
-  if (version == 0) {
-    const auto tables = c->QueryInt("SELECT count(*) FROM sqlite_schema");
-    if (tables > 0)
+  // Version and schema size in one statement: one consistent snapshot (two
+  // separate reads could straddle another process's migration commit and
+  // see version 0 with its tables, i.e. a "foreign" database).
+  auto inspect = [](Connection& conn) {
+    Statement s = conn.Prepare(
+        "SELECT (SELECT user_version FROM pragma_user_version), (SELECT count(*) FROM sqlite_schema)");
+    if (!s.Step()) throw StoreError(conn.path() + ": cannot read the schema version");
+    return std::make_pair(static_cast<int>(s.ColumnInt(0)), s.ColumnInt(1));
+  };
+  auto refuse_if_foreign_or_newer = [&](int v, std::int64_t objects) {
+    if (v > current)
+      throw StoreError(p + ": database schema version " + std::to_string(v) +
+                       " is newer than this tracer supports (expected at most " + std::to_string(current) +
+                       "); upgrade tracer. The file was not modified.");
+    if (v == 0 && objects > 0)
       throw StoreError(p + ": expected a TRACER database (schema version >= 1), found an SQLite database with " +
-                       std::to_string(tables) + " foreign objects and no schema version. The file was not modified.");
+                       std::to_string(objects) + " foreign objects and no schema version. The file was not modified.");
+  };
+  // Inspect an existing file first in SQLite's immutable mode, which takes
+  // no lock and creates no -wal/-shm file: refusing a newer-schema or foreign
+  // database then leaves its folder exactly as it was (a normal connection
+  // would create, and a read-only one leave behind, -wal and -shm files).
+  // It reads only the main file, not a WAL a writer may hold, so it is used
+  // only to refuse; an error here falls through to the normal open below.
+  if (exists && fs::file_size(path) > 0) {
+    std::optional<std::pair<int, std::int64_t>> seen;
+    try {
+      Connection probe(p, Connection::Mode::kReadOnlyImmutable);
+      seen = inspect(probe);
+    } catch (const StoreError&) {
+    }
+    if (seen) refuse_if_foreign_or_newer(seen->first, seen->second);
   }
+
+  if (access == Access::kReadWrite) {
+    // Refuse an unwritable database here, before SQLite silently falls back
+    // to read-only and before the runner starts any episode (it opens the
+    // store first). access(2) reports read-only mounts (EROFS) and immutable
+    // files (chattr +i, EPERM) for root too, for whom chmod does not prevent
+    // writing. SQLite also needs to create <db>-wal and <db>-shm in the folder.
+    if (exists && ::access(p.c_str(), W_OK) != 0)
+      throw StoreError(p + ": cannot write the database: " + std::strerror(errno) +
+                       " (read-only file, file system or immutable file). The file was not modified.");
+    if (::access(folder.c_str(), W_OK) != 0)
+      throw StoreError(p + ": cannot write in the database's folder " + folder.string() + ": " + std::strerror(errno) +
+                       " (SQLite creates " + path.filename().string() + "-wal and -shm next to the database)." +
+                       (exists ? " The file was not modified." : ""));
+  }
+
+  std::unique_ptr<Connection> c;
+  int version = 0;
+  std::int64_t objects = 0;
+  if (access == Access::kReadOnly) {
+    try {
+      c = std::make_unique<Connection>(p, Connection::Mode::kReadOnly);
+      std::tie(version, objects) = inspect(*c);
+    } catch (const StoreError&) {
+      // A WAL database on read-only media cannot be read without its -shm
+      // file, which SQLite cannot create there ("unable to open database
+      // file"). Reading it as immutable is honest only when nobody can write
+      // it: no -wal/-shm exists and none can be created in the folder, so
+      // no writer can be active.
+      const bool no_writer =
+          ::access(folder.c_str(), W_OK) != 0 && !fs::exists(p + "-wal") && !fs::exists(p + "-shm");
+      if (!no_writer) throw;
+      c = std::make_unique<Connection>(p, Connection::Mode::kReadOnlyImmutable);
+      std::tie(version, objects) = inspect(*c);
+    }
+  } else {
+    c = std::make_unique<Connection>(p, Connection::Mode::kReadWriteCreate);
+    std::tie(version, objects) = inspect(*c);
+  }
+  refuse_if_foreign_or_newer(version, objects);
   c->Exec("PRAGMA foreign_keys = ON");
   if (access == Access::kReadWrite) {
+    if (c->IsReadOnly())  // the access(2) checks above should have caught this
+      throw StoreError(p + ": SQLite could open the database only read-only. The file was not modified.");
     // WAL: readers never block the writer; NORMAL sync is durable at commit
     // boundaries in WAL mode except for power loss, which we accept.
-    c->Exec("PRAGMA journal_mode = WAL");
+    // Switching a new file to WAL needs an exclusive lock, and SQLite does
+    // not wait for it (it skips the busy handler to avoid a deadlock) while
+    // another process is creating the same file: retry for up to 30 s.
+    for (int attempt = 0;; ++attempt) {
+      try {
+        c->Exec("PRAGMA journal_mode = WAL");
+        break;
+      } catch (const StoreError&) {
+        if (!c->LastErrorWasBusy() || attempt >= 600) throw;
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      }
+    }
     c->Exec("PRAGMA synchronous = NORMAL");
-    if (version < current) Migrate(*c, p, version);
+    // Take the write lock once and release it without writing: a database
+    // that cannot be written (no space for the -wal file, locking refused)
+    // fails now, naming the file, not after the first episode has run.
+    try {
+      Transaction probe(*c);
+    } catch (const StoreError& e) {
+      throw StoreError(std::string(e.what()) + " (cannot take the database's write lock)");
+    }
+    if (version < current) Migrate(*c, version);
   } else if (version == 0) {
     throw StoreError(p + ": expected a TRACER database, found an empty file");
   }
@@ -131,6 +223,13 @@ ExperimentIds ResultStore::InsertExperiment(const ExperimentRecord& e, const std
                                             const std::vector<ContextRecord>& contexts,
                                             const std::vector<ParamRecord>& params) {
   Transaction tx(*c_);
+  // Another run of the same spec on this database may have stored it since
+  // the caller's FindExperiment: under the write lock, reuse its rows.
+  {
+    Statement s = c_->Prepare("SELECT 1 FROM experiment WHERE spec_hash = ?");
+    s.Bind(1, e.spec_hash);
+    if (s.Step()) return *FindExperiment(e.spec_hash);  // tx rolls back: nothing written
+  }
   ExperimentIds ids;
   {
     Statement s = c_->Prepare(
@@ -193,8 +292,20 @@ std::vector<std::tuple<std::int64_t, std::int64_t, int>> ResultStore::CompletedE
   return out;
 }
 
-std::int64_t ResultStore::WriteEpisode(const EpisodeRecord& ep) {
+bool ResultStore::HasEpisode(std::int64_t experiment_id, std::int64_t condition_id, std::int64_t context_id,
+                             int repeat_index) {
+  Statement s = c_->Prepare(
+      "SELECT 1 FROM episode WHERE experiment_id = ? AND condition_id = ? AND context_id = ? AND repeat_index = ?");
+  s.Bind(1, experiment_id).Bind(2, condition_id).Bind(3, context_id).Bind(4, repeat_index);
+  return s.Step();
+}
+
+std::int64_t ResultStore::WriteEpisode(const EpisodeRecord& ep, IfStored if_stored) {
   Transaction tx(*c_);
+  // Checked under the write lock, so two writers never both store one episode.
+  if (if_stored == IfStored::kSkip &&
+      HasEpisode(ep.experiment_id, ep.condition_id, ep.context_id, ep.repeat_index))
+    return 0;  // tx rolls back: nothing written
   const EpisodeResult& r = ep.result;
   std::int64_t id = 0;
   {

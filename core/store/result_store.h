@@ -130,7 +130,9 @@ class ResultStore {
   std::optional<ExperimentIds> FindExperiment(const std::string& spec_hash);
 
   /// Inserts an experiment with its plugins, conditions, contexts and params
-  /// in one transaction and returns the new ids.
+  /// in one transaction and returns the new ids. When the spec hash is
+  /// already stored (another run of the same spec on this database got there
+  /// first) nothing is written and the stored ids are returned.
   ExperimentIds InsertExperiment(const ExperimentRecord& e, const std::vector<PluginRecord>& plugins,
                                  const std::vector<ConditionRecord>& conditions,
                                  const std::vector<ContextRecord>& contexts,
@@ -140,7 +142,15 @@ class ResultStore {
   std::vector<std::tuple<std::int64_t, std::int64_t, int>> CompletedEpisodes(std::int64_t experiment_id);
 
   /// Writes the episode and all its rows in one transaction; returns its id.
-  std::int64_t WriteEpisode(const EpisodeRecord& episode);
+  /// An episode already stored (same experiment, condition, context and
+  /// repeat) is a StoreError with kFail; with kSkip nothing is written and 0
+  /// is returned (two runs writing one database at once each skip what the
+  /// other stored; episodes are deterministic, so the rows are the same).
+  enum class IfStored { kFail, kSkip };
+  std::int64_t WriteEpisode(const EpisodeRecord& episode, IfStored if_stored = IfStored::kFail);
+
+  /// True when that episode is stored.
+  bool HasEpisode(std::int64_t experiment_id, std::int64_t condition_id, std::int64_t context_id, int repeat_index);
 
   /// The training run with this spec hash, inserted when absent; returns its id.
   std::int64_t FindOrInsertTrainingRun(const std::string& name, const std::string& spec_json,

@@ -3,6 +3,7 @@
 #include <sqlite3.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "core/common/error.h"
 
@@ -91,14 +92,37 @@ std::string Statement::ColumnText(int col) const {
 int Statement::ColumnCount() const { return sqlite3_column_count(stmt_); }
 std::string Statement::ColumnName(int col) const { return sqlite3_column_name(stmt_, col); }
 
+namespace {
+// "file:" URI of a path (RFC 3986 escaping of the characters SQLite treats specially).
+std::string FileUri(const std::string& path) {
+  std::string uri = "file:";
+  for (const char ch : path) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c == '%' || c == '?' || c == '#' || c < 0x20 || c >= 0x7f) {
+      char buf[4];
+      std::snprintf(buf, sizeof buf, "%%%02X", c);
+      uri += buf;
+    } else {
+      uri += ch;
+    }
+  }
+  return uri;
+}
+}  // namespace
+
 Connection::Connection(const std::string& path, Mode mode) : path_(path) {
   int flags = SQLITE_OPEN_NOMUTEX;
+  std::string name = path;
   switch (mode) {
     case Mode::kReadOnly: flags |= SQLITE_OPEN_READONLY; break;
+    case Mode::kReadOnlyImmutable:
+      flags |= SQLITE_OPEN_READONLY | SQLITE_OPEN_URI;
+      name = FileUri(path) + "?immutable=1";
+      break;
     case Mode::kReadWrite: flags |= SQLITE_OPEN_READWRITE; break;
     case Mode::kReadWriteCreate: flags |= SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE; break;
   }
-  if (sqlite3_open_v2(path.c_str(), &db_, flags, nullptr) != SQLITE_OK) {
+  if (sqlite3_open_v2(name.c_str(), &db_, flags, nullptr) != SQLITE_OK) {
     std::string msg = path + ": cannot open database: " + (db_ ? sqlite3_errmsg(db_) : "out of memory");
     sqlite3_close(db_);
     db_ = nullptr;
@@ -110,6 +134,9 @@ Connection::Connection(const std::string& path, Mode mode) : path_(path) {
 }
 
 Connection::~Connection() { sqlite3_close(db_); }
+
+bool Connection::IsReadOnly() const { return sqlite3_db_readonly(db_, "main") == 1; }
+bool Connection::LastErrorWasBusy() const { return (sqlite3_extended_errcode(db_) & 0xff) == SQLITE_BUSY; }
 
 void Connection::Exec(std::string_view sql) {
   char* err = nullptr;

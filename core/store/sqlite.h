@@ -56,7 +56,10 @@ class Statement {
 /// An open connection.
 class Connection {
  public:
-  enum class Mode { kReadOnly, kReadWrite, kReadWriteCreate };
+  /// kReadOnlyImmutable opens with SQLite's `immutable=1` URI parameter: no
+  /// locks, no -shm/-wal files. Only honest for a file nobody can change
+  /// (read-only media); ResultStore::Open uses it only there.
+  enum class Mode { kReadOnly, kReadOnlyImmutable, kReadWrite, kReadWriteCreate };
   Connection(const std::string& path, Mode mode);
   ~Connection();
   Connection(const Connection&) = delete;
@@ -68,6 +71,12 @@ class Connection {
   std::int64_t LastInsertRowId() const;
   const std::string& path() const { return path_; }
   sqlite3* raw() { return db_; }
+  /// True when SQLite opened the file read-only although writing was asked
+  /// for (SQLite falls back silently when the OS refuses write access).
+  bool IsReadOnly() const;
+  /// True when the last failed call failed because another connection held
+  /// a lock SQLite would not wait for (SQLITE_BUSY).
+  bool LastErrorWasBusy() const;
 
  private:
   sqlite3* db_ = nullptr;

@@ -11,3 +11,16 @@ tracer_add_test(baseline_test SOURCES baseline_test.cc LIBS tracer_experiment)
 add_dependencies(baseline_test tracer tracer_plugin_anchor tracer_plugin_none tracer_plugin_constant tracer_plugin_joint_pd tracer_plugin_policy)
 tracer_add_test(shard_merge_test SOURCES shard_merge_test.cc LIBS tracer_experiment)
 add_dependencies(shard_merge_test tracer_plugin_anchor tracer_plugin_none tracer_plugin_constant tracer_plugin_joint_pd)
+
+# Simulation faults. The world clips torques to the URDF effort limits, so the
+# exploding-velocity case needs a robot whose limits are absurd: the Go2 with
+# every effort limit at 10^6 N*m, generated here from the shipped model.
+file(READ ${CMAKE_SOURCE_DIR}/experiments/robots/go2.urdf _go2_urdf)
+string(REGEX REPLACE "effort=\"[0-9.]+\"" "effort=\"1000000\"" _go2_absurd "${_go2_urdf}")
+file(WRITE ${CMAKE_BINARY_DIR}/tests/fixtures/go2_absurd_effort.urdf "${_go2_absurd}")
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/experiments/robots/go2.urdf)
+tracer_add_test(sim_faults_test SOURCES sim_faults_test.cc LIBS tracer_experiment)
+target_compile_definitions(sim_faults_test PRIVATE FIXTURE_PLUGIN_DIR="${CMAKE_BINARY_DIR}/tests/fixture_plugins"
+  ABSURD_ROBOT_URDF="${CMAKE_BINARY_DIR}/tests/fixtures/go2_absurd_effort.urdf")
+add_dependencies(sim_faults_test fixture_wild_execution fixture_solver_stub_execution tracer_plugin_anchor tracer_plugin_none tracer_plugin_constant
+  tracer_plugin_joint_pd)

@@ -86,6 +86,46 @@ TEST_F(SpecTest, BadOverridePathsAreReported) {
   EXPECT_NE(issues[2].expected.find("PATH=VALUE"), std::string::npos);
 }
 
+// Found by tests/fuzz/fuzz_spec_parser.cc: an override that is not UTF-8
+// made dump() throw json::type_error (not an InputError); a 20-digit index
+// made std::stoul throw out_of_range.
+TEST_F(SpecTest, OverridesThatAreNotUtf8OrHaveHugeIndicesAreReported) {
+  const auto issues =
+      IssuesOf(registry_, kSpecs / "valid_minimal.json",
+               {"conditions\xcb\xcf.strategy=1", "description=\xff", "contexts.99999999999999999999.name=x"});
+  ASSERT_EQ(issues.size(), 3u);
+  EXPECT_EQ(issues[0].expected, "an override in UTF-8 text");
+  EXPECT_EQ(issues[1].expected, "an override in UTF-8 text");
+  EXPECT_EQ(issues[2].pointer, "/contexts/99999999999999999999");
+  EXPECT_NE(issues[2].expected.find("an index below 2"), std::string::npos);
+}
+
+TEST_F(SpecTest, LoadSpecTextValidatesADocumentInMemoryAsIfReadFromTheFile) {
+  std::ifstream in(kSpecs / "valid_minimal.json");
+  std::stringstream text;
+  text << in.rdbuf();
+  const fs::path label = kSpecs / "not_on_disk.json";
+  const ExperimentSpec spec = LoadSpecText(text.str(), label, {"task.timeout_s=2"}, registry_);
+  EXPECT_EQ(spec.file, label.string());
+  EXPECT_EQ(spec.hash, LoadSpec(kSpecs / "valid_minimal.json", {"task.timeout_s=2"}, registry_).hash);
+  EXPECT_TRUE(fs::exists(spec.robot));  // resolved against the label's folder
+  try {
+    LoadSpecText("{\"name\": ", label, {}, registry_);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("not_on_disk.json: not valid JSON at line 1"), std::string::npos) << e.what();
+  }
+  // Found by tests/fuzz/fuzz_spec_parser.cc: a number too large for a double
+  // is json::out_of_range, not parse_error, and escaped as an internal error.
+  try {
+    LoadSpecText("{\"seed\": 1e999}", label, {}, registry_);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("not_on_disk.json: not valid JSON: "), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("number overflow"), std::string::npos) << e.what();
+  }
+}
+
 TEST_F(SpecTest, ReportsAllErrorsNotOnlyTheFirst) {
   const auto issues = IssuesOf(registry_, kSpecs / "valid_minimal.json",
                                {"seed=\"x\"", "conditions.0.objective.params.beta=[1,1,1]", "contexts.0.friction=-2",

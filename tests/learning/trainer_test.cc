@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include <nlohmann/json.hpp>
+
 #include "core/learning/policy_network.h"
 #include "core/plugin/registry.h"
 #include "core/store/result_store.h"
@@ -73,6 +75,145 @@ TEST(TrainerTest, RejectsConditionsAndBadTrainingBlock) {
   EXPECT_THROW(LoadSpec(fs::path(TRACER_SOURCE_DIR) / "tests/fixtures/specs/valid_minimal.json", {}, registry,
                         SpecKind::kTraining),
                ValidationError);
+}
+
+DecisionRecord Decision(double c_m, double c_s, double c_e, double c_aux, const std::array<double, 3>& beta) {
+  DecisionRecord d;
+  d.costs.c_motion = c_m;
+  d.costs.c_stability = c_s;
+  d.costs.c_energy = c_e;
+  d.costs.c_aux = c_aux;
+  d.costs.reward = -(beta[0] * c_m + beta[1] * c_s + beta[2] * c_e) - c_aux;
+  return d;
+}
+
+// Closed forms of the two episode scores on a hand-made three-decision episode.
+TEST(TrainerTest, EpisodeScoresMatchTheirDefinitions) {
+  const std::array<double, 3> beta{0.15, 0.15, 0.70};
+  const std::vector<DecisionRecord> ep = {Decision(0.2, 0.01, 0.3, 0.0, beta), Decision(0.4, 0.03, 0.1, 0.5, beta),
+                                          Decision(0.0, 0.02, 0.2, -2.0, beta)};
+  // sum: Σ r_t = −Σ β·C_t − Σ C_aux,t
+  const double sum = -(0.15 * 0.6 + 0.15 * 0.06 + 0.70 * 0.6) - (0.5 - 2.0);
+  EXPECT_NEAR(EpisodeScore(ep, beta, "sum", 10), sum, 1e-12);
+  // mean_cost: −N_max β·C̄ − Σ C_aux,t with C̄ the mean over the three decisions
+  const double mean = -10 * (0.15 * 0.2 + 0.15 * 0.02 + 0.70 * 0.2) - (0.5 - 2.0);
+  EXPECT_NEAR(EpisodeScore(ep, beta, "mean_cost", 10), mean, 1e-12);
+  // The point of mean_cost: doubling an episode's length at the same
+  // per-decision costs doubles the β-weighted part of "sum" but leaves the
+  // β-weighted part of "mean_cost" unchanged.
+  std::vector<DecisionRecord> twice = ep;
+  for (DecisionRecord d : ep) {
+    d.costs.c_aux = 0;
+    d.costs.reward = -(beta[0] * d.costs.c_motion + beta[1] * d.costs.c_stability + beta[2] * d.costs.c_energy);
+    twice.push_back(d);
+  }
+  EXPECT_NEAR(EpisodeScore(twice, beta, "mean_cost", 10), mean, 1e-12);
+  EXPECT_NEAR(EpisodeScore(twice, beta, "sum", 10), sum - (0.15 * 0.6 + 0.15 * 0.06 + 0.70 * 0.6), 1e-12);
+}
+
+// Training is reproducible from its spec: the same spec and seed give the
+// same policy (weights, normalisation, bounds) whatever the number of worker
+// processes, and whether the population is evaluated in one process or as
+// shards gathered afterwards (issue 9). Runs the real nmpc Execution so that
+// Θ moves the robot and ARS actually changes the weights (checked, so the
+// comparison cannot pass by the policy never moving).
+class TrainerReproTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("tracer_train_repro_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  ExperimentSpec Spec(const std::string& name) {
+    const fs::path spec_file = fs::path(TRACER_SOURCE_DIR) / "tests/fixtures/specs/train_tiny.json";
+    const std::vector<std::string> overrides = {"training.output=\"" + (dir_ / (name + ".json")).string() + "\"",
+                                                "execution.plugin=\"nmpc\"", "training.hidden_width=0",
+                                                "task.timeout_s=1.0"};
+    return LoadSpec(spec_file, overrides, registry_, SpecKind::kTraining);
+  }
+  TrainRunOptions Run(const std::string& name, int jobs) {
+    TrainRunOptions run;
+    run.db = dir_ / (name + ".sqlite");
+    run.checkpoint_dir = dir_ / name;
+    run.shard_dir = dir_ / name / "shards";
+    run.jobs = jobs;
+    return run;
+  }
+  nlohmann::json Policy(const std::string& name) {
+    std::ifstream in(dir_ / (name + ".json"));
+    nlohmann::json j = nlohmann::json::parse(in);
+    j.erase("metadata");  // wall time differs; the rest must not
+    return j;
+  }
+  nlohmann::json Train(const std::string& name, int jobs) {
+    const ExperimentSpec spec = Spec(name);
+    learning::Train(spec, ParseTrainingOptions(spec), registry_, Run(name, jobs));
+    return Policy(name);
+  }
+
+  fs::path dir_;
+  PluginRegistry registry_{{fs::path(TRACER_PLUGIN_DIR)}};
+};
+
+TEST_F(TrainerReproTest, SameSpecAndSeedGiveTheSamePolicy) {
+  const nlohmann::json a = Train("a", 2);
+  const nlohmann::json b = Train("b", 1);
+  EXPECT_EQ(a.dump(), b.dump());
+  auto store = ResultStore::Open(dir_ / "a.sqlite", ResultStore::Access::kReadOnly);
+  const QueryResult q = store->Query("SELECT min(step_norm), count(*) FROM training_iteration");
+  EXPECT_GT(std::get<double>(q.rows[0][0]), 0.0) << "ARS never moved the policy: the comparison would be vacuous";
+  EXPECT_EQ(std::get<std::int64_t>(q.rows[0][1]), 2);
+}
+
+TEST_F(TrainerReproTest, ShardedPopulationEvaluationGivesTheSamePolicyAsOneProcess) {
+  const nlohmann::json whole = Train("whole", 1);
+  const ExperimentSpec spec = Spec("sharded");
+  const TrainingOptions options = ParseTrainingOptions(spec);
+  TrainRunOptions run = Run("sharded", 1);
+  run.task_count = 3;  // train_tiny: 2 directions × 1 episode × ± = 4 rollouts, so task 0 has two
+  // Gathering before every task has run names the missing file.
+  try {
+    GatherShards(spec, options, registry_, run);
+    FAIL() << "gathered without shards";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("iteration_0.task_0_of_3.json: missing"), std::string::npos) << e.what();
+  }
+  for (int it = 0; it < 2; ++it) {
+    for (int t = 2; t >= 0; --t) {  // any order, as on a cluster
+      run.task_index = t;
+      EXPECT_EQ(EvaluateShard(spec, options, registry_, run).iterations_done, it);
+    }
+    EXPECT_EQ(GatherShards(spec, options, registry_, run).iterations_done, it + 1);
+  }
+  EXPECT_EQ(Policy("sharded").dump(), whole.dump());
+  // Once trained, both do nothing; the curve has one row per iteration.
+  EXPECT_EQ(EvaluateShard(spec, options, registry_, run).iterations_done, 2);
+  EXPECT_EQ(GatherShards(spec, options, registry_, run).iterations_done, 2);
+  auto store = ResultStore::Open(dir_ / "sharded.sqlite", ResultStore::Access::kReadOnly);
+  EXPECT_EQ(std::get<std::int64_t>(store->Query("SELECT count(*) FROM training_iteration").rows[0][0]), 2);
+
+  // A shard of another task count is refused, naming the file and the field.
+  const ExperimentSpec longer = LoadSpec(fs::path(TRACER_SOURCE_DIR) / "tests/fixtures/specs/train_tiny.json",
+                                         {"training.output=\"" + (dir_ / "sharded.json").string() + "\"",
+                                          "execution.plugin=\"nmpc\"", "training.hidden_width=0",
+                                          "task.timeout_s=1.0", "training.iterations=3"},
+                                         registry_, SpecKind::kTraining);
+  const TrainingOptions longer_options = ParseTrainingOptions(longer);
+  run.task_count = 2;
+  for (int t = 0; t < 2; ++t) {
+    run.task_index = t;
+    EvaluateShard(longer, longer_options, registry_, run);
+  }
+  fs::rename(run.shard_dir / "iteration_2.task_1_of_2.json", run.shard_dir / "iteration_2.task_0_of_2.json");
+  try {
+    GatherShards(longer, longer_options, registry_, run);
+    FAIL() << "gathered a shard under the wrong name";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("iteration_2.task_0_of_2.json: /task_index: expected 0, found 1"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

@@ -136,5 +136,17 @@ TEST(PolicyNetworkTest, BrokenFilesNameThePathExpectedAndFound) {
   EXPECT_THROW(PolicyNetwork::FromFile("/nonexistent/policy.json"), InputError);
 }
 
+// docs/reliability.md, "Fuzzing": a short policy file must not
+// make the parser allocate a huge network before reading its weights, and a
+// width must not wrap around int.
+TEST(PolicyNetworkTest, OversizedOrWrappingWidthsAreRefusedBeforeAllocating) {
+  nlohmann::json j = PolicyNetwork::FromFile(kTiny).ToJson();
+  j["hidden"] = std::vector<int>(64, 4096);  // 64 x 4096^2 doubles = 8 GiB if allocated
+  EXPECT_NE(ErrorOf(j).find("/hidden: expected layer widths giving at most 16777216 parameters"), std::string::npos)
+      << ErrorOf(j);
+  j["hidden"] = {4294967300ULL};  // 2^32 + 4: get<int>() would read 4
+  EXPECT_NE(ErrorOf(j).find("/hidden/0: expected a width in [1, 4096]"), std::string::npos) << ErrorOf(j);
+}
+
 }  // namespace
 }  // namespace tracer

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <sqlite3.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -182,6 +184,72 @@ TEST_F(StoreTest, NanIsStoredAsNull) {
   s->WriteEpisode(ep);
   const QueryResult r = s->Query("SELECT energy_J IS NULL FROM episode");
   EXPECT_EQ(std::get<std::int64_t>(r.rows[0][0]), 1);
+}
+
+TEST_F(StoreTest, SkipIfStoredWritesNothingForAStoredEpisode) {
+  auto s = ResultStore::Open(dir_ / "r.sqlite", ResultStore::Access::kReadWrite);
+  const ExperimentIds ids = InsertSmallExperiment(*s);
+  EpisodeRecord ep = SmallEpisode(ids);
+  EXPECT_FALSE(s->HasEpisode(ep.experiment_id, ep.condition_id, ep.context_id, 0));
+  EXPECT_GT(s->WriteEpisode(ep, ResultStore::IfStored::kSkip), 0);
+  EXPECT_TRUE(s->HasEpisode(ep.experiment_id, ep.condition_id, ep.context_id, 0));
+  ep.decisions.push_back(ep.decisions.back());
+  ep.decisions.back().step = 2;
+  EXPECT_EQ(s->WriteEpisode(ep, ResultStore::IfStored::kSkip), 0);
+  EXPECT_EQ(std::get<std::int64_t>(s->Query("SELECT count(*) FROM decision").rows[0][0]), 2);
+}
+
+TEST_F(StoreTest, InsertingAStoredExperimentAgainReturnsItsIds) {
+  const fs::path p = dir_ / "r.sqlite";
+  auto a = ResultStore::Open(p, ResultStore::Access::kReadWrite);
+  auto b = ResultStore::Open(p, ResultStore::Access::kReadWrite);
+  const ExperimentIds first = InsertSmallExperiment(*a);
+  const ExperimentIds second = InsertSmallExperiment(*b);  // b had not seen it: another run got there first
+  EXPECT_EQ(first.experiment_id, second.experiment_id);
+  EXPECT_EQ(first.condition_id, second.condition_id);
+  EXPECT_EQ(std::get<std::int64_t>(a->Query("SELECT count(*) FROM condition").rows[0][0]), 1);
+  EXPECT_EQ(std::get<std::int64_t>(a->Query("SELECT count(*) FROM param").rows[0][0]), 1);
+}
+
+// Processes racing to create, migrate and fill one new database: all succeed,
+// one experiment and one episode result (the second writer skips it).
+TEST_F(StoreTest, ConcurrentWritersOfANewDatabaseAllSucceed) {
+  for (int round = 0; round < 10; ++round) {
+    const fs::path p = dir_ / ("race_" + std::to_string(round) + ".sqlite");
+    int go[2];
+    ASSERT_EQ(::pipe(go), 0);
+    std::vector<pid_t> pids;
+    for (int k = 0; k < 4; ++k) {
+      const pid_t pid = ::fork();
+      if (pid == 0) {
+        ::close(go[1]);
+        char c;
+        if (::read(go[0], &c, 1) != 0) ::_exit(2);  // wait for the start signal (EOF)
+        try {
+          auto s = ResultStore::Open(p, ResultStore::Access::kReadWrite);
+          const ExperimentIds ids = InsertSmallExperiment(*s);
+          s->WriteEpisode(SmallEpisode(ids), ResultStore::IfStored::kSkip);
+        } catch (const std::exception& e) {
+          std::fprintf(stderr, "writer %d: %s\n", k, e.what());
+          ::_exit(1);
+        }
+        ::_exit(0);
+      }
+      pids.push_back(pid);
+    }
+    ::close(go[0]);
+    ::close(go[1]);  // start all at once
+    for (const pid_t pid : pids) {
+      int status = 0;
+      ::waitpid(pid, &status, 0);
+      EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "round " << round;
+    }
+    auto s = ResultStore::Open(p, ResultStore::Access::kReadOnly);
+    EXPECT_EQ(s->schema_version(), store::CurrentSchemaVersion());
+    EXPECT_EQ(std::get<std::int64_t>(s->Query("SELECT count(*) FROM experiment").rows[0][0]), 1);
+    EXPECT_EQ(std::get<std::int64_t>(s->Query("SELECT count(*) FROM episode").rows[0][0]), 1);
+    EXPECT_EQ(std::get<std::int64_t>(s->Query("SELECT count(*) FROM decision").rows[0][0]), 2);
+  }
 }
 
 }  // namespace

@@ -1,0 +1,162 @@
+// Simulation faults: exploding velocities and interpenetration are detected
+// after every physics step (PhysicsViolation, core/experiment/episode.cc)
+// and end the episode as `failed` with the reason; non-finite state is
+// covered by tests/sim and faults_test.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "core/experiment/episode.h"
+#include "core/experiment/runner.h"
+#include "core/model/robot_model.h"
+#include "core/plugin/registry.h"
+#include "core/sim/world.h"
+#include "core/store/result_store.h"
+
+namespace tracer {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kGo2 = fs::path(TRACER_SOURCE_DIR) / "experiments/robots/go2.urdf";
+
+TerrainContext Flat() {
+  TerrainContext c;
+  c.name = "flat";
+  c.terrain.type = "flat";
+  return c;
+}
+
+TEST(PhysicsViolationTest, StandingRobotIsWithinBounds) {
+  const RobotModel robot = RobotModel::FromUrdfFile(kGo2);
+  World world(robot, Flat());
+  world.Reset(Eigen::Vector3d::Zero(), 0.0, robot.home_q_rad());
+  EXPECT_EQ(PhysicsViolation(world), "");
+  for (int i = 0; i < 50; ++i) world.Step(JointTorques{Eigen::VectorXd::Zero(robot.num_joints())});
+  EXPECT_EQ(PhysicsViolation(world), "");
+}
+
+TEST(PhysicsViolationTest, TrunkSpeedAndRateBeyondTheBoundsAreExplodingVelocity) {
+  const RobotModel robot = RobotModel::FromUrdfFile(kGo2);
+  World world(robot, Flat());
+  world.Reset(Eigen::Vector3d(0, 0, 0.5), 0.0, robot.home_q_rad());
+  world.SetBaseVelocity(Eigen::Vector3d(0, 0, -80.0), Eigen::Vector3d::Zero());
+  EXPECT_NE(PhysicsViolation(world).find("exploding velocity: trunk at 80 m/s, bound 50 m/s"), std::string::npos)
+      << PhysicsViolation(world);
+  world.SetBaseVelocity(Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 0, 300.0));
+  EXPECT_NE(PhysicsViolation(world).find("exploding velocity: trunk turning at 300 rad/s"), std::string::npos)
+      << PhysicsViolation(world);
+}
+
+TEST(PhysicsViolationTest, JointSpeedBeyondTheBoundIsExplodingVelocity) {
+  const RobotModel robot = RobotModel::FromUrdfFile(ABSURD_ROBOT_URDF);  // effort limits 10^6 N*m
+  World world(robot, Flat());
+  world.Reset(Eigen::Vector3d(0, 0, 0.5), 0.0, robot.home_q_rad());
+  world.Step(JointTorques{Eigen::VectorXd::Constant(robot.num_joints(), 1e6)});
+  PhysicsBounds joints_only;
+  joints_only.max_base_speed_mps = joints_only.max_base_rate_radps = 1e9;
+  const std::string why = PhysicsViolation(world, joints_only);
+  EXPECT_NE(why.find("exploding velocity: joint 0 ("), std::string::npos) << why;
+  EXPECT_NE(why.find("rad/s, bound 301 rad/s"), std::string::npos) << why;  // 10 x the Go2 hip's 30.1 rad/s
+}
+
+TEST(PhysicsViolationTest, RobotInsideTheGroundIsInterpenetrationButNotOffTheGrid) {
+  const RobotModel robot = RobotModel::FromUrdfFile(kGo2);
+  World flat(robot, Flat());
+  flat.Reset(Eigen::Vector3d(0, 0, -0.2), 0.0, robot.home_q_rad());  // 20 cm into the ground
+  EXPECT_NE(PhysicsViolation(flat).find("interpenetration: foot FL 0.2 m below the terrain surface, bound 0.05 m"),
+            std::string::npos)
+      << PhysicsViolation(flat);
+
+  TerrainContext small;
+  small.name = "small";
+  small.terrain.type = "perlin";
+  small.terrain.size_x_m = 2.0;
+  small.terrain.size_y_m = 2.0;
+  World rough(robot, small);
+  rough.Reset(Eigen::Vector3d(0, 0, -0.2), 0.0, robot.home_q_rad());
+  EXPECT_NE(PhysicsViolation(rough).find("interpenetration"), std::string::npos) << PhysicsViolation(rough);
+  // Beyond the edge of the grid there is no ground to penetrate (the robot
+  // would fall there; that is a fall, not a simulation fault).
+  rough.Reset(Eigen::Vector3d(10.0, 10.0, -0.2), 0.0, robot.home_q_rad());
+  EXPECT_EQ(PhysicsViolation(rough), "");
+}
+
+// (condition/context, status, failure_reason) rows of a sweep.
+std::vector<std::array<std::string, 3>> Sweep(const std::vector<std::string>& sets, const fs::path& db) {
+  PluginRegistry registry{{fs::path(TRACER_PLUGIN_DIR)}};
+  const ExperimentSpec spec =
+      LoadSpec(fs::path(TRACER_SOURCE_DIR) / "tests/fixtures/specs/sim_faults.json", sets, registry);
+  RunOptions o;
+  o.db = db;
+  o.jobs = 1;
+  RunSweep(spec, registry, o);
+  auto store = ResultStore::Open(db, ResultStore::Access::kReadOnly);
+  std::vector<std::array<std::string, 3>> rows;
+  for (const auto& r : store->Query("SELECT c.name, e.status, coalesce(e.failure_reason, '') FROM episode e "
+                                    "JOIN context c USING (context_id) ORDER BY e.episode_id")
+                           .rows)
+    rows.push_back({std::get<std::string>(r[0]), std::get<std::string>(r[1]), std::get<std::string>(r[2])});
+  EXPECT_EQ(std::get<std::string>(store->Query("PRAGMA integrity_check").rows[0][0]), "ok");
+  return rows;
+}
+
+TEST(SimFaultsTest, SoftGroundEndsTheEpisodeAsInterpenetration) {
+  const fs::path dir = fs::temp_directory_path() / ("tracer_sim_faults_soft_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  const auto rows = Sweep({}, dir / "soft.sqlite");
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0][0], "sound");
+  EXPECT_EQ(rows[0][1], "done") << rows[0][2];
+  EXPECT_EQ(rows[1][0], "quicksand");
+  EXPECT_EQ(rows[1][1], "failed");
+  EXPECT_NE(rows[1][2].find("simulation: interpenetration: foot"), std::string::npos) << rows[1][2];
+  EXPECT_NE(rows[1][2].find(" at t = "), std::string::npos) << rows[1][2];
+  fs::remove_all(dir);
+}
+
+TEST(SimFaultsTest, AbsurdTorquesEndTheEpisodeAsExplodingVelocity) {
+  const fs::path dir = fs::temp_directory_path() / ("tracer_sim_faults_wild_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  const auto rows = Sweep({std::string("execution={\"plugin\": \"wild_execution\", \"path\": \"") + FIXTURE_PLUGIN_DIR +
+                               "/tracer_wild_execution.so\"}",
+                           std::string("robot=\"") + ABSURD_ROBOT_URDF + "\""},
+                          dir / "wild.sqlite");
+  ASSERT_EQ(rows.size(), 2u);
+  for (const auto& r : rows) {
+    EXPECT_EQ(r[1], "failed") << r[0];
+    EXPECT_NE(r[2].find("simulation: exploding velocity"), std::string::npos) << r[0] << ": " << r[2];
+  }
+  fs::remove_all(dir);
+}
+
+// Optimiser failures are values, not faults: counted per episode from the
+// Execution layer's solve records, one solver_stat row per solve.
+TEST(SimFaultsTest, SolverFailuresAreCountedPerEpisode) {
+  const fs::path dir = fs::temp_directory_path() / ("tracer_sim_faults_solver_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  const fs::path db = dir / "solver.sqlite";
+  Sweep({std::string("execution={\"plugin\": \"solver_stub_execution\", \"path\": \"") + FIXTURE_PLUGIN_DIR +
+             "/tracer_solver_stub_execution.so\", \"params\": {\"solve_every\": 100}}",
+         "contexts.1.contact_stiffness_Npm=0", "contexts.1.contact_damping_Nspm=0"},
+        db);
+  auto store = ResultStore::Open(db, ResultStore::Access::kReadOnly);
+  const QueryResult e = store->Query(
+      "SELECT status, n_decisions, n_solves, n_solve_failures, "
+      "(SELECT count(*) FROM solver_stat s WHERE s.episode_id = e.episode_id), "
+      "(SELECT group_concat(converged, '') FROM (SELECT converged FROM solver_stat s "
+      " WHERE s.episode_id = e.episode_id ORDER BY seq)) FROM episode e ORDER BY episode_id");
+  ASSERT_EQ(e.rows.size(), 2u);
+  for (const auto& r : e.rows) {
+    EXPECT_EQ(std::get<std::string>(r[0]), "done");
+    EXPECT_EQ(std::get<std::int64_t>(r[1]), 5);  // 1 s at 0.2 s per decision, 100 steps each
+    EXPECT_EQ(std::get<std::int64_t>(r[2]), 5);
+    EXPECT_EQ(std::get<std::int64_t>(r[3]), 2);
+    EXPECT_EQ(std::get<std::int64_t>(r[4]), 5);
+    EXPECT_EQ(std::get<std::string>(r[5]), "10101");
+  }
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace tracer

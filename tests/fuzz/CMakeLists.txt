@@ -1,0 +1,33 @@
+# libFuzzer targets (docs/reliability.md, "Fuzzing"). Built only with
+# -DTRACER_FUZZ=ON, which needs clang (the top-level CMakeLists.txt adds
+# -fsanitize=fuzzer-no-link,address,undefined to everything).
+if(NOT TRACER_FUZZ)
+  return()
+endif()
+
+foreach(t spec_parser policy_parser)
+  add_executable(fuzz_${t} fuzz_${t}.cc)
+  target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
+  target_compile_definitions(fuzz_${t} PRIVATE TRACER_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    TRACER_PLUGIN_DIR="${TRACER_PLUGIN_OUTPUT_DIR}")
+  set_target_properties(fuzz_${t} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
+endforeach()
+target_link_libraries(fuzz_spec_parser PRIVATE tracer_training)
+target_link_libraries(fuzz_policy_parser PRIVATE tracer_learning)
+# The plugins a shipped spec names (nmpc is left out: it is not needed to
+# validate the seeds' structure and links Ipopt).
+add_dependencies(fuzz_spec_parser tracer_plugin_anchor tracer_plugin_none tracer_plugin_constant
+  tracer_plugin_policy tracer_plugin_joint_pd)
+
+# Seed corpora: the shipped specs and policies (read-only: libFuzzer writes
+# new inputs into the first folder given, a scratch folder in the build tree).
+set(_spec_seeds ${CMAKE_SOURCE_DIR}/experiments ${CMAKE_SOURCE_DIR}/tests/fixtures/specs
+  ${CMAKE_CURRENT_SOURCE_DIR}/seeds/spec)
+set(_policy_seeds ${CMAKE_SOURCE_DIR}/experiments/policies ${CMAKE_SOURCE_DIR}/tests/fixtures/policies
+  ${CMAKE_CURRENT_SOURCE_DIR}/seeds/policy)
+string(REPLACE ";" " " _spec_seeds_txt "${_spec_seeds}")
+string(REPLACE ";" " " _policy_seeds_txt "${_policy_seeds}")
+file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz/corpus/spec_parser ${CMAKE_BINARY_DIR}/fuzz/corpus/policy_parser)
+# Regression: every seed (and every input found so far) replays clean.
+add_test(NAME fuzz_spec_parser_seeds COMMAND fuzz_spec_parser -runs=0 -detect_leaks=1 ${_spec_seeds})
+add_test(NAME fuzz_policy_parser_seeds COMMAND fuzz_policy_parser -runs=0 -detect_leaks=1 ${_policy_seeds})
