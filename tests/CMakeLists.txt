@@ -1,7 +1,8 @@
 # Tests mirror core/ and plugins/. Each subfolder with a CMakeLists.txt adds
 # its own gtest executables via tracer_add_test().
+# ENV: environment of every test of the executable (VAR=value;...).
 function(tracer_add_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;ENV" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
@@ -9,7 +10,12 @@ function(tracer_add_test name)
     TRACER_BINARY_DIR="${CMAKE_BINARY_DIR}"
     TRACER_PLUGIN_DIR="${TRACER_PLUGIN_OUTPUT_DIR}")
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
-  gtest_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+  if(T_ENV)
+    gtest_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} DISCOVERY_TIMEOUT 60
+      PROPERTIES ENVIRONMENT "${T_ENV}")
+  else()
+    gtest_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()
 
 # TRACER_SKIP_TEST_DIRS (a ;-list of folder names) leaves folders out, for

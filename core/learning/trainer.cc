@@ -521,6 +521,13 @@ json RolloutResultJson(std::size_t index, const RolloutResult& r) {
           {"failed", r.failed}, {"stats", StatsJson(r.stats)}};
 }
 
+TrainSummary SummaryOf(const ExperimentSpec& spec, const TrainingOptions& o, const TrainerState& st) {
+  TrainSummary summary;
+  summary.iterations_done = st.iterations_done;
+  summary.policy_file = spec.dir / o.output;
+  return summary;
+}
+
 double Seconds(Clock::time_point since) { return std::chrono::duration<double>(Clock::now() - since).count(); }
 
 }  // namespace
@@ -531,9 +538,7 @@ TrainSummary Train(const ExperimentSpec& spec, const TrainingOptions& o, PluginR
   ArsTraining training(spec, o, registry, run);
   TrainerState st = training.LoadState(run.resume);
   const int first_iteration = st.iterations_done;
-  TrainSummary summary;
-  summary.policy_file = spec.dir / o.output;
-  summary.iterations_done = st.iterations_done;
+  TrainSummary summary = SummaryOf(spec, o, st);
   while (st.iterations_done < o.iterations) {
     const auto it_start = Clock::now();
     const IterationPlan plan = training.Plan(st);
@@ -552,9 +557,7 @@ TrainSummary EvaluateShard(const ExperimentSpec& spec, const TrainingOptions& o,
   const auto start = Clock::now();
   ArsTraining training(spec, o, registry, run);
   TrainerState st = training.LoadState(true);
-  TrainSummary summary;
-  summary.iterations_done = st.iterations_done;
-  summary.policy_file = spec.dir / o.output;
+  TrainSummary summary = SummaryOf(spec, o, st);
   if (st.iterations_done >= o.iterations) return summary;  // training finished: nothing to evaluate
   const IterationPlan plan = training.Plan(st);
   // This shard's rollouts: index % task_count == task_index, as for `tracer run`.
@@ -588,10 +591,8 @@ TrainSummary GatherShards(const ExperimentSpec& spec, const TrainingOptions& o, 
   const auto start = Clock::now();
   ArsTraining training(spec, o, registry, run);
   TrainerState st = training.LoadState(true);
-  TrainSummary summary;
-  summary.iterations_done = st.iterations_done;
-  summary.policy_file = spec.dir / o.output;
-  if (st.iterations_done >= o.iterations) return summary;
+  TrainSummary summary = SummaryOf(spec, o, st);
+  if (st.iterations_done >= o.iterations) return summary;  // training finished: nothing to evaluate
   const IterationPlan plan = training.Plan(st);
   std::vector<RolloutResult> results(plan.rollouts.size());
   std::vector<bool> seen(plan.rollouts.size(), false);

@@ -2,7 +2,11 @@ tracer_add_test(spec_test SOURCES spec_test.cc json_params_test.cc LIBS tracer_e
 tracer_add_test(runner_test SOURCES runner_test.cc LIBS tracer_experiment)
 add_dependencies(runner_test tracer_plugin_anchor tracer_plugin_none tracer_plugin_constant tracer_plugin_joint_pd)
 add_dependencies(spec_test tracer tracer_plugin_policy tracer_plugin_anchor tracer_plugin_none tracer_plugin_constant tracer_plugin_joint_pd)
-tracer_add_test(faults_test SOURCES faults_test.cc LIBS tracer_experiment)
+# The fixture plugin segfaults on purpose and the test expects the worker to
+# die of SIGSEGV; under -DTRACER_SANITIZE=ON, ASan would catch the signal and
+# exit(1) instead. handle_segv=0 keeps the production behaviour (ignored
+# without ASan).
+tracer_add_test(faults_test SOURCES faults_test.cc LIBS tracer_experiment ENV "ASAN_OPTIONS=handle_segv=0")
 target_compile_definitions(faults_test PRIVATE FIXTURE_PLUGIN_DIR="${CMAKE_BINARY_DIR}/tests/fixture_plugins")
 add_dependencies(faults_test fixture_faulty_strategy tracer_plugin_anchor tracer_plugin_none tracer_plugin_joint_pd)
 tracer_add_test(kill_resume_test SOURCES kill_resume_test.cc LIBS tracer_store tracer_model)
