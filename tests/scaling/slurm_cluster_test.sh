@@ -199,4 +199,19 @@ MERGE3=$(sed -n 's/^merge_job_id=//p' "$T/fail.log")
 [ "$(job_end "$MERGE3")" = JobState=CANCELLED ] || fail "merge after a failed task not cancelled"
 same_rows "$T/out/merged.sqlite" "$T/single.sqlite" >/dev/null
 echo "[$(elapsed) s] failed task: merge job $MERGE3 cancelled, merged database kept"
-echo "slurm cluster: 4-task array + dependent merge equal a single run; total $(elapsed) s"
+# 7. Training: the driver job submits one 3-task array per iteration
+# (sbatch --wait) and gathers it; the policy equals one tracer train process.
+TSPEC=$SRC/tests/fixtures/specs/train_tiny.json
+TSETS=(--set 'execution.plugin="nmpc"' --set training.hidden_width=0 --set task.timeout_s=1.0)
+weights() { awk '/^ "metadata": \{/ {skip = 1} !skip {print} skip && /^ \},?$/ {skip = 0}' "$1"; }
+"$TRACER" train "$TSPEC" "${TSETS[@]}" --set "training.output=\"$T/train_one.json\"" --checkpoints "$T/ck_one" \
+  --db "$T/train_one.sqlite" -j 1 -q >/dev/null
+"$TRACER" submit slurm "$TSPEC" --tasks 3 "${TSETS[@]}" --set "training.output=\"$T/train_slurm.json\"" \
+  --out "$T/train" --now | tee "$T/train_submit.log"
+DRIVER=$(sed -n 's/^driver_job_id=//p' "$T/train_submit.log")
+[ -n "$DRIVER" ] || fail "no driver job id printed"
+wait_job "$DRIVER"
+diff <(weights "$T/train_one.json") <(weights "$T/train_slurm.json") >/dev/null || fail "Slurm-trained policy differs"
+[ "$(sqlite3 "$T/train/curve.sqlite" "SELECT count(*) FROM training_iteration")" = 2 ] || fail "expected 2 iterations"
+echo "[$(elapsed) s] training driver $DRIVER: 2 iterations of 3-task arrays equal one tracer train process"
+echo "slurm cluster: 4-task array + dependent merge equal a single run; training driver equals one process; total $(elapsed) s"
