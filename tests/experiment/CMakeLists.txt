@@ -28,3 +28,7 @@ target_compile_definitions(sim_faults_test PRIVATE FIXTURE_PLUGIN_DIR="${CMAKE_B
   ABSURD_ROBOT_URDF="${CMAKE_BINARY_DIR}/tests/fixtures/go2_absurd_effort.urdf")
 add_dependencies(sim_faults_test fixture_wild_execution fixture_solver_stub_execution tracer_plugin_anchor tracer_plugin_none tracer_plugin_constant
   tracer_plugin_joint_pd)
+
+tracer_add_test(shipped_artifacts_test SOURCES shipped_artifacts_test.cc LIBS tracer_experiment)
+add_dependencies(shipped_artifacts_test tracer_plugin_anchor tracer_plugin_none tracer_plugin_constant tracer_plugin_policy
+  tracer_plugin_nmpc)

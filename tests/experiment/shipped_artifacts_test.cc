@@ -1,0 +1,71 @@
+// The artifacts the main job depends on are consistent with the specs that
+// made them (issue 6): training contexts disjoint from the held-out ones,
+// the shipped policy trained from the shipped training spec, and the Fixed
+// command computed from the shipped policy. A stale file fails here rather
+// than silently changing Table I.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+#include <nlohmann/json.hpp>
+
+#include "core/common/sha256.h"
+#include "core/experiment/spec.h"
+#include "core/plugin/registry.h"
+
+namespace tracer {
+namespace {
+
+namespace fs = std::filesystem;
+const fs::path kExperiments = fs::path(TRACER_SOURCE_DIR) / "experiments";
+
+nlohmann::json ReadJson(const fs::path& file) {
+  std::ifstream in(file);
+  return nlohmann::json::parse(in);
+}
+
+class ShippedArtifactsTest : public ::testing::Test {
+ protected:
+  PluginRegistry registry_{{fs::path(TRACER_PLUGIN_DIR)}};
+};
+
+TEST_F(ShippedArtifactsTest, TrainingContextsAreDisjointFromTheHeldOutOnes) {
+  const ExperimentSpec train = LoadSpec(kExperiments / "train_hl.json", {}, registry_, SpecKind::kTraining);
+  const ExperimentSpec table1 = LoadSpec(kExperiments / "table1.json", {}, registry_);
+  ASSERT_EQ(table1.contexts.size(), 9u);
+  ASSERT_GE(train.contexts.size(), 1u);
+  std::set<std::string> training_terrains;
+  std::set<std::uint64_t> training_seeds;
+  for (const ContextSpec& c : train.contexts) {
+    training_terrains.insert(c.json.dump());
+    training_seeds.insert(static_cast<std::uint64_t>(c.terrain.terrain.seed));
+  }
+  for (const ContextSpec& c : table1.contexts) {
+    EXPECT_EQ(training_terrains.count(c.json.dump()), 0u) << c.name << " is also a training context";
+    EXPECT_EQ(training_seeds.count(static_cast<std::uint64_t>(c.terrain.terrain.seed)), 0u)
+        << c.name << " shares its terrain seed with a training context";
+  }
+}
+
+TEST_F(ShippedArtifactsTest, ShippedPolicyWasTrainedFromTheShippedSpec) {
+  const ExperimentSpec train = LoadSpec(kExperiments / "train_hl.json", {}, registry_, SpecKind::kTraining);
+  const nlohmann::json policy = ReadJson(kExperiments / "policies/go2_hl.json");
+  const nlohmann::json& meta = policy.at("metadata");
+  EXPECT_EQ(meta.at("training_spec_hash"), train.hash)
+      << "experiments/policies/go2_hl.json was trained from another version of experiments/train_hl.json: "
+         "retrain (tracer train experiments/train_hl.json) or restore the spec";
+  EXPECT_EQ(meta.at("iterations_done"), train.effective.at("training").at("iterations"));
+  EXPECT_EQ(meta.at("training_contexts"), train.contexts.size());
+}
+
+TEST_F(ShippedArtifactsTest, FixedCommandWasComputedFromTheShippedPolicy) {
+  const nlohmann::json fixed = ReadJson(kExperiments / "policies/fixed_command.json");
+  EXPECT_EQ(fixed.at("provenance").at("policy_sha256"), Sha256FileHex(kExperiments / "policies/go2_hl.json"))
+      << "experiments/policies/fixed_command.json belongs to another policy: rerun tracer baseline fixed";
+  EXPECT_EQ(fixed.at("provenance").at("failed_episodes"), 0);
+}
+
+}  // namespace
+}  // namespace tracer
