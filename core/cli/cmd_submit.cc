@@ -195,6 +195,12 @@ std::string SubmitScript(const Plan& p) {
       Sq(p.out.string()));
 }
 
+/// --local: how many shards or tasks run at once (TRACER_PARALLEL overrides).
+std::string ParallelLine(const Plan& p) {
+  return p.parallel > 0 ? fmt::format("PARALLEL=${{TRACER_PARALLEL:-{}}}\n", p.parallel)
+                        : "PARALLEL=${TRACER_PARALLEL:-$(nproc)}\n";
+}
+
 std::string LocalScript(const Plan& p) {
   std::string s = "#!/bin/bash\n";
   s += fmt::format(
@@ -207,8 +213,7 @@ std::string LocalScript(const Plan& p) {
       "#   run_local.sh merge      the merge only\n",
       p.name, p.hash.substr(0, 12), p.trials, p.tasks);
   s += Header(p);
-  s += p.parallel > 0 ? fmt::format("PARALLEL=${{TRACER_PARALLEL:-{}}}\n", p.parallel)
-                      : "PARALLEL=${TRACER_PARALLEL:-$(nproc)}\n";
+  s += ParallelLine(p);
   s += fmt::format(
       "JOBS={}   # worker processes per shard\n"
       "run_shard() {{\n"
@@ -320,8 +325,7 @@ std::string TrainLocalScript(const Plan& p) {
       "#   run_local.sh task I     task I of the next iteration only\n",
       p.name, p.hash.substr(0, 12), p.trials, p.tasks);
   s += TrainHeader(p);
-  s += p.parallel > 0 ? fmt::format("PARALLEL=${{TRACER_PARALLEL:-{}}}\n", p.parallel)
-                      : "PARALLEL=${TRACER_PARALLEL:-$(nproc)}\n";
+  s += ParallelLine(p);
   s += fmt::format("JOBS={}   # worker processes per task\n", p.cpus_per_task);
   s += R"SH(run_task() {
   local i=$1
