@@ -160,16 +160,8 @@ const CellMeans* FindCell(const Table1& t, const std::string& ctx, const std::st
   return jt == it->second.end() ? nullptr : &jt->second;
 }
 
-std::string QuantityLabel(const std::string& q) {
-  if (q == "completion_time_s") return "completion time";
-  if (q == "pitch_rms_rad") return "pitch RMS";
-  if (q == "roll_rms_rad") return "roll RMS";
-  if (q == "energy_J") return "episode energy";
-  if (q == "cbar_m") return "C̄_{M}";
-  if (q == "cbar_s") return "C̄_{S}";
-  if (q == "cbar_e") return "C̄_{E}";
-  return q;
-}
+// A quantity's name in the SVG label markup (svg.h): C̄_{M}.
+std::string SvgLabel(const std::string& q) { return QuantityLabel(q, "_{", "}"); }
 
 std::string Capitalised(std::string s) {
   if (!s.empty() && s[0] >= 'a' && s[0] <= 'z') s[0] = static_cast<char>(s[0] - 'a' + 'A');
@@ -252,7 +244,7 @@ Figure Table1Figure(const ReportData& d) {
                          {"height", y(0) - y(c.n_contexts)}, {"fill", "#f4f4f4"}, {"stroke", "#b0b0b0"},
                          {"class", "frame"}});
       const std::string tip = fmt::format("{} vs balanced, {}: lower in {}/{}, higher in {}, ties {}; {}",
-                                          c.candidate, QuantityLabel(c.quantity), c.better, c.n_contexts, c.worse,
+                                          c.candidate, SvgLabel(c.quantity), c.better, c.n_contexts, c.worse,
                                           c.ties, PValue(c.p_value));
       w.Element("rect",
                 {{"x", x0}, {"y", y(c.better)}, {"width", bw}, {"height", y(0) - y(c.better)},
@@ -271,7 +263,7 @@ Figure Table1Figure(const ReportData& d) {
       if (c.ties > 0)
         w.Text(cx, label_y - 15, fmt::format("{} tie{}", c.ties, c.ties == 1 ? "" : "s"),
                {{"text-anchor", "middle"}, {"font-size", "10"}, {"fill", kMuted}});
-      w.Text(cx, bottom + 16, QuantityLabel(c.quantity), {{"text-anchor", "middle"}, {"font-size", "11"}});
+      w.Text(cx, bottom + 16, SvgLabel(c.quantity), {{"text-anchor", "middle"}, {"font-size", "11"}});
       w.Text(cx, bottom + 30, PValue(c.p_value), {{"text-anchor", "middle"}, {"font-size", "10"}, {"fill", kMuted}});
       cx += slot;
     }
@@ -513,7 +505,7 @@ Figure CostBarsFigure(const ReportData& d) {
                   {{"x", bx + 0.5}, {"y", std::min(y(v), y(0))}, {"width", std::max(bw - 1.0, 1.0)},
                    {"height", std::max(std::abs(y(0) - y(v)), 0.5)}, {"fill", ConditionColour(conds[ki], conds)},
                    {"class", "bar"}, {"data-context", ctx}, {"data-condition", conds[ki]}},
-                  fmt::format("{} / {}: {} = {:.4f} (n = {})", ctx, conds[ki], QuantityLabel(q), v, c->n_episodes));
+                  fmt::format("{} / {}: {} = {:.4f} (n = {})", ctx, conds[ki], SvgLabel(q), v, c->n_episodes));
       }
       w.Text(gx + (group_w - 22) / 2, top + panel_h + 15, ctx, {{"text-anchor", "middle"}, {"font-size", "11"}});
     }

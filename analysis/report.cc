@@ -119,17 +119,9 @@ const PaperRow* Paper(const std::string& objective) {
 }
 
 std::string QuantityHtml(const std::string& q) {
-  if (q == "completion_time_s") return "completion time";
-  if (q == "pitch_rms_rad") return "pitch RMS";
-  if (q == "roll_rms_rad") return "roll RMS";
-  if (q == "energy_J") return "episode energy";
-  if (q == "cbar_m") return "C̄<sub>M</sub>";
-  if (q == "cbar_s") return "C̄<sub>S</sub>";
-  if (q == "cbar_e") return "C̄<sub>E</sub>";
-  return Escape(q);
+  const std::string label = QuantityLabel(q, "<sub>", "</sub>");
+  return label == q ? Escape(q) : label;  // an unknown name is text, not markup
 }
-
-std::string Frac(const Comparison& c) { return fmt::format("{}/{}", c.better, c.n_contexts); }
 
 std::string P4(double p) { return p >= 0.0001 ? fmt::format("{:.4f}", p) : fmt::format("{:.1e}", p); }
 
@@ -326,7 +318,7 @@ std::string RenderReportHtml(const ReportData& d, const std::vector<Figure>& fig
   for (const ObjectiveRow& r : t.rows) {
     std::string phys, paper_reward, paper;
     for (const Comparison& c : r.physical) {
-      phys += fmt::format("{}{} {}", phys.empty() ? "" : "<br>", Frac(c), QuantityHtml(c.quantity));
+      phys += fmt::format("{}{} {}", phys.empty() ? "" : "<br>", Fraction(c), QuantityHtml(c.quantity));
       if (c.ties > 0) phys += fmt::format(" ({} ties)", c.ties);
     }
     if (const PaperRow* pr = Paper(r.objective)) {
@@ -337,7 +329,7 @@ std::string RenderReportHtml(const ReportData& d, const std::vector<Figure>& fig
     }
     o += fmt::format("<tr><td>{}</td><td class=\"num\">{} {}</td><td>{}</td><td class=\"paper num\">{}</td>"
                      "<td class=\"paper\">{}</td></tr>\n",
-                     Swatch(r.objective, d.conditions), Frac(r.reward_side), QuantityHtml(r.cost), phys, paper_reward,
+                     Swatch(r.objective, d.conditions), Fraction(r.reward_side), QuantityHtml(r.cost), phys, paper_reward,
                      paper);
   }
   o += "</table>\n";
@@ -354,7 +346,7 @@ std::string RenderReportHtml(const ReportData& d, const std::vector<Figure>& fig
     o += fmt::format(
         "<tr><td>{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td>"
         "<td class=\"num\">{}/{}</td><td class=\"paper\">{}</td></tr>\n",
-        Swatch(r.objective, d.conditions), Frac(r.reward_side), r.reward_side.ties, P4(r.reward_side.p_value),
+        Swatch(r.objective, d.conditions), Fraction(r.reward_side), r.reward_side.ties, P4(r.reward_side.p_value),
         r.argmin_count, r.argmin_n,
         !pr ? std::string()
             : std::string_view(pr->p) == "—" ? fmt::format("{}, {}", pr->reward, pr->argmin)
@@ -364,7 +356,7 @@ std::string RenderReportHtml(const ReportData& d, const std::vector<Figure>& fig
        "<th>sign test p</th></tr>\n";
   for (const Comparison& c : t.balanced_vs_fixed)
     o += fmt::format("<tr><td>{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td></tr>\n",
-                     QuantityHtml(c.quantity), Frac(c), c.ties, P4(c.p_value));
+                     QuantityHtml(c.quantity), Fraction(c), c.ties, P4(c.p_value));
   o += "</table>\n<p class=\"paper\">Paper: “Balanced also does not consistently outperform the Fixed "
        "baseline.”</p>\n</section>\n";
 

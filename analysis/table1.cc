@@ -35,20 +35,20 @@ double Field(const CellMeans& c, const std::string& q) {
   throw InputError("unknown Table I quantity '" + q + "'");
 }
 
-const char* Label(const std::string& q) {
+}  // namespace
+
+std::string QuantityLabel(const std::string& q, const std::string& subscript_open, const std::string& subscript_close) {
   if (q == "completion_time_s") return "completion time";
   if (q == "pitch_rms_rad") return "pitch RMS";
   if (q == "roll_rms_rad") return "roll RMS";
   if (q == "energy_J") return "episode energy";
-  if (q == "cbar_m") return "C̄_M";
-  if (q == "cbar_s") return "C̄_S";
-  if (q == "cbar_e") return "C̄_E";
-  return "?";
+  if (q == "cbar_m") return "C̄" + subscript_open + "M" + subscript_close;
+  if (q == "cbar_s") return "C̄" + subscript_open + "S" + subscript_close;
+  if (q == "cbar_e") return "C̄" + subscript_open + "E" + subscript_close;
+  return q;
 }
 
 std::string Fraction(const Comparison& c) { return fmt::format("{}/{}", c.better, c.n_contexts); }
-
-}  // namespace
 
 std::string ResolveExperiment(ResultStore& store, const std::string& experiment) {
   if (experiment.empty()) {
@@ -182,14 +182,14 @@ std::string RenderTable1Markdown(const Table1& t) {
                        r.reward_side.p_value, r.argmin_count, r.argmin_n);
   out += "\nBalanced vs Fixed (Balanced lower):\n\n| cost | Balanced < Fixed | ties | sign test p |\n|---|---|---|---|\n";
   for (const auto& c : t.balanced_vs_fixed)
-    out += fmt::format("| {} | {} | {} | {:.4f} |\n", Label(c.quantity), Fraction(c), c.ties, c.p_value);
+    out += fmt::format("| {} | {} | {} | {:.4f} |\n", QuantityLabel(c.quantity), Fraction(c), c.ties, c.p_value);
   out += "\n## Interface II (Θ → J): reward-side vs physical-outcome improvement relative to Balanced\n\n";
   out += "| objective | reward-side improvement | physical-outcome improvement |\n|---|---|---|\n";
   for (const auto& r : t.rows) {
     std::string phys;
     for (const auto& c : r.physical) {
       if (!phys.empty()) phys += "; ";
-      phys += fmt::format("{} {}", Fraction(c), Label(c.quantity));
+      phys += fmt::format("{} {}", Fraction(c), QuantityLabel(c.quantity));
       if (c.ties > 0) phys += fmt::format(" ({} ties)", c.ties);
     }
     out += fmt::format("| {} | {} | {} |\n", r.objective, Fraction(r.reward_side), phys);

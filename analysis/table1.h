@@ -71,6 +71,16 @@ Table1 ComputeTable1(ResultStore& store, const std::string& experiment);
 Comparison Compare(const Table1& t, const std::string& candidate, const std::string& reference,
                    const std::string& quantity, double tie_band);
 
+/// The reader's name of a quantity ("completion time", "C̄_M", ...), shared by
+/// every rendering; the letter of C̄_i is written between `subscript_open` and
+/// `subscript_close` (markdown "_" "", SVG "_{" "}", HTML "<sub>" "</sub>").
+/// An unknown quantity is returned as it is.
+std::string QuantityLabel(const std::string& quantity, const std::string& subscript_open = "_",
+                          const std::string& subscript_close = "");
+
+/// "better/n_contexts" of a comparison.
+std::string Fraction(const Comparison& c);
+
 /// Renderings. Markdown is also what the terminal shows.
 std::string RenderTable1Markdown(const Table1& t);
 std::string RenderTable1Csv(const Table1& t);
