@@ -71,6 +71,7 @@ endif()
 
 set(TRACER_INSTALL_PLUGIN_DIR ${CMAKE_INSTALL_LIBDIR}/tracer/plugins)
 include(cmake/TracerPlugin.cmake)
+include(cmake/EmbedText.cmake)
 
 add_subdirectory(core)
 add_subdirectory(plugins)

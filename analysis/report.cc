@@ -12,7 +12,7 @@
 #include "analysis/sql_sources.h"
 #include "analysis/svg.h"
 #include "core/common/error.h"
-#include "core/experiment/json_params.h"
+#include "core/common/json_params.h"
 #include "core/store/result_store.h"
 
 namespace tracer::analysis {

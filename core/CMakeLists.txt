@@ -6,7 +6,7 @@
 #   tracer_store  -> tracer_core          (the only sqlite3.h code)
 #   tracer_experiment -> all of the above (specs, episode loop, runner)
 #   tracer (CLI)  -> tracer_experiment, tracer_analysis
-foreach(dir common model plugin sim store experiment learning)
+foreach(dir common model plugin sim trial store experiment learning submit)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -1,95 +1,85 @@
+// `tracer bench NAME`: figures, not pass/fail. `sim` is the simulator's own
+// benchmark; every other NAME is a benchmark a plugin offers through the
+// plugin ABI (TracerBench), so the host links no plugin internals.
+
 #include <fmt/core.h>
 
 #include <nlohmann/json.hpp>
 
 #include "core/cli/commands.h"
+#include "core/common/error.h"
 #include "core/model/robot_model.h"
 #include "core/model/terrain.h"
+#include "core/plugin/registry.h"
 #include "core/sim/sim_bench.h"
-#include "plugins/execution/nmpc/nmpc_bench.h"
 
 namespace tracer::cli {
 
+namespace {
+
+struct BenchArgs {
+  std::string name;
+  std::string robot = "experiments/robots/go2.urdf";
+  int steps = 20000;
+  std::int64_t seed = 1;
+  double seconds = 6.0;
+  int repeats = 3;
+  bool json = false, list = false;
+};
+
+int SimBench(const BenchArgs& a) {
+  const RobotModel model = RobotModel::FromUrdfFile(a.robot);
+  TerrainContext context;  // the default rough Perlin context
+  context.name = "bench";
+  context.terrain.seed = a.seed;
+  const SimBenchResult r = RunStandingBench(model, context, a.steps);
+  if (a.json)
+    fmt::print("{}\n", nlohmann::json{{"us_per_step", r.us_per_step}, {"realtime_factor", r.realtime_factor}}.dump());
+  else
+    fmt::print("bench sim: {} steps of {} on Perlin seed {}: {:.1f} us/step, {:.1f}x real time\n", r.steps,
+               model.name(), a.seed, r.us_per_step, r.realtime_factor);
+  return 0;
+}
+
+int PluginBench(const BenchArgs& a) {
+  PluginRegistry registry;
+  registry.DiscoverAll();
+  if (a.list) {
+    fmt::print("{:<14} {:<10} {}\n{:<14} {:<10} {}\n", "bench", "plugin", "what", "sim", "(built in)",
+               "physics throughput: robot held standing by joint PD on a Perlin context");
+    for (const BenchDescriptor& b : registry.Benches())
+      fmt::print("{:<14} {:<10} {}\n", b.name, b.plugin, b.description);
+    return 0;
+  }
+  const nlohmann::json options = {{"robot", a.robot}, {"seconds", a.seconds}, {"repeats", a.repeats}};
+  const nlohmann::json r = nlohmann::json::parse(registry.RunBench(a.name, options.dump()));
+  if (r.contains("error")) throw InputError("bench " + a.name + ": " + r["error"].get<std::string>());
+  if (a.json) fmt::print("{}\n", r.at("figures").dump());
+  else fmt::print("{}\n", r.value("summary", r.at("figures").dump()));
+  return 0;
+}
+
+}  // namespace
+
 void AddBenchCommand(CLI::App& app, Action& action) {
-  auto* bench = app.add_subcommand("bench", "Benchmarks (figures, not pass/fail)");
-  bench->require_subcommand(1);
-
-  auto* sim = bench->add_subcommand("sim", "Physics throughput: robot held standing by joint PD on a Perlin context");
-  struct SimArgs {
-    std::string robot = "experiments/robots/go2.urdf";
-    int steps = 20000;
-    std::int64_t seed = 1;
-    bool json = false;
-  };
-  auto s = std::make_shared<SimArgs>();
-  sim->add_option("--robot", s->robot, "Robot URDF");
-  sim->add_option("--steps", s->steps, "Physics steps (dt 0.002 s)")->check(CLI::PositiveNumber);
-  sim->add_option("--seed", s->seed, "Terrain seed");
-  sim->add_flag("--json", s->json, "Print JSON");
-  sim->callback([&action, s] {
-    action = [s]() -> int {
-      const RobotModel model = RobotModel::FromUrdfFile(s->robot);
-      TerrainContext context;  // the default rough Perlin context
-      context.name = "bench";
-      context.terrain.seed = s->seed;
-      const SimBenchResult r = RunStandingBench(model, context, s->steps);
-      if (s->json) {
-        fmt::print("{}\n", nlohmann::json{{"us_per_step", r.us_per_step}, {"realtime_factor", r.realtime_factor}}.dump());
-      } else {
-        fmt::print("bench sim: {} steps of {} on Perlin seed {}: {:.1f} us/step, {:.1f}x real time\n", r.steps,
-                   model.name(), s->seed, r.us_per_step, r.realtime_factor);
+  auto* bench = app.add_subcommand("bench", "Benchmarks (figures, not pass/fail): sim, or one a plugin offers (--list)");
+  auto a = std::make_shared<BenchArgs>();
+  bench->add_option("NAME", a->name, "sim, or a plugin benchmark (e.g. nmpc, closed-loop; see --list)");
+  bench->add_flag("--list", a->list, "List the benchmarks the plugins offer");
+  bench->add_option("--robot", a->robot, "Robot URDF");
+  bench->add_option("--steps", a->steps, "sim: physics steps (dt 0.002 s)")->check(CLI::PositiveNumber);
+  bench->add_option("--seed", a->seed, "sim: terrain seed");
+  bench->add_option("--seconds,--walk-s,--sim-s", a->seconds, "plugin benchmarks: simulated seconds")
+      ->check(CLI::PositiveNumber);
+  bench->add_option("--repeats", a->repeats, "plugin benchmarks: repetitions")->check(CLI::PositiveNumber);
+  bench->add_flag("--json", a->json, "Print JSON");
+  bench->callback([&action, a] {
+    action = [a]() -> int {
+      if (a->name.empty() && !a->list) {
+        fmt::print(stderr, "bench: expected NAME: sim, or a plugin benchmark (tracer bench --list)\n");
+        return 2;
       }
-      return 0;
-    };
-  });
-
-  // The nmpc Execution's benchmarks (plugins/execution/nmpc/nmpc_bench.h).
-  struct NmpcArgs {
-    std::string robot = "experiments/robots/go2.urdf";
-    double seconds = 6.0;
-    int repeats = 3;
-    bool json = false;
-  };
-  auto n = std::make_shared<NmpcArgs>();
-  auto* nmpc = bench->add_subcommand(
-      "nmpc", "NMPC solve time: replays the solver over the states of a closed-loop walk on a rough Perlin context");
-  nmpc->add_option("--robot", n->robot, "Robot URDF");
-  nmpc->add_option("--walk-s", n->seconds, "Length of the recorded walk")->check(CLI::PositiveNumber);
-  nmpc->add_option("--repeats", n->repeats, "Replays of the recorded sequence")->check(CLI::PositiveNumber);
-  nmpc->add_flag("--json", n->json, "Print JSON");
-  nmpc->callback([&action, n] {
-    action = [n]() -> int {
-      const RobotModel model = RobotModel::FromUrdfFile(n->robot);
-      const nmpc::NmpcBenchResult r = nmpc::RunNmpcBench(model, nmpc::NmpcParams{}, n->seconds, n->repeats);
-      if (n->json) {
-        fmt::print("{}\n", nlohmann::json{{"median_ms", r.median_ms}, {"p99_ms", r.p99_ms},
-                                          {"mean_iterations", r.mean_iterations},
-                                          {"converged_fraction", r.converged_fraction}}.dump());
-      } else {
-        fmt::print("bench nmpc: {} solves, horizon {:.2f} s: median {:.3f} ms, p99 {:.3f} ms, {:.2f} iterations, "
-                   "{:.2f} % converged\n",
-                   r.solves, r.horizon_s, r.median_ms, r.p99_ms, r.mean_iterations, 100.0 * r.converged_fraction);
-      }
-      return 0;
-    };
-  });
-
-  auto c = std::make_shared<NmpcArgs>();
-  auto* loop = bench->add_subcommand("closed-loop", "Physics + nmpc controller + metering on a rough Perlin context");
-  loop->add_option("--robot", c->robot, "Robot URDF");
-  loop->add_option("--sim-s", c->seconds, "Simulated seconds")->check(CLI::PositiveNumber);
-  loop->add_flag("--json", c->json, "Print JSON");
-  loop->callback([&action, c] {
-    action = [c]() -> int {
-      const RobotModel model = RobotModel::FromUrdfFile(c->robot);
-      const nmpc::ClosedLoopBenchResult r = nmpc::RunClosedLoopBench(model, nmpc::NmpcParams{}, c->seconds);
-      if (c->json) {
-        fmt::print("{}\n", nlohmann::json{{"realtime_factor", r.realtime_factor}, {"mpc_hz", r.mpc_hz}}.dump());
-      } else {
-        fmt::print("bench closed-loop: {:.1f} s simulated: {:.1f}x real time, NMPC at {:.1f} Hz{}\n", r.sim_time_s,
-                   r.realtime_factor, r.mpc_hz, r.fell ? " (the robot FELL)" : "");
-      }
-      return 0;
+      return a->name == "sim" ? SimBench(*a) : PluginBench(*a);
     };
   });
 }

@@ -56,13 +56,7 @@ void AddRunCommand(CLI::App& app, Action& action) {
   cmd->callback([&action, a] {
     action = [a]() -> int {
       PluginRegistry registry;
-      ExperimentSpec spec;
-      try {
-        spec = LoadSpec(a->spec, a->sets, registry);
-      } catch (const InputError& e) {
-        fmt::print(stderr, "{}: invalid: {}\n", a->spec, e.what());
-        return 1;
-      }
+      const ExperimentSpec spec = LoadSpec(a->spec, a->sets, registry);
       RunOptions opt;
       opt.db = a->db.empty() ? std::filesystem::path("results") / (spec.name + ".sqlite") : std::filesystem::path(a->db);
       opt.jobs = a->jobs;
@@ -73,9 +67,8 @@ void AddRunCommand(CLI::App& app, Action& action) {
       opt.task_index = a->task_index;
       opt.task_count = a->task_count;
       if (a->dry_run) {
-        std::vector<Trial> trials;
-        for (const Trial& t : ExpandTrials(spec, opt.conditions, opt.contexts))
-          if (t.index % opt.task_count == opt.task_index) trials.push_back(t);
+        const std::vector<Trial> trials =
+            ShardOf(ExpandTrials(spec, opt.conditions, opt.contexts), opt.task_index, opt.task_count);
         fmt::print("{} trials of experiment '{}' (spec {}):\n", trials.size(), spec.name, spec.hash.substr(0, 12));
         fmt::print("{:>5}  {:<16} {:<16} {:>6}  {}\n", "trial", "condition", "context", "repeat", "seed");
         for (const Trial& t : trials)

@@ -40,15 +40,8 @@ void AddTrainCommand(CLI::App& app, Action& action) {
   cmd->callback([&action, a] {
     action = [a]() -> int {
       PluginRegistry registry;
-      ExperimentSpec spec;
-      learning::TrainingOptions options;
-      try {
-        spec = LoadSpec(a->spec, a->sets, registry, SpecKind::kTraining);
-        options = learning::ParseTrainingOptions(spec);
-      } catch (const InputError& e) {
-        fmt::print(stderr, "{}: invalid: {}\n", a->spec, e.what());
-        return 1;
-      }
+      const ExperimentSpec spec = LoadSpec(a->spec, a->sets, registry, SpecKind::kTraining);
+      const learning::TrainingOptions options = learning::ParseTrainingOptions(spec);
       learning::TrainRunOptions run;
       run.db = a->db.empty() ? std::filesystem::path("results") / ("train_" + spec.name + ".sqlite")
                              : std::filesystem::path(a->db);
@@ -65,8 +58,9 @@ void AddTrainCommand(CLI::App& app, Action& action) {
       }
       if (!a->quiet)
         run.on_progress = [](const learning::TrainProgress& p) {
-          fmt::print(stderr, "[iteration {}/{}] mean return {:.3f}  max {:.3f}  falls {}/{}  elapsed {:.0f} s  eta {:.0f} s\n",
-                     p.iteration, p.iterations, p.mean_return, p.max_return, p.falls, p.episodes, p.elapsed_s, p.eta_s);
+          fmt::print(stderr, "[iteration {}/{}] mean return {:.3f}  max {:.3f}  falls {}/{}{}  elapsed {:.0f} s  eta {:.0f} s\n",
+                     p.iteration, p.iterations, p.mean_return, p.max_return, p.falls, p.episodes,
+                     p.failures ? fmt::format("  failed {}", p.failures) : std::string(), p.elapsed_s, p.eta_s);
         };
       if (a->task_index >= 0) {
         const learning::TrainSummary s = learning::EvaluateShard(spec, options, registry, run);

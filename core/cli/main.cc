@@ -37,6 +37,9 @@ int main(int argc, char** argv) {
   }
   try {
     return action ? action() : 2;
+  } catch (const tracer::ValidationError& e) {
+    fmt::print(stderr, "invalid: {}\n", e.what());
+    return 1;
   } catch (const tracer::InputError& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return 1;

@@ -5,6 +5,7 @@ add_library(tracer_core SHARED
   error.cc
   sha256.cc
   param_list.cc
+  json_params.cc
   ../layers/layer.cc
   ../layers/messages.cc)
 add_library(tracer::core ALIAS tracer_core)
@@ -12,5 +13,5 @@ target_include_directories(tracer_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/tracer>)
-target_link_libraries(tracer_core PUBLIC Eigen3::Eigen)
+target_link_libraries(tracer_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
 set_target_properties(tracer_core PROPERTIES EXPORT_NAME core)

@@ -1,7 +1,7 @@
 #pragma once
 // A sweep: conditions × contexts × repeats, validated whole before the first
-// episode (LoadSpec), run by worker processes (Ipopt 3.11 is not
-// thread-safe), written by one writer, one transaction per episode.
+// episode (LoadSpec), its episodes run by the trial engine (core/trial) in
+// worker processes, written by one writer, one transaction per episode.
 
 #include <cstdint>
 #include <filesystem>
@@ -29,6 +29,10 @@ struct Trial {
 /// InputError for a name that is not in the spec.
 std::vector<Trial> ExpandTrials(const ExperimentSpec& spec, const std::vector<std::string>& conditions,
                                 const std::vector<std::string>& contexts);
+
+/// The trials of shard `task_index` of `task_count` (InShard on the trial's
+/// index in the full sweep). Throws InputError for an impossible shard.
+std::vector<Trial> ShardOf(std::vector<Trial> trials, int task_index, int task_count);
 
 struct RunProgress {
   int finished = 0;        ///< episodes finished in this run

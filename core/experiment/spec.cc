@@ -9,7 +9,7 @@
 #include "core/common/error.h"
 #include "core/common/param_list.h"
 #include "core/common/sha256.h"
-#include "core/experiment/json_params.h"
+#include "core/common/json_params.h"
 #include "core/model/robot_model.h"
 #include "core/plugin/registry.h"
 
@@ -17,18 +17,6 @@ namespace tracer {
 
 using nlohmann::json;
 namespace fs = std::filesystem;
-
-void TaskSpec::VisitParams(ParamVisitor& v) {
-  v.Visit({"goal_distance_m", "m", "distance of the point goal from the start pose", 0.1, 100.0}, goal_distance_m);
-  v.Visit({"goal_bearing_rad", "rad", "bearing of the goal from the start heading", -3.15, 3.15}, goal_bearing_rad);
-  v.Visit({"success_radius_m", "m", "goal reached when the base is closer than this", 0.01, 10.0}, success_radius_m);
-  v.Visit({"timeout_s", "s", "episode time limit", 0.2, 3600.0}, timeout_s);
-}
-
-void TimingSpec::VisitParams(ParamVisitor& v) {
-  v.Visit({"dt_sim_s", "s", "physics step (keep <= 0.002 s: larger steps collapse the robot)", 1e-4, 0.005}, dt_sim_s);
-  v.Visit({"dt_decision_s", "s", "Strategy decision interval (paper: 0.2 s)", 0.01, 5.0}, dt_decision_s);
-}
 
 namespace {
 
@@ -60,8 +48,12 @@ class SpecParser {
     issues_.push_back({file_, pointer, std::move(expected), std::move(found), std::move(hint)});
   }
   // Validates a {"plugin", "path", "params"} object and the plugin's params.
-  PluginChoice ParsePluginChoice(const json* j, const std::string& pointer, LayerKind layer,
-                                 const std::optional<std::string>& default_plugin);
+  PluginChoice ParsePluginChoice(const json* j, const std::string& pointer, LayerKind layer);
+  // The objective, interaction and strategy choices of an object (a
+  // condition, or a training spec's top level).
+  void ParseLayerChoices(const json& obj, const std::string& pointer, ConditionSpec& out);
+  void ParseContexts(const json& doc, ExperimentSpec& spec);
+  void ParseConditions(const json& doc, ExperimentSpec& spec);
   bool CheckName(const json& obj, const std::string& pointer, std::set<std::string>& seen, std::string& out);
 
   std::string file_;
@@ -96,17 +88,13 @@ bool SpecParser::CheckName(const json& obj, const std::string& pointer, std::set
   return true;
 }
 
-PluginChoice SpecParser::ParsePluginChoice(const json* j, const std::string& pointer, LayerKind layer,
-                                           const std::optional<std::string>& default_plugin) {
+PluginChoice SpecParser::ParsePluginChoice(const json* j, const std::string& pointer, LayerKind layer) {
   PluginChoice choice;
   choice.pointer = pointer;
   if (j == nullptr) {
-    if (!default_plugin) {
-      Issue(pointer, std::string("a ") + ToString(layer) + " plugin choice {\"plugin\": NAME, \"params\": {...}}",
-            "nothing");
-      return choice;
-    }
-    choice.plugin = *default_plugin;
+    Issue(pointer, std::string("a ") + ToString(layer) + " plugin choice {\"plugin\": NAME, \"params\": {...}}",
+          "nothing");
+    return choice;
   } else if (j->is_string()) {
     choice.plugin = j->get<std::string>();  // shorthand: "strategy": "constant"
   } else if (j->is_object()) {
@@ -187,8 +175,9 @@ void SpecParser::Parse(const json& doc, ExperimentSpec& spec) {
   spec.timing.VisitParams(top);
   top.EndGroup();
   // Structured members validated below; mark them known for the unknown-key check.
-  for (const char* k : {"execution", "contexts", "context_defaults", "conditions"}) top.MarkKnown(k);
-  if (kind_ == SpecKind::kTraining) top.MarkKnown("training");
+  for (const char* k : {"execution", "contexts", "context_defaults", "conditions", "condition_defaults"}) top.MarkKnown(k);
+  if (kind_ == SpecKind::kTraining)
+    for (const char* k : {"training", "objective", "interaction", "strategy"}) top.MarkKnown(k);
   top.BeginGroup("metrics", "cost constants (docs/metrics.md)");
   spec.metrics.VisitParams(top);
   top.EndGroup();
@@ -205,6 +194,7 @@ void SpecParser::Parse(const json& doc, ExperimentSpec& spec) {
       layer_config_.dt_sim_s = spec.timing.dt_sim_s;
       layer_config_.dt_decision_s = spec.timing.dt_decision_s;
       layer_config_.spec_dir = dir_;
+      layer_config_.training = kind_ == SpecKind::kTraining;
     } catch (const InputError& e) {
       Issue("/robot", "a readable robot URDF", e.what());
     }
@@ -218,8 +208,19 @@ void SpecParser::Parse(const json& doc, ExperimentSpec& spec) {
   }
 
   spec.execution = ParsePluginChoice(doc.contains("execution") ? &doc["execution"] : nullptr, "/execution",
-                                     LayerKind::kExecution, std::nullopt);
+                                     LayerKind::kExecution);
+  ParseContexts(doc, spec);
+  ParseConditions(doc, spec);
+}
 
+void SpecParser::ParseLayerChoices(const json& obj, const std::string& pointer, ConditionSpec& out) {
+  auto member = [&](const char* key) { return obj.contains(key) ? &obj[key] : nullptr; };
+  out.objective = ParsePluginChoice(member("objective"), pointer + "/objective", LayerKind::kObjective);
+  out.interaction = ParsePluginChoice(member("interaction"), pointer + "/interaction", LayerKind::kInteraction);
+  out.strategy = ParsePluginChoice(member("strategy"), pointer + "/strategy", LayerKind::kStrategy);
+}
+
+void SpecParser::ParseContexts(const json& doc, ExperimentSpec& spec) {
   // Contexts: each merged over context_defaults (an RFC 7386 merge patch).
   json defaults = json::object();
   if (auto it = doc.find("context_defaults"); it != doc.end()) {
@@ -259,11 +260,24 @@ void SpecParser::Parse(const json& doc, ExperimentSpec& spec) {
       spec.contexts.push_back(std::move(ctx));
     }
   }
+}
 
+// Conditions: each merged over condition_defaults (an RFC 7386 merge patch).
+void SpecParser::ParseConditions(const json& doc, ExperimentSpec& spec) {
   auto cond_it = doc.find("conditions");
   if (kind_ == SpecKind::kTraining) {
     if (cond_it != doc.end()) Issue("/conditions", "no conditions in a training spec (β is drawn per episode)", "an array");
-  } else if (cond_it == doc.end() || !cond_it->is_array() || cond_it->empty()) {
+    if (doc.contains("condition_defaults")) Issue("/condition_defaults", "no condition defaults in a training spec", "an object");
+    spec.training_layers.name = "training";
+    ParseLayerChoices(doc, "", spec.training_layers);
+    return;
+  }
+  json defaults = json::object();
+  if (auto it = doc.find("condition_defaults"); it != doc.end()) {
+    if (it->is_object()) defaults = *it;
+    else Issue("/condition_defaults", "an object merged under every condition", DescribeJson(*it));
+  }
+  if (cond_it == doc.end() || !cond_it->is_array() || cond_it->empty()) {
     Issue("/conditions", "a non-empty array of conditions", cond_it == doc.end() ? "nothing" : DescribeJson(*cond_it));
   } else {
     std::set<std::string> seen;
@@ -275,20 +289,18 @@ void SpecParser::Parse(const json& doc, ExperimentSpec& spec) {
         continue;
       }
       ConditionSpec cond;
-      cond.json = raw;
-      CheckName(raw, p, seen, cond.name);
-      JsonParamReader reader(&raw, file_, p, &issues_);
+      cond.json = defaults;
+      cond.json.merge_patch(raw);
+      const json& merged = cond.json;
+      CheckName(merged, p, seen, cond.name);
+      JsonParamReader reader(&merged, file_, p, &issues_);
       std::string ignored_name;
       reader.Visit({.name = "name", .description = "condition name"}, ignored_name, {});
       reader.VisitSimplex3({.name = "preference", .unit = "1", .description = "physical preference eta"},
                            cond.preference);
       for (const char* k : {"objective", "interaction", "strategy"}) reader.MarkKnown(k);
       reader.ReportUnknownKeys();
-      auto member = [&](const char* key) { return raw.contains(key) ? &raw[key] : nullptr; };
-      cond.objective = ParsePluginChoice(member("objective"), p + "/objective", LayerKind::kObjective, std::nullopt);
-      cond.interaction = ParsePluginChoice(member("interaction"), p + "/interaction", LayerKind::kInteraction,
-                                           std::string("none"));
-      cond.strategy = ParsePluginChoice(member("strategy"), p + "/strategy", LayerKind::kStrategy, std::nullopt);
+      ParseLayerChoices(merged, p, cond);
       spec.conditions.push_back(std::move(cond));
     }
   }

@@ -15,7 +15,7 @@
 #include "core/common/error.h"
 #include "core/common/param.h"
 #include "core/layers/layer.h"
-#include "core/experiment/metrics.h"
+#include "core/trial/trial.h"
 #include "core/model/terrain.h"
 
 namespace tracer {
@@ -23,30 +23,10 @@ namespace tracer {
 class PluginRegistry;
 class RobotModel;
 
-/// A plugin chosen by name, with its parameters (validated by the plugin's
-/// own visitor) and optionally an explicit file.
-struct PluginChoice {
-  std::string plugin;
-  std::optional<std::filesystem::path> path;  ///< resolved against the spec's folder
-  nlohmann::json params = nlohmann::json::object();
-  std::string pointer;                        ///< JSON pointer of the choice in the spec
-};
-
-/// The point-goal task g, relative to the robot's start pose.
-struct TaskSpec {
-  double goal_distance_m = 3.0;
-  double goal_bearing_rad = 0.0;
-  double success_radius_m = 0.25;
-  double timeout_s = 30.0;
-  void VisitParams(ParamVisitor& v);
-};
-
-struct TimingSpec {
-  double dt_sim_s = 0.002;
-  double dt_decision_s = 0.2;
-  void VisitParams(ParamVisitor& v);
-};
-
+/// A condition of a sweep: its Objective, Interaction and Strategy plugins
+/// (after `condition_defaults` are merged under it) and the preference η.
+/// A training spec has one, `training_layers`, that names the layers the
+/// trainer runs (its β is drawn per rollout, not given).
 struct ConditionSpec {
   std::string name;
   PluginChoice objective, interaction, strategy;
@@ -79,6 +59,10 @@ struct ExperimentSpec {
   PluginChoice execution;
   std::vector<ConditionSpec> conditions;
   std::vector<ContextSpec> contexts;
+  ConditionSpec training_layers;    ///< training specs only: the layers `tracer train` runs
+
+  /// The four plugin choices of a condition with the spec's Execution.
+  LayerChoices LayersOf(const ConditionSpec& c) const { return {c.objective, c.interaction, c.strategy, execution}; }
 };
 
 /// Applies `--set a.b.0.c=VALUE` overrides to a document. VALUE is parsed as
@@ -93,8 +77,9 @@ void ApplyOverrides(nlohmann::json& doc, const std::vector<std::string>& overrid
 /// with the robot model so that e.g. a broken policy file is found now).
 /// Throws ValidationError listing every problem, or InputError when the file
 /// cannot be read or parsed.
-/// kTraining: a `tracer train` spec — no `conditions`; a `training` object
-/// (validated by the trainer) instead.
+/// kTraining: a `tracer train` spec — no `conditions`; top-level
+/// `objective`, `interaction` and `strategy` choices (the layers the trainer
+/// runs) and a `training` object (validated by the trainer) instead.
 enum class SpecKind { kExperiment, kTraining };
 ExperimentSpec LoadSpec(const std::filesystem::path& file, const std::vector<std::string>& overrides,
                         PluginRegistry& registry, SpecKind kind = SpecKind::kExperiment);

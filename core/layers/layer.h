@@ -29,6 +29,9 @@ struct LayerConfig {
   double dt_sim_s = 0.002;            ///< physics step
   double dt_decision_s = 0.2;         ///< Strategy decision interval (paper: 0.2 s)
   std::filesystem::path spec_dir;     ///< folder of the spec, for relative file params
+  /// True when `tracer train` builds the layer: a trainable Strategy then
+  /// gets its network from the trainer instead of its `file` parameter.
+  bool training = false;
 };
 
 /// What a layer learns at the start of every episode.

@@ -53,6 +53,13 @@ class Conditioning : public SimplexWeights {
   static Conditioning Balanced() { return Conditioning({1.0 / 3, 1.0 / 3, 1.0 / 3}); }
 };
 
+/// The paper's four conditioning anchors (IV-A): β_bal, β_M, β_S, β_E.
+/// Internal conditioning settings, not physical preferences.
+inline constexpr std::array<std::array<double, 3>, 4> kConditioningAnchors = {{{1.0 / 3, 1.0 / 3, 1.0 / 3},
+                                                                              {0.70, 0.15, 0.15},
+                                                                              {0.15, 0.70, 0.15},
+                                                                              {0.15, 0.15, 0.70}}};
+
 /// Θ: the Strategy action, a high-level meta-action (paper Eq. 1). The three
 /// required fields are the current study's 3-D action; the optional ones are
 /// read by an Execution layer when present, otherwise held at nominal values.

@@ -6,6 +6,6 @@ target_link_libraries(tracer_learning PUBLIC tracer_core tracer_model nlohmann_j
 
 # The trainer runs episodes, so it sits above tracer_experiment; kept out of
 # tracer_learning so that the policy plugin does not link the simulator.
-add_library(tracer_training STATIC trainer.cc)
+add_library(tracer_training STATIC trainer.cc ars_training.cc rollouts.cc)
 target_link_libraries(tracer_training PUBLIC tracer_learning tracer_experiment)
 target_compile_definitions(tracer_training PRIVATE TRACER_GIT_COMMIT="${TRACER_GIT_COMMIT}")

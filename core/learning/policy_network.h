@@ -46,6 +46,9 @@ class PolicyNetwork {
   /// Θ for the feature vector. Deterministic, allocation-light.
   StrategyAction Act(const Eigen::VectorXd& features) const;
 
+  /// Length of the feature vector the network reads.
+  int num_inputs() const { return sizes_.front(); }
+
   /// All trainable numbers (weights then biases, layer by layer).
   int num_parameters() const;
   Eigen::VectorXd Parameters() const;

@@ -2,9 +2,14 @@
 // `tracer train`: trains the β-conditioned π_HL with ARS (ars.h) on the
 // spec's training contexts, with β drawn over the simplex (including the
 // four anchors) per episode and the paper's reward r_t = −β·C − C_aux
-// (episode score: TrainingOptions::objective). Rollouts run in worker processes; every iteration is a
-// checkpoint (policy file + state), resumable, and a row of the training
-// curve in SQLite. docs/training.md explains the choices.
+// (episode score: TrainingOptions::objective). The training spec names its
+// four layers like a condition does; the Strategy must be trainable
+// (trainable_strategy.h) and the drawn β reaches it as the preference η
+// through the spec's Objective (e.g. one that returns β = η). Rollouts run
+// through the trial engine (core/trial) in worker processes; every
+// iteration is a checkpoint (policy file + state), resumable, a row of the
+// training curve and one row per rollout in SQLite. docs/training.md
+// explains the choices.
 
 #include <array>
 #include <cstdint>
@@ -13,8 +18,8 @@
 #include <string>
 
 #include "core/common/param.h"
-#include "core/store/result_store.h"
 #include "core/experiment/spec.h"
+#include "core/trial/records.h"
 
 namespace tracer {
 class PluginRegistry;
@@ -49,7 +54,7 @@ TrainingOptions ParseTrainingOptions(const ExperimentSpec& spec);
 struct TrainProgress {
   int iteration = 0, iterations = 0;
   double mean_return = 0, max_return = 0;
-  int falls = 0, episodes = 0;
+  int falls = 0, failures = 0, episodes = 0;
   double elapsed_s = 0, eta_s = 0;
 };
 

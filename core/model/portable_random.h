@@ -15,6 +15,10 @@ class SplitMix64 {
  public:
   explicit SplitMix64(std::uint64_t seed) : state_(seed) {}
 
+  /// The generator's output function applied to one word: a strong 64-bit
+  /// mix (equal to SplitMix64(x).Next()), for hashing seeds together.
+  static std::uint64_t Mix(std::uint64_t x) { return SplitMix64(x).Next(); }
+
   /// Next raw 64-bit value.
   std::uint64_t Next() {
     std::uint64_t z = (state_ += 0x9E3779B97F4A7C15ULL);

@@ -15,7 +15,8 @@
 #include "core/layers/layer.h"
 
 /// Bumped when TracerPluginInfo's layout or meaning changes.
-#define TRACER_PLUGIN_ABI_VERSION 1u
+/// 2: optional benchmarks (`benches`, `n_benches`).
+#define TRACER_PLUGIN_ABI_VERSION 2u
 
 namespace tracer {
 
@@ -34,6 +35,18 @@ constexpr std::uint32_t InterfaceVersion(LayerKind k) {
 
 extern "C" {
 
+/// A benchmark a plugin offers, run by `tracer bench NAME`: the host links
+/// no plugin internals (an Execution plugin's solver, say), so a plugin
+/// measures itself. `run` gets the options as JSON text ({"robot": URDF
+/// path, "seconds": s, "repeats": n}; any may be absent) and returns
+/// malloc'd JSON text the host frees with free(): {"figures": {...},
+/// "summary": "one line"} or {"error": "why"}. It must not throw.
+struct TracerBench {
+  const char* name;
+  const char* description;
+  char* (*run)(const char* options_json);
+};
+
 /// The one record a plugin exports. The first two fields never move so a
 /// host can reject any future layout safely.
 struct TracerPluginInfo {
@@ -46,6 +59,8 @@ struct TracerPluginInfo {
   const char* build_id;             ///< set by tracer_add_plugin at build time
   tracer::Layer* (*create)();       ///< new instance; may throw
   void (*destroy)(tracer::Layer*);  ///< deletes an instance made by create
+  const TracerBench* benches;       ///< optional benchmarks, may be null
+  std::uint32_t n_benches;          ///< entries in `benches`
 };
 
 /// Signature of the exported symbol.
@@ -60,7 +75,10 @@ typedef const TracerPluginInfo* (*TracerPluginInfoFn)();
 
 /// Registers `Class` (which must derive from exactly one layer interface) as
 /// this shared object's plugin.
-#define TRACER_REGISTER_PLUGIN(Class, NAME, VERSION)                                         \
+#define TRACER_REGISTER_PLUGIN(Class, NAME, VERSION) TRACER_REGISTER_PLUGIN_WITH_BENCHES(Class, NAME, VERSION, nullptr, 0)
+
+/// The same, with `N_BENCHES` benchmarks in the array `BENCHES` (TracerBench[]).
+#define TRACER_REGISTER_PLUGIN_WITH_BENCHES(Class, NAME, VERSION, BENCHES, N_BENCHES)        \
   static_assert(std::is_base_of_v<::tracer::Layer, Class>,                                 \
                 #Class " must derive from a TRACER layer interface");                      \
   static_assert(!std::is_abstract_v<Class>, #Class " must implement every Do* method");     \
@@ -75,6 +93,8 @@ typedef const TracerPluginInfo* (*TracerPluginInfoFn)();
         VERSION,                                                                           \
         TRACER_PLUGIN_BUILD_ID,                                                            \
         []() -> ::tracer::Layer* { return new Class(); },                                  \
-        [](::tracer::Layer* p) { delete p; }};                                             \
+        [](::tracer::Layer* p) { delete p; },                                              \
+        BENCHES,                                                                           \
+        static_cast<std::uint32_t>(N_BENCHES)};                                            \
     return &info;                                                                          \
   }

@@ -101,6 +101,8 @@ const PluginDescriptor& PluginRegistry::LoadFile(const fs::path& file_in) {
     throw PluginError(Field(file, "name", "a non-empty name", "empty"));
   if (info->create == nullptr || info->destroy == nullptr)
     throw PluginError(Field(file, "create/destroy", "both function pointers set", "null"));
+  if (info->n_benches > 0 && info->benches == nullptr)
+    throw PluginError(Field(file, "benches", "a table of n_benches entries", "null"));
   const std::string name = info->name;
   if (auto it = by_name_.find(name); it != by_name_.end())
     throw PluginError(Field(file, "name", "a name not already registered",
@@ -199,6 +201,36 @@ LayerPtr<Layer> PluginRegistry::Create(const std::string& name) {
     throw PluginError(Field(entry->descriptor.path, "layer", "instance of the declared layer", "a different layer"));
   }
   return LayerPtr<Layer>(raw, [entry](Layer* p) { entry->info->destroy(p); });
+}
+
+std::vector<BenchDescriptor> PluginRegistry::Benches() const {
+  std::vector<BenchDescriptor> out;
+  for (const auto& [n, e] : by_name_)
+    for (std::uint32_t i = 0; i < e->info->n_benches; ++i) {
+      const TracerBench& b = e->info->benches[i];
+      out.push_back({b.name ? b.name : "", b.description ? b.description : "", n});
+    }
+  return out;
+}
+
+std::string PluginRegistry::RunBench(const std::string& name, const std::string& options_json) const {
+  std::string known;
+  for (const auto& [n, e] : by_name_)
+    for (std::uint32_t i = 0; i < e->info->n_benches; ++i) {
+      const TracerBench& b = e->info->benches[i];
+      if (b.name == nullptr || b.run == nullptr) continue;
+      if (name != b.name) {
+        known += (known.empty() ? "" : ", ") + std::string(b.name);
+        continue;
+      }
+      char* raw = b.run(options_json.c_str());
+      if (raw == nullptr) throw PluginError(e->descriptor.path.string() + ": benchmark '" + name + "' returned nothing");
+      std::string out(raw);
+      std::free(raw);
+      return out;
+    }
+  throw PluginError("no plugin offers a benchmark named '" + name + "' (plugin benchmarks: " +
+                    (known.empty() ? "none" : known) + "; built in: sim)");
 }
 
 std::vector<PluginDescriptor> PluginRegistry::Loaded() const {

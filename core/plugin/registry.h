@@ -25,6 +25,11 @@ struct PluginDescriptor {
   std::string sha256;          ///< of the shared object's bytes
 };
 
+/// A benchmark offered by a loaded plugin (TracerBench).
+struct BenchDescriptor {
+  std::string name, description, plugin;
+};
+
 /// Owns a layer instance and keeps its library loaded.
 template <class T>
 using LayerPtr = std::unique_ptr<T, std::function<void(Layer*)>>;
@@ -73,6 +78,13 @@ class PluginRegistry {
     base.release();
     return LayerPtr<T>(typed, std::move(deleter));
   }
+
+  /// The benchmarks of every loaded plugin (call DiscoverAll first).
+  std::vector<BenchDescriptor> Benches() const;
+  /// Runs the benchmark `name` with `options_json`; returns its result JSON
+  /// text. Throws PluginError when no loaded plugin offers it (naming those
+  /// that exist) or when the benchmark reports an error.
+  std::string RunBench(const std::string& name, const std::string& options_json) const;
 
   /// Every loaded plugin, by name.
   std::vector<PluginDescriptor> Loaded() const;

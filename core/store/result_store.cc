@@ -63,6 +63,116 @@ void Migrate(Connection& c, int from) {
 ResultStore::ResultStore(std::unique_ptr<Connection> c, int version) : c_(std::move(c)), schema_version_(version) {}
 ResultStore::~ResultStore() = default;
 
+namespace {
+
+// Schema version and number of schema objects, read in one statement: one
+// consistent snapshot (two separate reads could straddle another process's
+// migration commit and see version 0 with its tables, i.e. a "foreign"
+// database).
+struct SchemaSnapshot {
+  int version = 0;
+  std::int64_t objects = 0;
+};
+
+SchemaSnapshot Inspect(Connection& conn) {
+  Statement s = conn.Prepare(
+      "SELECT (SELECT user_version FROM pragma_user_version) AS version, (SELECT count(*) FROM sqlite_schema) AS objects");
+  if (!s.Step()) throw StoreError(conn.path() + ": cannot read the schema version");
+  return {static_cast<int>(s.Int("version")), s.Int("objects")};
+}
+
+void RefuseForeignOrNewer(const std::string& p, const SchemaSnapshot& seen) {
+  const int current = store::CurrentSchemaVersion();
+  if (seen.version > current)
+    throw StoreError(p + ": database schema version " + std::to_string(seen.version) +
+                     " is newer than this tracer supports (expected at most " + std::to_string(current) +
+                     "); upgrade tracer. The file was not modified.");
+  if (seen.version == 0 && seen.objects > 0)
+    throw StoreError(p + ": expected a TRACER database (schema version >= 1), found an SQLite database with " +
+                     std::to_string(seen.objects) + " foreign objects and no schema version. The file was not modified.");
+}
+
+// Inspects an existing file in SQLite's immutable mode, which takes no lock
+// and creates no -wal/-shm file: refusing a newer-schema or foreign database
+// then leaves its folder exactly as it was (a normal connection would
+// create, and a read-only one leave behind, -wal and -shm files). It reads
+// only the main file, not a WAL a writer may hold, so it is used only to
+// refuse; an error here falls through to the normal open.
+void RefuseWithoutTouching(const fs::path& path) {
+  if (!fs::exists(path) || fs::file_size(path) == 0) return;
+  std::optional<SchemaSnapshot> seen;
+  try {
+    Connection probe(path.string(), Connection::Mode::kReadOnlyImmutable);
+    seen = Inspect(probe);
+  } catch (const StoreError&) {
+  }
+  if (seen) RefuseForeignOrNewer(path.string(), *seen);
+}
+
+// Refuses an unwritable database before SQLite silently falls back to
+// read-only and before the runner starts any episode (it opens the store
+// first). access(2) reports read-only mounts (EROFS) and immutable files
+// (chattr +i, EPERM) for root too, for whom chmod does not prevent writing.
+// SQLite also needs to create <db>-wal and <db>-shm in the folder.
+void RefuseUnwritable(const fs::path& path, const fs::path& folder, bool exists) {
+  const std::string p = path.string();
+  if (exists && ::access(p.c_str(), W_OK) != 0)
+    throw StoreError(p + ": cannot write the database: " + std::strerror(errno) +
+                     " (read-only file, file system or immutable file). The file was not modified.");
+  if (::access(folder.c_str(), W_OK) != 0)
+    throw StoreError(p + ": cannot write in the database's folder " + folder.string() + ": " + std::strerror(errno) +
+                     " (SQLite creates " + path.filename().string() + "-wal and -shm next to the database)." +
+                     (exists ? " The file was not modified." : ""));
+}
+
+std::unique_ptr<Connection> OpenReadOnly(const fs::path& path, const fs::path& folder) {
+  const std::string p = path.string();
+  try {
+    auto c = std::make_unique<Connection>(p, Connection::Mode::kReadOnly);
+    Inspect(*c);
+    return c;
+  } catch (const StoreError&) {
+    // A WAL database on read-only media cannot be read without its -shm
+    // file, which SQLite cannot create there ("unable to open database
+    // file"). Reading it as immutable is honest only when nobody can write
+    // it: no -wal/-shm exists and none can be created in the folder, so no
+    // writer can be active.
+    const bool no_writer = ::access(folder.c_str(), W_OK) != 0 && !fs::exists(p + "-wal") && !fs::exists(p + "-shm");
+    if (!no_writer) throw;
+    return std::make_unique<Connection>(p, Connection::Mode::kReadOnlyImmutable);
+  }
+}
+
+// WAL: readers never block the writer; NORMAL sync is durable at commit
+// boundaries in WAL mode except for power loss, which we accept.
+void PrepareForWriting(Connection& c) {
+  if (c.IsReadOnly())  // the access(2) checks should have caught this
+    throw StoreError(c.path() + ": SQLite could open the database only read-only. The file was not modified.");
+  // Switching a new file to WAL needs an exclusive lock, and SQLite does not
+  // wait for it (it skips the busy handler to avoid a deadlock) while another
+  // process is creating the same file: retry for up to 30 s.
+  for (int attempt = 0;; ++attempt) {
+    try {
+      c.Exec("PRAGMA journal_mode = WAL");
+      break;
+    } catch (const StoreError&) {
+      if (!c.LastErrorWasBusy() || attempt >= 600) throw;
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+  }
+  c.Exec("PRAGMA synchronous = NORMAL");
+  // Take the write lock once and release it without writing: a database that
+  // cannot be written (no space for the -wal file, locking refused) fails
+  // now, naming the file, not after the first episode has run.
+  try {
+    Transaction probe(c);
+  } catch (const StoreError& e) {
+    throw StoreError(std::string(e.what()) + " (cannot take the database's write lock)");
+  }
+}
+
+}  // namespace
+
 std::unique_ptr<ResultStore> ResultStore::Open(const fs::path& path, Access access) {
   const std::string p = path.string();
   const bool exists = fs::exists(path);
@@ -70,114 +180,24 @@ std::unique_ptr<ResultStore> ResultStore::Open(const fs::path& path, Access acce
   if (exists && !fs::is_regular_file(path)) throw StoreError(p + ": expected a database file, found a directory or special file");
   if (exists && !LooksLikeSqlite(path))
     throw StoreError(p + ": expected a TRACER SQLite database, found a file that is not an SQLite database");
-
   const fs::path folder = path.has_parent_path() ? path.parent_path() : fs::path(".");
-  const int current = store::CurrentSchemaVersion();
-  // Version and schema size in one statement: one consistent snapshot (two
-  // separate reads could straddle another process's migration commit and
-  // see version 0 with its tables, i.e. a "foreign" database).
-  auto inspect = [](Connection& conn) {
-    Statement s = conn.Prepare(
-        "SELECT (SELECT user_version FROM pragma_user_version), (SELECT count(*) FROM sqlite_schema)");
-    if (!s.Step()) throw StoreError(conn.path() + ": cannot read the schema version");
-    return std::make_pair(static_cast<int>(s.ColumnInt(0)), s.ColumnInt(1));
-  };
-  auto refuse_if_foreign_or_newer = [&](int v, std::int64_t objects) {
-    if (v > current)
-      throw StoreError(p + ": database schema version " + std::to_string(v) +
-                       " is newer than this tracer supports (expected at most " + std::to_string(current) +
-                       "); upgrade tracer. The file was not modified.");
-    if (v == 0 && objects > 0)
-      throw StoreError(p + ": expected a TRACER database (schema version >= 1), found an SQLite database with " +
-                       std::to_string(objects) + " foreign objects and no schema version. The file was not modified.");
-  };
-  // Inspect an existing file first in SQLite's immutable mode, which takes
-  // no lock and creates no -wal/-shm file: refusing a newer-schema or foreign
-  // database then leaves its folder exactly as it was (a normal connection
-  // would create, and a read-only one leave behind, -wal and -shm files).
-  // It reads only the main file, not a WAL a writer may hold, so it is used
-  // only to refuse; an error here falls through to the normal open below.
-  if (exists && fs::file_size(path) > 0) {
-    std::optional<std::pair<int, std::int64_t>> seen;
-    try {
-      Connection probe(p, Connection::Mode::kReadOnlyImmutable);
-      seen = inspect(probe);
-    } catch (const StoreError&) {
-    }
-    if (seen) refuse_if_foreign_or_newer(seen->first, seen->second);
-  }
+  RefuseWithoutTouching(path);
+  if (access == Access::kReadWrite) RefuseUnwritable(path, folder, exists);
 
-  if (access == Access::kReadWrite) {
-    // Refuse an unwritable database here, before SQLite silently falls back
-    // to read-only and before the runner starts any episode (it opens the
-    // store first). access(2) reports read-only mounts (EROFS) and immutable
-    // files (chattr +i, EPERM) for root too, for whom chmod does not prevent
-    // writing. SQLite also needs to create <db>-wal and <db>-shm in the folder.
-    if (exists && ::access(p.c_str(), W_OK) != 0)
-      throw StoreError(p + ": cannot write the database: " + std::strerror(errno) +
-                       " (read-only file, file system or immutable file). The file was not modified.");
-    if (::access(folder.c_str(), W_OK) != 0)
-      throw StoreError(p + ": cannot write in the database's folder " + folder.string() + ": " + std::strerror(errno) +
-                       " (SQLite creates " + path.filename().string() + "-wal and -shm next to the database)." +
-                       (exists ? " The file was not modified." : ""));
-  }
-
-  std::unique_ptr<Connection> c;
-  int version = 0;
-  std::int64_t objects = 0;
-  if (access == Access::kReadOnly) {
-    try {
-      c = std::make_unique<Connection>(p, Connection::Mode::kReadOnly);
-      std::tie(version, objects) = inspect(*c);
-    } catch (const StoreError&) {
-      // A WAL database on read-only media cannot be read without its -shm
-      // file, which SQLite cannot create there ("unable to open database
-      // file"). Reading it as immutable is honest only when nobody can write
-      // it: no -wal/-shm exists and none can be created in the folder, so
-      // no writer can be active.
-      const bool no_writer =
-          ::access(folder.c_str(), W_OK) != 0 && !fs::exists(p + "-wal") && !fs::exists(p + "-shm");
-      if (!no_writer) throw;
-      c = std::make_unique<Connection>(p, Connection::Mode::kReadOnlyImmutable);
-      std::tie(version, objects) = inspect(*c);
-    }
-  } else {
-    c = std::make_unique<Connection>(p, Connection::Mode::kReadWriteCreate);
-    std::tie(version, objects) = inspect(*c);
-  }
-  refuse_if_foreign_or_newer(version, objects);
+  std::unique_ptr<Connection> c = access == Access::kReadOnly
+                                      ? OpenReadOnly(path, folder)
+                                      : std::make_unique<Connection>(p, Connection::Mode::kReadWriteCreate);
+  const SchemaSnapshot seen = Inspect(*c);
+  RefuseForeignOrNewer(p, seen);
   c->Exec("PRAGMA foreign_keys = ON");
+  const int current = store::CurrentSchemaVersion();
   if (access == Access::kReadWrite) {
-    if (c->IsReadOnly())  // the access(2) checks above should have caught this
-      throw StoreError(p + ": SQLite could open the database only read-only. The file was not modified.");
-    // WAL: readers never block the writer; NORMAL sync is durable at commit
-    // boundaries in WAL mode except for power loss, which we accept.
-    // Switching a new file to WAL needs an exclusive lock, and SQLite does
-    // not wait for it (it skips the busy handler to avoid a deadlock) while
-    // another process is creating the same file: retry for up to 30 s.
-    for (int attempt = 0;; ++attempt) {
-      try {
-        c->Exec("PRAGMA journal_mode = WAL");
-        break;
-      } catch (const StoreError&) {
-        if (!c->LastErrorWasBusy() || attempt >= 600) throw;
-        std::this_thread::sleep_for(std::chrono::milliseconds(50));
-      }
-    }
-    c->Exec("PRAGMA synchronous = NORMAL");
-    // Take the write lock once and release it without writing: a database
-    // that cannot be written (no space for the -wal file, locking refused)
-    // fails now, naming the file, not after the first episode has run.
-    try {
-      Transaction probe(*c);
-    } catch (const StoreError& e) {
-      throw StoreError(std::string(e.what()) + " (cannot take the database's write lock)");
-    }
-    if (version < current) Migrate(*c, version);
-  } else if (version == 0) {
+    PrepareForWriting(*c);
+    if (seen.version < current) Migrate(*c, seen.version);
+  } else if (seen.version == 0) {
     throw StoreError(p + ": expected a TRACER database, found an empty file");
   }
-  return std::unique_ptr<ResultStore>(new ResultStore(std::move(c), current > version ? current : version));
+  return std::unique_ptr<ResultStore>(new ResultStore(std::move(c), std::max(current, seen.version)));
 }
 
 StoreInfo ResultStore::Info() {
@@ -185,20 +205,23 @@ StoreInfo ResultStore::Info() {
   info.path = c_->path();
   info.schema_version = schema_version_;
   {
-    Statement s = c_->Prepare("PRAGMA journal_mode");
-    if (s.Step()) info.journal_mode = s.ColumnText(0);
+    Statement s = c_->Prepare("SELECT journal_mode FROM pragma_journal_mode");
+    if (s.Step()) info.journal_mode = s.Text("journal_mode");
   }
   Statement s = c_->Prepare(R"SQL(
-    SELECT x.experiment_id, x.name, x.spec_hash, x.created_utc, x.git_commit,
-      (SELECT count(*) FROM condition WHERE experiment_id = x.experiment_id),
-      (SELECT count(*) FROM context WHERE experiment_id = x.experiment_id),
-      (SELECT count(*) FROM episode WHERE experiment_id = x.experiment_id),
-      (SELECT count(*) FROM episode WHERE experiment_id = x.experiment_id AND status != 'done'),
+    SELECT x.experiment_id AS id, x.name AS name, x.spec_hash AS spec_hash, x.created_utc AS created_utc,
+      x.git_commit AS git_commit,
+      (SELECT count(*) FROM condition WHERE experiment_id = x.experiment_id) AS conditions,
+      (SELECT count(*) FROM context WHERE experiment_id = x.experiment_id) AS contexts,
+      (SELECT count(*) FROM episode WHERE experiment_id = x.experiment_id) AS episodes,
+      (SELECT count(*) FROM episode WHERE experiment_id = x.experiment_id AND status != 'done') AS failed,
       (SELECT count(*) FROM decision d JOIN episode e USING (episode_id) WHERE e.experiment_id = x.experiment_id)
+        AS decisions
     FROM experiment x ORDER BY x.experiment_id)SQL");
   while (s.Step()) {
-    info.experiments.push_back({s.ColumnInt(0), s.ColumnText(1), s.ColumnText(2), s.ColumnText(3), s.ColumnText(4),
-                                s.ColumnInt(5), s.ColumnInt(6), s.ColumnInt(7), s.ColumnInt(8), s.ColumnInt(9)});
+    info.experiments.push_back({s.Int("id"), s.Text("name"), s.Text("spec_hash"), s.Text("created_utc"),
+                                s.Text("git_commit"), s.Int("conditions"), s.Int("contexts"), s.Int("episodes"),
+                                s.Int("failed"), s.Int("decisions")});
   }
   return info;
 }
@@ -208,13 +231,13 @@ std::optional<ExperimentIds> ResultStore::FindExperiment(const std::string& spec
   s.Bind(1, spec_hash);
   if (!s.Step()) return std::nullopt;
   ExperimentIds ids;
-  ids.experiment_id = s.ColumnInt(0);
+  ids.experiment_id = s.Int("experiment_id");
   Statement k = c_->Prepare("SELECT name, condition_id FROM condition WHERE experiment_id = ?");
   k.Bind(1, ids.experiment_id);
-  while (k.Step()) ids.condition_id[k.ColumnText(0)] = k.ColumnInt(1);
+  while (k.Step()) ids.condition_id[k.Text("name")] = k.Int("condition_id");
   Statement x = c_->Prepare("SELECT name, context_id FROM context WHERE experiment_id = ?");
   x.Bind(1, ids.experiment_id);
-  while (x.Step()) ids.context_id[x.ColumnText(0)] = x.ColumnInt(1);
+  while (x.Step()) ids.context_id[x.Text("name")] = x.Int("context_id");
   return ids;
 }
 
@@ -288,7 +311,8 @@ std::vector<std::tuple<std::int64_t, std::int64_t, int>> ResultStore::CompletedE
   Statement s = c_->Prepare(
       "SELECT condition_id, context_id, repeat_index FROM episode WHERE experiment_id = ? ORDER BY episode_id");
   s.Bind(1, experiment_id);
-  while (s.Step()) out.emplace_back(s.ColumnInt(0), s.ColumnInt(1), static_cast<int>(s.ColumnInt(2)));
+  while (s.Step())
+    out.emplace_back(s.Int("condition_id"), s.Int("context_id"), static_cast<int>(s.Int("repeat_index")));
   return out;
 }
 
@@ -317,7 +341,7 @@ std::int64_t ResultStore::WriteEpisode(const EpisodeRecord& ep, IfStored if_stor
     if (ep.episode_id > 0) s.Bind(1, ep.episode_id);
     else s.BindNull(1);
     s.Bind(2, ep.experiment_id).Bind(3, ep.condition_id).Bind(4, ep.context_id).Bind(5, ep.repeat_index);
-    s.Bind(6, ep.seed).Bind(7, ep.status).Bind(8, ToString(r.outcome)).Bind(9, r.success);
+    s.Bind(6, ep.seed).Bind(7, ToString(ep.status)).Bind(8, ToString(r.outcome)).Bind(9, r.success);
     s.Bind(10, r.completion_time_s).Bind(11, r.roll_rms_rad).Bind(12, r.pitch_rms_rad).Bind(13, r.energy_J);
     s.Bind(14, r.n_decisions).Bind(15, r.n_solves).Bind(16, r.n_solve_failures).Bind(17, r.solve_time_median_ms);
     if (r.failure_reason.empty()) s.BindNull(18);
@@ -365,13 +389,29 @@ std::int64_t ResultStore::WriteEpisode(const EpisodeRecord& ep, IfStored if_stor
   return id;
 }
 
+MeanAction ResultStore::MeanActionOfFinishedEpisodes(std::int64_t experiment_id) {
+  Statement s = c_->Prepare(
+      "SELECT avg(d.v_x_mps) AS v_x, avg(d.omega_z_radps) AS omega_z, avg(d.body_height_m) AS h, count(*) AS n, "
+      "count(DISTINCT d.episode_id) AS episodes FROM decision d JOIN episode e USING (episode_id) "
+      "WHERE e.experiment_id = ? AND e.status = 'done'");
+  s.Bind(1, experiment_id);
+  MeanAction m;
+  if (!s.Step() || s.Int("n") == 0) return m;
+  m.v_x_mps = s.Double("v_x");
+  m.omega_z_radps = s.Double("omega_z");
+  m.body_height_m = s.Double("h");
+  m.n_decisions = s.Int("n");
+  m.n_episodes = s.Int("episodes");
+  return m;
+}
+
 std::int64_t ResultStore::FindOrInsertTrainingRun(const std::string& name, const std::string& spec_json,
                                                   const std::string& spec_hash, const std::string& algorithm,
                                                   const std::string& options_json, const std::string& git_commit) {
   {
     Statement s = c_->Prepare("SELECT training_run_id FROM training_run WHERE spec_hash = ?");
     s.Bind(1, spec_hash);
-    if (s.Step()) return s.ColumnInt(0);
+    if (s.Step()) return s.Int("training_run_id");
   }
   Statement s = c_->Prepare(
       "INSERT INTO training_run (name, spec_json, spec_hash, algorithm, options_json, git_commit, created_utc) "
@@ -382,14 +422,34 @@ std::int64_t ResultStore::FindOrInsertTrainingRun(const std::string& name, const
   return c_->LastInsertRowId();
 }
 
-void ResultStore::WriteTrainingIteration(std::int64_t run_id, const TrainingIterationRecord& r) {
+void ResultStore::WriteTrainingIteration(std::int64_t run_id, const TrainingIterationRecord& r,
+                                         const std::vector<TrainingRolloutRecord>& rollouts) {
   Transaction tx(*c_);
+  {
+    Statement s = c_->Prepare(
+        "INSERT OR REPLACE INTO training_iteration (training_run_id, iteration, mean_return, max_return, min_return, "
+        "episodes, falls, failures, step_norm, wall_time_s) VALUES (?,?,?,?,?,?,?,?,?,?)");
+    s.Bind(1, run_id).Bind(2, r.iteration).Bind(3, r.mean_return).Bind(4, r.max_return).Bind(5, r.min_return);
+    s.Bind(6, r.episodes).Bind(7, r.falls).Bind(8, r.failures).Bind(9, r.step_norm).Bind(10, r.wall_time_s);
+    s.Run();
+  }
+  {
+    Statement d = c_->Prepare("DELETE FROM training_rollout WHERE training_run_id = ? AND iteration = ?");
+    d.Bind(1, run_id).Bind(2, r.iteration);
+    d.Run();
+  }
   Statement s = c_->Prepare(
-      "INSERT OR REPLACE INTO training_iteration (training_run_id, iteration, mean_return, max_return, min_return, "
-      "episodes, falls, failures, step_norm, wall_time_s) VALUES (?,?,?,?,?,?,?,?,?,?)");
-  s.Bind(1, run_id).Bind(2, r.iteration).Bind(3, r.mean_return).Bind(4, r.max_return).Bind(5, r.min_return);
-  s.Bind(6, r.episodes).Bind(7, r.falls).Bind(8, r.failures).Bind(9, r.step_norm).Bind(10, r.wall_time_s);
-  s.Run();
+      "INSERT INTO training_rollout (training_run_id, iteration, rollout, direction, sign, context, beta_m, beta_s, "
+      "beta_e, seed, status, outcome, episode_return, n_decisions, failure_reason) "
+      "VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
+  for (const TrainingRolloutRecord& x : rollouts) {
+    s.Bind(1, run_id).Bind(2, r.iteration).Bind(3, x.rollout).Bind(4, x.direction).Bind(5, x.sign).Bind(6, x.context);
+    s.Bind(7, x.beta[0]).Bind(8, x.beta[1]).Bind(9, x.beta[2]).Bind(10, x.seed).Bind(11, ToString(x.status));
+    s.Bind(12, ToString(x.outcome)).Bind(13, x.episode_return).Bind(14, x.n_decisions);
+    if (x.failure_reason.empty()) s.BindNull(15);
+    else s.Bind(15, x.failure_reason);
+    s.Run();
+  }
   tx.Commit();
 }
 
@@ -419,10 +479,10 @@ std::pair<std::string, int> ResultStore::MergeShard(const fs::path& shard, const
   try {
     Transaction tx(*c_);
     const bool have = [&] {
-      Statement s = c_->Prepare("SELECT count(*) FROM experiment WHERE spec_hash = ?");
+      Statement s = c_->Prepare("SELECT count(*) AS n FROM experiment WHERE spec_hash = ?");
       s.Bind(1, hash);
       s.Step();
-      return s.ColumnInt(0) > 0;
+      return s.Int("n") > 0;
     }();
     if (!have) {
       c_->Exec(

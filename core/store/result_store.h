@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "core/layers/messages.h"
+#include "core/trial/records.h"
 
 namespace tracer {
 
@@ -55,39 +56,6 @@ struct ParamRecord {
   std::string scope, name, value_json, unit;
 };
 
-/// One decision step's row.
-struct DecisionRecord {
-  int step = 0;
-  double t_s = 0.0;
-  std::array<double, 3> beta{};
-  StrategyAction theta;
-  DecisionCosts costs;
-  double base_x_m = 0.0, base_y_m = 0.0, base_yaw_rad = 0.0;
-  double roll_rad = 0.0, pitch_rad = 0.0, goal_distance_m = 0.0;
-};
-
-struct MetricRecord {
-  std::string name;
-  double value = 0.0;
-  std::string unit;
-};
-
-/// A finished episode and all its rows, written in one transaction.
-struct EpisodeRecord {
-  /// 0 = let SQLite choose; the runner sets a deterministic id (see
-  /// DeterministicEpisodeId) so parallel runs give identical rows.
-  std::int64_t episode_id = 0;
-  std::int64_t experiment_id = 0, condition_id = 0, context_id = 0;
-  int repeat_index = 0;
-  std::int64_t seed = 0;
-  std::string status = "done";  ///< done | failed | timeout
-  EpisodeResult result;
-  double wall_time_s = 0.0;
-  std::vector<DecisionRecord> decisions;
-  std::vector<SolveRecord> solves;
-  std::vector<MetricRecord> metrics;
-};
-
 /// Ids of an experiment's rows, by name.
 struct ExperimentIds {
   std::int64_t experiment_id = 0;
@@ -99,6 +67,13 @@ using SqlValue = std::variant<std::monostate, std::int64_t, double, std::string>
 struct QueryResult {
   std::vector<std::string> columns;
   std::vector<std::vector<SqlValue>> rows;
+};
+
+/// The mean Strategy action Θ over every decision of an experiment's
+/// finished episodes (the Fixed baseline's command).
+struct MeanAction {
+  double v_x_mps = 0.0, omega_z_radps = 0.0, body_height_m = 0.0;
+  std::int64_t n_decisions = 0, n_episodes = 0;
 };
 
 struct StoreInfo {
@@ -152,18 +127,17 @@ class ResultStore {
   /// True when that episode is stored.
   bool HasEpisode(std::int64_t experiment_id, std::int64_t condition_id, std::int64_t context_id, int repeat_index);
 
+  /// MeanAction over the episodes of `experiment_id` whose status is done.
+  MeanAction MeanActionOfFinishedEpisodes(std::int64_t experiment_id);
+
   /// The training run with this spec hash, inserted when absent; returns its id.
   std::int64_t FindOrInsertTrainingRun(const std::string& name, const std::string& spec_json,
                                        const std::string& spec_hash, const std::string& algorithm,
                                        const std::string& options_json, const std::string& git_commit);
-  struct TrainingIterationRecord {
-    int iteration = 0;
-    double mean_return = 0, max_return = 0, min_return = 0;
-    int episodes = 0, falls = 0, failures = 0;
-    double step_norm = 0, wall_time_s = 0;
-  };
-  /// Replaces the row of that iteration (a resumed run may redo the last one).
-  void WriteTrainingIteration(std::int64_t run_id, const TrainingIterationRecord& r);
+  /// Replaces the rows of that iteration (a resumed run may redo the last
+  /// one): its curve row and one row per rollout, in one transaction.
+  void WriteTrainingIteration(std::int64_t run_id, const TrainingIterationRecord& r,
+                              const std::vector<TrainingRolloutRecord>& rollouts);
 
   /// Merges a shard database (written by `tracer run --task-index`) into this
   /// one: the shard must be a TRACER database at this schema version holding
@@ -183,12 +157,6 @@ class ResultStore {
   std::unique_ptr<store::Connection> c_;
   int schema_version_;
 };
-
-/// experiment_id * 10^7 + trial_index + 1: the same trial of the same
-/// experiment always gets the same episode_id, whatever order episodes finish in.
-inline std::int64_t DeterministicEpisodeId(std::int64_t experiment_id, int trial_index) {
-  return experiment_id * 10'000'000 + trial_index + 1;
-}
 
 /// "2026-12-14T19:53:00Z".
 std::string UtcNowIso8601();

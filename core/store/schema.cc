@@ -211,10 +211,33 @@ CREATE TABLE training_iteration (
 ) STRICT, WITHOUT ROWID;
 )SQL";
 
+// Schema v3: every training rollout with its outcome, so that a failed
+// rollout keeps its reason (the curve's `failures` counts them).
+constexpr std::string_view kV3 = R"SQL(
+CREATE TABLE training_rollout (
+  training_run_id  INTEGER NOT NULL REFERENCES training_run(training_run_id) ON DELETE CASCADE,
+  iteration        INTEGER NOT NULL CHECK (iteration >= 0),
+  rollout          INTEGER NOT NULL CHECK (rollout >= 0),
+  direction        INTEGER NOT NULL,
+  sign             INTEGER NOT NULL CHECK (sign IN (-1, 1)),
+  context          TEXT NOT NULL,
+  beta_m           REAL NOT NULL,
+  beta_s           REAL NOT NULL,
+  beta_e           REAL NOT NULL,
+  seed             INTEGER NOT NULL,
+  status           TEXT NOT NULL CHECK (status IN ('done', 'failed', 'timeout')),
+  outcome          TEXT NOT NULL CHECK (outcome IN ('goal', 'fall', 'timeout', 'failed')),
+  episode_return   REAL NOT NULL,
+  n_decisions      INTEGER NOT NULL CHECK (n_decisions >= 0),
+  failure_reason   TEXT,
+  PRIMARY KEY (training_run_id, iteration, rollout)
+) STRICT, WITHOUT ROWID;
+)SQL";
+
 }  // namespace
 
 const std::vector<Migration>& Migrations() {
-  static const std::vector<Migration> kAll = {{1, kV1}, {2, kV2}};
+  static const std::vector<Migration> kAll = {{1, kV1}, {2, kV2}, {3, kV3}};
   return kAll;
 }
 

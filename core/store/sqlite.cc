@@ -81,7 +81,6 @@ Statement::Type Statement::ColumnType(int col) const {
   }
 }
 
-bool Statement::IsNull(int col) const { return sqlite3_column_type(stmt_, col) == SQLITE_NULL; }
 double Statement::ColumnDouble(int col) const { return sqlite3_column_double(stmt_, col); }
 std::int64_t Statement::ColumnInt(int col) const { return sqlite3_column_int64(stmt_, col); }
 std::string Statement::ColumnText(int col) const {
@@ -91,6 +90,14 @@ std::string Statement::ColumnText(int col) const {
 }
 int Statement::ColumnCount() const { return sqlite3_column_count(stmt_); }
 std::string Statement::ColumnName(int col) const { return sqlite3_column_name(stmt_, col); }
+
+int Statement::Column(std::string_view column) const {
+  const int n = ColumnCount();
+  for (int i = 0; i < n; ++i)
+    if (column == sqlite3_column_name(stmt_, i)) return i;
+  throw StoreError("query has no column '" + std::string(column) + "' (in '" +
+                   std::string(sqlite3_sql(stmt_)).substr(0, 80) + "')");
+}
 
 namespace {
 // "file:" URI of a path (RFC 3986 escaping of the characters SQLite treats specially).

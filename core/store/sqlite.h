@@ -41,12 +41,20 @@ class Statement {
 
   enum class Type { kNull, kInteger, kReal, kText, kBlob };
   Type ColumnType(int col) const;
-  bool IsNull(int col) const;
   double ColumnDouble(int col) const;
   std::int64_t ColumnInt(int col) const;
   std::string ColumnText(int col) const;
   int ColumnCount() const;
   std::string ColumnName(int col) const;
+
+  /// Values of the current row by column name (as named by the SELECT), so
+  /// a decoder never depends on column order. Throws StoreError naming the
+  /// column when the statement has no column of that name.
+  std::int64_t Int(std::string_view column) const { return ColumnInt(Column(column)); }
+  double Double(std::string_view column) const { return ColumnDouble(Column(column)); }
+  std::string Text(std::string_view column) const { return ColumnText(Column(column)); }
+  bool IsNull(std::string_view column) const { return ColumnType(Column(column)) == Type::kNull; }
+  int Column(std::string_view column) const;
 
  private:
   sqlite3* db_;

@@ -97,7 +97,7 @@ class ReportTest : public ::testing::Test {
       ep.experiment_id = ids.experiment_id;
       ep.condition_id = ids.condition_id.at(k);
       ep.context_id = ids.context_id.at(ctx);
-      ep.status = status;
+      ep.status = ParseEpisodeStatus(status);
       ep.repeat_index = status == "done" ? 0 : 1;
       ep.result.outcome = status == "done" ? EpisodeOutcome::kTimeout : EpisodeOutcome::kFailed;
       ep.result.completion_time_s = 2.0;

@@ -1,7 +1,7 @@
 tracer_add_test(spec_test SOURCES spec_test.cc json_params_test.cc LIBS tracer_experiment)
 tracer_add_test(runner_test SOURCES runner_test.cc LIBS tracer_experiment)
 add_dependencies(runner_test tracer_plugin_anchor tracer_plugin_none tracer_plugin_constant tracer_plugin_joint_pd)
-add_dependencies(spec_test tracer tracer_plugin_policy tracer_plugin_anchor tracer_plugin_none tracer_plugin_constant tracer_plugin_joint_pd)
+add_dependencies(spec_test tracer tracer_plugin_policy tracer_plugin_identity tracer_plugin_anchor tracer_plugin_none tracer_plugin_constant tracer_plugin_joint_pd)
 # The fixture plugin segfaults on purpose and the test expects the worker to
 # die of SIGSEGV; under -DTRACER_SANITIZE=ON, ASan would catch the signal and
 # exit(1) instead. handle_segv=0 keeps the production behaviour (ignored
@@ -12,7 +12,7 @@ add_dependencies(faults_test fixture_faulty_strategy tracer_plugin_anchor tracer
 tracer_add_test(kill_resume_test SOURCES kill_resume_test.cc LIBS tracer_store tracer_model)
 add_dependencies(kill_resume_test tracer tracer_plugin_anchor tracer_plugin_none tracer_plugin_constant tracer_plugin_joint_pd)
 tracer_add_test(baseline_test SOURCES baseline_test.cc LIBS tracer_experiment)
-add_dependencies(baseline_test tracer tracer_plugin_anchor tracer_plugin_none tracer_plugin_constant tracer_plugin_joint_pd tracer_plugin_policy)
+add_dependencies(baseline_test tracer tracer_plugin_anchor tracer_plugin_none tracer_plugin_constant tracer_plugin_joint_pd tracer_plugin_policy tracer_plugin_identity)
 tracer_add_test(shard_merge_test SOURCES shard_merge_test.cc LIBS tracer_experiment)
 add_dependencies(shard_merge_test tracer_plugin_anchor tracer_plugin_none tracer_plugin_constant tracer_plugin_joint_pd)
 
@@ -30,5 +30,9 @@ add_dependencies(sim_faults_test fixture_wild_execution fixture_solver_stub_exec
   tracer_plugin_joint_pd)
 
 tracer_add_test(shipped_artifacts_test SOURCES shipped_artifacts_test.cc LIBS tracer_experiment)
-add_dependencies(shipped_artifacts_test tracer_plugin_anchor tracer_plugin_none tracer_plugin_constant tracer_plugin_policy
+add_dependencies(shipped_artifacts_test tracer_plugin_anchor tracer_plugin_none tracer_plugin_constant tracer_plugin_policy tracer_plugin_identity
+  tracer_plugin_nmpc)
+
+tracer_add_test(golden_rows_test SOURCES golden_rows_test.cc LIBS tracer_experiment)
+add_dependencies(golden_rows_test tracer_plugin_anchor tracer_plugin_none tracer_plugin_constant tracer_plugin_policy tracer_plugin_identity
   tracer_plugin_nmpc)

@@ -8,7 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "core/experiment/json_params.h"
+#include "core/common/json_params.h"
 #include "core/plugin/registry.h"
 #include "core/store/result_store.h"
 

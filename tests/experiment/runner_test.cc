@@ -6,9 +6,9 @@
 #include <filesystem>
 
 #include "core/common/error.h"
-#include "core/experiment/episode.h"
-#include "core/experiment/metrics.h"
-#include "core/experiment/record_codec.h"
+#include "core/trial/episode.h"
+#include "core/trial/metrics.h"
+#include "core/trial/record_codec.h"
 #include "core/plugin/registry.h"
 #include "core/store/result_store.h"
 #include "tests/support/db_rows.h"
@@ -83,7 +83,7 @@ TEST(RecordCodecTest, RoundTripIsBitExact) {
   EpisodeRecord r;
   r.seed = 123456789012345;
   r.repeat_index = 2;
-  r.status = "failed";
+  r.status = EpisodeStatus::kFailed;
   r.result.outcome = EpisodeOutcome::kFall;
   r.result.energy_J = 1.0 / 3.0;
   r.result.failure_reason = "strategy layer: boom";
@@ -100,7 +100,7 @@ TEST(RecordCodecTest, RoundTripIsBitExact) {
   r.metrics.push_back({"x", 2.5, "m"});
   const EpisodeRecord back = DecodeEpisode(EncodeEpisode(r));
   EXPECT_EQ(back.seed, r.seed);
-  EXPECT_EQ(back.status, "failed");
+  EXPECT_EQ(back.status, EpisodeStatus::kFailed);
   EXPECT_EQ(back.result.outcome, EpisodeOutcome::kFall);
   EXPECT_EQ(back.result.energy_J, r.result.energy_J);
   EXPECT_EQ(back.result.failure_reason, r.result.failure_reason);

@@ -6,7 +6,7 @@
 
 #include <filesystem>
 
-#include "core/experiment/episode.h"
+#include "core/trial/episode.h"
 #include "core/experiment/runner.h"
 #include "core/model/robot_model.h"
 #include "core/plugin/registry.h"

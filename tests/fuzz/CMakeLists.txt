@@ -17,7 +17,7 @@ target_link_libraries(fuzz_policy_parser PRIVATE tracer_learning)
 # The plugins a shipped spec names (nmpc is left out: it is not needed to
 # validate the seeds' structure and links Ipopt).
 add_dependencies(fuzz_spec_parser tracer_plugin_anchor tracer_plugin_none tracer_plugin_constant
-  tracer_plugin_policy tracer_plugin_joint_pd)
+  tracer_plugin_policy tracer_plugin_identity tracer_plugin_joint_pd)
 
 # Seed corpora: the shipped specs and policies (read-only: libFuzzer writes
 # new inputs into the first folder given, a scratch folder in the build tree).

@@ -1,2 +1,4 @@
 tracer_add_test(learning_test SOURCES ars_test.cc trainer_test.cc LIBS tracer_training)
-add_dependencies(learning_test tracer_plugin_none tracer_plugin_joint_pd)
+add_dependencies(learning_test tracer_plugin_none tracer_plugin_joint_pd tracer_plugin_identity tracer_plugin_policy
+  fixture_crashing_policy fixture_counting_interaction)
+target_compile_definitions(learning_test PRIVATE FIXTURE_PLUGIN_DIR="${CMAKE_BINARY_DIR}/tests/fixture_plugins")

@@ -7,6 +7,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -55,6 +57,71 @@ TEST(TrainerTest, WritesCurveCheckpointsAndResumes) {
   EXPECT_TRUE(p.metadata().contains("training_spec_hash"));
   EXPECT_TRUE(p.metadata().contains("git_commit"));
   EXPECT_TRUE(p.metadata().contains("training_wall_time_s"));
+  fs::remove_all(dir);
+}
+
+// One iteration of train_tiny.json with `overrides`; returns the database.
+fs::path TrainOneIteration(const fs::path& dir, std::vector<std::string> overrides) {
+  const fs::path spec_file = fs::path(TRACER_SOURCE_DIR) / "tests/fixtures/specs/train_tiny.json";
+  overrides.push_back("training.output=\"" + (dir / "policy.json").string() + "\"");
+  overrides.push_back("training.iterations=1");
+  PluginRegistry registry{{fs::path(TRACER_PLUGIN_DIR)}};
+  const ExperimentSpec spec = LoadSpec(spec_file, overrides, registry, SpecKind::kTraining);
+  TrainRunOptions run;
+  run.db = dir / "curve.sqlite";
+  run.checkpoint_dir = dir / "ck";
+  run.jobs = 2;
+  EXPECT_EQ(Train(spec, ParseTrainingOptions(spec), registry, run).iterations_done, 1);
+  return run.db;
+}
+
+const std::string kFixtures = FIXTURE_PLUGIN_DIR;
+
+TEST(TrainerTest, RecordsEveryFailedRolloutWithItsReason) {
+  for (const std::string fault : {"segfault", "throw"}) {
+    const fs::path dir = fs::temp_directory_path() / ("tracer_train_fail_" + std::to_string(::getpid()) + fault);
+    fs::remove_all(dir);
+    const fs::path db =
+        TrainOneIteration(dir, {"strategy.plugin=crashing_policy", "strategy.path=" + kFixtures + "/tracer_crashing_policy.so",
+                                "strategy.params.fault=" + fault});
+    auto store = ResultStore::Open(db, ResultStore::Access::kReadOnly);
+    const QueryResult it = store->Query("SELECT episodes, failures FROM training_iteration");
+    ASSERT_EQ(it.rows.size(), 1u);
+    EXPECT_EQ(std::get<std::int64_t>(it.rows[0][0]), 4);  // 2 directions x 1 episode x (+, -)
+    EXPECT_EQ(std::get<std::int64_t>(it.rows[0][1]), 4) << "every rollout crashed at its second decision";
+    const QueryResult rows = store->Query("SELECT status, failure_reason, episode_return FROM training_rollout");
+    ASSERT_EQ(rows.rows.size(), 4u);
+    for (const auto& r : rows.rows) {
+      EXPECT_EQ(std::get<std::string>(r[0]), "failed");
+      const std::string reason = std::get<std::string>(r[1]);
+      EXPECT_NE(reason.find("strategy layer"), std::string::npos) << reason;
+      EXPECT_NE(reason.find(fault == "segfault" ? "SIGSEGV" : "fixture fault: policy weights corrupted"),
+                std::string::npos)
+          << reason;
+      EXPECT_LT(std::get<double>(r[2]), 0.0) << "a failed rollout is never rewarded";
+    }
+    fs::remove_all(dir);
+  }
+}
+
+TEST(TrainerTest, RunsTheInteractionLayerTheSpecNames) {
+  const fs::path dir = fs::temp_directory_path() / ("tracer_train_interaction_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path log = dir / "infer.log";
+  const fs::path db = TrainOneIteration(
+      dir, {"interaction.plugin=counting_interaction",
+            "interaction.path=" + kFixtures + "/tracer_counting_interaction.so",
+            "interaction.params.log_file=\"" + log.string() + "\""});
+  auto store = ResultStore::Open(db, ResultStore::Access::kReadOnly);
+  const QueryResult q = store->Query("SELECT sum(n_decisions), count(*) FROM training_rollout WHERE status = 'done'");
+  const std::int64_t decisions = std::get<std::int64_t>(q.rows[0][0]);
+  EXPECT_EQ(std::get<std::int64_t>(q.rows[0][1]), 4);
+  EXPECT_GT(decisions, 0);
+  std::ifstream in(log);
+  std::int64_t calls = 0;
+  for (std::string line; std::getline(in, line);) calls += line == "infer";
+  EXPECT_EQ(calls, decisions) << "one Infer call per decision of every rollout";
   fs::remove_all(dir);
 }
 

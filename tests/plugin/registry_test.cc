@@ -53,7 +53,8 @@ TEST_F(RegistryTest, RejectsMissingSymbol) {
 
 TEST_F(RegistryTest, RejectsAbiVersionTooNew) {
   const std::string msg = LoadError(registry_, "abi_too_new");
-  EXPECT_NE(msg.find("'abi_version': expected 1, found 2"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("'abi_version': expected " + std::to_string(TRACER_PLUGIN_ABI_VERSION) + ", found " +
+                     std::to_string(TRACER_PLUGIN_ABI_VERSION + 1)), std::string::npos) << msg;
   EXPECT_NE(msg.find("tracer_abi_too_new.so"), std::string::npos) << msg;
 }
 

@@ -4,7 +4,7 @@
 #include <fstream>
 
 #include "core/common/param_list.h"
-#include "core/experiment/json_params.h"
+#include "core/common/json_params.h"
 #include "core/model/robot_model.h"
 #include "core/model/terrain.h"
 #include "core/plugin/registry.h"

@@ -1,2 +1,2 @@
 tracer_add_test(policy_test SOURCES policy_test.cc LIBS tracer_learning tracer_plugin tracer_experiment)
-add_dependencies(policy_test tracer_plugin_policy)
+add_dependencies(policy_test tracer_plugin_policy tracer_plugin_identity)

@@ -6,7 +6,7 @@
 #include <filesystem>
 
 #include "core/common/error.h"
-#include "core/experiment/json_params.h"
+#include "core/common/json_params.h"
 #include "core/plugin/registry.h"
 
 namespace tracer {

@@ -104,9 +104,15 @@ TEST_F(StoreTest, DuplicateEpisodeIsRejectedAndLeavesNoPartialRows) {
 TEST_F(StoreTest, CheckConstraintRejectsBadEnumWithoutPartialWrite) {
   auto s = ResultStore::Open(dir_ / "r.sqlite", ResultStore::Access::kReadWrite);
   const ExperimentIds ids = InsertSmallExperiment(*s);
-  EpisodeRecord ep = SmallEpisode(ids);
-  ep.status = "exploded";
-  EXPECT_THROW(s->WriteEpisode(ep), StoreError);
+  // EpisodeStatus cannot hold another value; the CHECK guards the table
+  // against any other writer (here: plain SQL).
+  EXPECT_THROW(s->Query("INSERT INTO episode (experiment_id, condition_id, context_id, repeat_index, seed, status, "
+                        "outcome, success, n_decisions, n_solves, n_solve_failures, wall_time_s, finished_utc) "
+                        "VALUES (" + std::to_string(ids.experiment_id) + ", " +
+                        std::to_string(ids.condition_id.begin()->second) + ", " +
+                        std::to_string(ids.context_id.begin()->second) +
+                        ", 0, 1, 'exploded', 'goal', 1, 0, 0, 0, 0.0, 'now')"),
+               StoreError);
   EXPECT_EQ(std::get<std::int64_t>(s->Query("SELECT count(*) FROM episode").rows[0][0]), 0);
 }
 

@@ -41,12 +41,13 @@ target_compile_definitions(tracer_nmpc_core PRIVATE
 set_target_properties(tracer_nmpc_core PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 add_dependencies(tracer_nmpc_core tracer_nmpc_ldlt)
 
-tracer_add_plugin(NAME nmpc SOURCES nmpc_plugin.cc LIBS tracer_nmpc_core)
 
 # Closed-loop walks and the benchmarks behind `tracer bench nmpc` and
 # `tracer bench closed-loop` (needs the simulator; the plugin does not).
 add_library(tracer_nmpc_bench STATIC nmpc_bench.cc)
 target_link_libraries(tracer_nmpc_bench PUBLIC tracer_nmpc_core tracer::sim)
+# The plugin carries its benchmarks (TracerBench), hence the simulator link.
+tracer_add_plugin(NAME nmpc SOURCES nmpc_plugin.cc LIBS tracer_nmpc_bench fmt::fmt nlohmann_json::nlohmann_json)
 
 # Installed next to libtracer_core: the plugin finds the LDLᵀ library there
 # and needs the clock library through its RUNPATH.

@@ -1,21 +1,36 @@
 #pragma once
-// One episode of the decision loop (docs/architecture.md, "Call order"):
+// One episode of the decision loop (docs/architecture.md, "One episode"):
 // Objective once, then every Δt_HL Interaction -> Strategy, and Execution at
 // every physics step, with the paper's costs metered per decision. Layer
 // failures are caught and returned as a failed episode, never thrown.
 
-#include <chrono>
+#include <array>
 #include <cstdint>
-#include <functional>
 #include <string>
 
-#include "core/experiment/metrics.h"
-#include "core/experiment/spec.h"
+#include "core/common/param.h"
 #include "core/layers/layer.h"
 #include "core/model/robot_model.h"
-#include "core/store/result_store.h"
+#include "core/model/terrain.h"
+#include "core/trial/metrics.h"
+#include "core/trial/records.h"
 
 namespace tracer {
+
+/// The point-goal task g, relative to the robot's start pose.
+struct TaskSpec {
+  double goal_distance_m = 3.0;
+  double goal_bearing_rad = 0.0;
+  double success_radius_m = 0.25;
+  double timeout_s = 30.0;
+  void VisitParams(ParamVisitor& v);
+};
+
+struct TimingSpec {
+  double dt_sim_s = 0.002;
+  double dt_decision_s = 0.2;
+  void VisitParams(ParamVisitor& v);
+};
 
 /// Observation layout of o_t.height_scan_m: terrain height minus the height
 /// under the base, at points of a grid in the yaw-aligned body frame
@@ -25,7 +40,7 @@ inline constexpr std::array<double, 3> kScanY_m = {-0.15, 0.0, 0.15};
 
 inline constexpr std::size_t kStageSlotSize = 64;
 
-/// The four layer instances of one condition.
+/// The four layer instances of one trial (not owned).
 struct EpisodeLayers {
   ObjectiveLayer* objective = nullptr;
   InteractionLayer* interaction = nullptr;
@@ -43,7 +58,7 @@ struct EpisodeInputs {
   MetricConstants metrics;
   Preference preference = Preference::Balanced();
   std::uint64_t seed = 0;
-  double wall_budget_s = 1800.0;  ///< wall-clock limit; exceeded -> status "timeout"
+  double wall_budget_s = 1800.0;  ///< wall-clock limit; exceeded -> status timeout
   /// Optional buffer of kStageSlotSize bytes that always holds the name of the
   /// code running now ("strategy layer", "simulation", ...), so a parent
   /// process can say which layer a crashed worker was in.

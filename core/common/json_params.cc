@@ -1,4 +1,4 @@
-#include "core/experiment/json_params.h"
+#include "core/common/json_params.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "core/experiment/metrics.h"
+#include "core/trial/metrics.h"
 
 #include <algorithm>
 #include <cmath>

@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "core/store/result_store.h"
+#include "core/trial/records.h"
 
 namespace tracer {
 

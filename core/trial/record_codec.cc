@@ -1,4 +1,4 @@
-#include "core/experiment/record_codec.h"
+#include "core/trial/record_codec.h"
 
 #include <cmath>
 #include <limits>
@@ -37,7 +37,7 @@ std::string EncodeEpisode(const EpisodeRecord& r) {
   json j;
   j["seed"] = r.seed;
   j["repeat"] = r.repeat_index;
-  j["status"] = r.status;
+  j["status"] = ToString(r.status);
   j["wall_time_s"] = Num(r.wall_time_s);
   j["J"] = {{"outcome", ToString(J.outcome)},        {"success", J.success},
             {"completion_time_s", Num(J.completion_time_s)}, {"roll_rms_rad", Num(J.roll_rms_rad)},
@@ -70,7 +70,7 @@ EpisodeRecord DecodeEpisode(const std::string& text) {
   EpisodeRecord r;
   r.seed = j.at("seed").get<std::int64_t>();
   r.repeat_index = j.at("repeat").get<int>();
-  r.status = j.at("status").get<std::string>();
+  r.status = ParseEpisodeStatus(j.at("status").get<std::string>());
   r.wall_time_s = Get(j.at("wall_time_s"));
   const json& J = j.at("J");
   r.result.outcome = OutcomeFrom(J.at("outcome").get<std::string>());

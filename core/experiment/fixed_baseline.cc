@@ -1,0 +1,74 @@
+#include "core/experiment/fixed_baseline.h"
+
+#include <fstream>
+#include <sstream>
+
+#include "core/common/error.h"
+#include "core/common/sha256.h"
+#include "core/experiment/spec.h"
+#include "core/plugin/registry.h"
+#include "core/store/result_store.h"
+
+namespace tracer {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+json FixedBaselineSpec(const json& training_spec, const fs::path& policy) {
+  json doc = training_spec;
+  // The same contexts, task and Execution as training; one condition with
+  // the training spec's layers, Balanced preference and the policy.
+  json condition = {{"name", "balanced"}, {"preference", {1.0 / 3, 1.0 / 3, 1.0 / 3}}};
+  for (const char* layer : {"objective", "interaction", "strategy"}) {
+    if (doc.contains(layer)) condition[layer] = doc[layer];
+    doc.erase(layer);
+  }
+  if (condition.contains("strategy") && condition["strategy"].is_object())
+    condition["strategy"]["params"]["file"] = fs::absolute(policy).string();
+  doc.erase("training");
+  doc["name"] = doc.value("name", std::string("train")) + "_fixed_baseline";
+  doc["conditions"] = json::array({condition});
+  return doc;
+}
+
+FixedCommand DeriveFixedCommand(const FixedBaselineOptions& o, PluginRegistry& registry) {
+  std::ifstream in(o.training_spec);
+  if (!in) throw InputError(o.training_spec.string() + ": cannot read training spec");
+  const json training = json::parse(in, nullptr, false);
+  if (training.is_discarded() || !training.is_object())
+    throw InputError(o.training_spec.string() + ": not a JSON object");
+  // Validated as if it were the training spec's file: relative paths resolve
+  // against its folder and messages name it; nothing is written beside it.
+  const ExperimentSpec spec = LoadSpecText(FixedBaselineSpec(training, o.policy).dump(2), o.training_spec, {}, registry);
+  RunOptions run;
+  run.db = o.db.empty() ? fs::path("results/fixed_baseline.sqlite") : o.db;
+  run.jobs = o.jobs;
+  run.resume = true;
+  run.on_progress = o.on_progress;
+  const RunSummary s = RunSweep(spec, registry, run);
+
+  auto store = ResultStore::Open(run.db, ResultStore::Access::kReadOnly);
+  const MeanAction mean = store->MeanActionOfFinishedEpisodes(s.experiment_id);
+  if (mean.n_decisions == 0) throw InputError(run.db.string() + ": no finished Balanced episode to average");
+  FixedCommand out;
+  out.n_decisions = mean.n_decisions;
+  out.out = o.out.empty() ? fs::absolute(o.policy).parent_path() / "fixed_command.json" : o.out;
+  out.file = {{"v_x_mps", mean.v_x_mps},
+              {"omega_z_radps", mean.omega_z_radps},
+              {"body_height_m", mean.body_height_m},
+              {"provenance",
+               {{"definition", "mean Balanced command over every decision of the training contexts (paper IV-A)"},
+                {"policy_file", o.policy.string()},
+                {"policy_sha256", Sha256FileHex(fs::absolute(o.policy))},
+                {"training_spec", o.training_spec.string()},
+                {"rollout_spec_hash", spec.hash},
+                {"database", run.db.string()},
+                {"n_decisions", mean.n_decisions},
+                {"n_episodes", mean.n_episodes},
+                {"failed_episodes", s.failed},
+                {"git_commit", TRACER_GIT_COMMIT}}}};
+  std::ofstream(out.out) << out.file.dump(2) << "\n";
+  return out;
+}
+
+}  // namespace tracer

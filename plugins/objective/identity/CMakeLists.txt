@@ -1,0 +1,1 @@
+tracer_add_plugin(NAME identity SOURCES identity.cc)
