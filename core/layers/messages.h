@@ -171,6 +171,12 @@ struct EpisodeResult {
   double roll_rms_rad = 0.0;
   double pitch_rms_rad = 0.0;
   double energy_J = 0.0;
+  /// RMS over every physics step of the trunk's tilt from level (the angle
+  /// between its z axis and world z): roll and pitch in one number.
+  double attitude_rms_rad = 0.0;
+  /// Total slip distance of established stance contacts: Σ over physics
+  /// steps and feet of |v_slip| Δt.
+  double slip_m = 0.0;
   int n_decisions = 0;
   int n_solves = 0;
   int n_solve_failures = 0;

@@ -336,8 +336,8 @@ std::int64_t ResultStore::WriteEpisode(const EpisodeRecord& ep, IfStored if_stor
     Statement s = c_->Prepare(
         "INSERT INTO episode (episode_id, experiment_id, condition_id, context_id, repeat_index, seed, status, outcome, success, "
         "completion_time_s, roll_rms_rad, pitch_rms_rad, energy_J, n_decisions, n_solves, n_solve_failures, "
-        "solve_time_median_ms, failure_reason, wall_time_s, finished_utc) "
-        "VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
+        "solve_time_median_ms, failure_reason, wall_time_s, finished_utc, attitude_rms_rad, slip_m) "
+        "VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
     if (ep.episode_id > 0) s.Bind(1, ep.episode_id);
     else s.BindNull(1);
     s.Bind(2, ep.experiment_id).Bind(3, ep.condition_id).Bind(4, ep.context_id).Bind(5, ep.repeat_index);
@@ -346,7 +346,7 @@ std::int64_t ResultStore::WriteEpisode(const EpisodeRecord& ep, IfStored if_stor
     s.Bind(14, r.n_decisions).Bind(15, r.n_solves).Bind(16, r.n_solve_failures).Bind(17, r.solve_time_median_ms);
     if (r.failure_reason.empty()) s.BindNull(18);
     else s.Bind(18, r.failure_reason);
-    s.Bind(19, ep.wall_time_s).Bind(20, UtcNowIso8601());
+    s.Bind(19, ep.wall_time_s).Bind(20, UtcNowIso8601()).Bind(21, r.attitude_rms_rad).Bind(22, r.slip_m);
     s.Run();
     id = c_->LastInsertRowId();
   }
@@ -522,7 +522,8 @@ std::pair<std::string, int> ResultStore::MergeShard(const fs::path& shard, const
     c_->Exec(R"SQL(
       INSERT INTO main.episode SELECT m.new_id, m.experiment_id, m.condition_id, m.context_id, e.repeat_index, e.seed,
         e.status, e.outcome, e.success, e.completion_time_s, e.roll_rms_rad, e.pitch_rms_rad, e.energy_J, e.n_decisions,
-        e.n_solves, e.n_solve_failures, e.solve_time_median_ms, e.failure_reason, e.wall_time_s, e.finished_utc
+        e.n_solves, e.n_solve_failures, e.solve_time_median_ms, e.failure_reason, e.wall_time_s, e.finished_utc,
+        e.attitude_rms_rad, e.slip_m
       FROM shard.episode e JOIN episode_map m ON m.old_id = e.episode_id ORDER BY m.new_id)SQL");
     added = static_cast<int>(c_->QueryInt("SELECT changes()"));
     c_->Exec("INSERT INTO main.decision SELECT m.new_id, d.step, d.t_s, d.beta_m, d.beta_s, d.beta_e, d.v_x_mps, "

@@ -219,10 +219,14 @@ class EpisodeLoop {
     }
     const bool clipped = m.n_torque_clipped > 0;
     meter.AddStep(m.abs_work_J, slip, established, clipped);
+    for (int f = 0; f < 4; ++f) slip_m_ += established[f] ? slip[f] * in_.timing.dt_sim_s : 0.0;
     total_clipped_steps_ += clipped ? 1 : 0;
     const Eigen::Vector3d rpy = world_.RollPitchYaw();
     roll_series_.push_back(rpy.x());
     pitch_series_.push_back(rpy.y());
+    // Tilt from level: the angle between trunk z and world z; for roll-pitch-yaw
+    // angles, cos(tilt) = R_WB(2,2) = cos(roll) cos(pitch).
+    tilt_series_.push_back(std::acos(std::clamp(std::cos(rpy.x()) * std::cos(rpy.y()), -1.0, 1.0)));
   }
 
   // Fall, goal or task timeout after a physics step: sets ended_ and the
@@ -283,6 +287,8 @@ class EpisodeLoop {
     J.roll_rms_rad = Rms(roll_series_);
     J.pitch_rms_rad = Rms(pitch_series_);
     J.energy_J = energy_J_;
+    J.attitude_rms_rad = Rms(tilt_series_);
+    J.slip_m = slip_m_;
     rec_.metrics.push_back({"torque_clipped_steps", static_cast<double>(total_clipped_steps_), "1"});
     rec_.metrics.push_back({"physics_steps", static_cast<double>(world_.step_count()), "1"});
   }
@@ -297,7 +303,8 @@ class EpisodeLoop {
   std::size_t history_length_ = 0;
   InteractionHistory history_;
   StrategyAction previous_;  // Θ_{-1}: the default action (standing command, v_x = 0)
-  std::vector<double> roll_series_, pitch_series_;
+  std::vector<double> roll_series_, pitch_series_, tilt_series_;
+  double slip_m_ = 0.0;
   double energy_J_ = 0.0;
   int total_clipped_steps_ = 0;
   bool ended_ = false;

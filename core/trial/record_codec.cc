@@ -42,6 +42,7 @@ std::string EncodeEpisode(const EpisodeRecord& r) {
   j["J"] = {{"outcome", ToString(J.outcome)},        {"success", J.success},
             {"completion_time_s", Num(J.completion_time_s)}, {"roll_rms_rad", Num(J.roll_rms_rad)},
             {"pitch_rms_rad", Num(J.pitch_rms_rad)}, {"energy_J", Num(J.energy_J)},
+            {"attitude_rms_rad", Num(J.attitude_rms_rad)}, {"slip_m", Num(J.slip_m)},
             {"n_decisions", J.n_decisions},          {"n_solves", J.n_solves},
             {"n_solve_failures", J.n_solve_failures}, {"solve_time_median_ms", Num(J.solve_time_median_ms)},
             {"failure_reason", J.failure_reason}};
@@ -79,6 +80,8 @@ EpisodeRecord DecodeEpisode(const std::string& text) {
   r.result.roll_rms_rad = Get(J.at("roll_rms_rad"));
   r.result.pitch_rms_rad = Get(J.at("pitch_rms_rad"));
   r.result.energy_J = Get(J.at("energy_J"));
+  r.result.attitude_rms_rad = Get(J.at("attitude_rms_rad"));
+  r.result.slip_m = Get(J.at("slip_m"));
   r.result.n_decisions = J.at("n_decisions").get<int>();
   r.result.n_solves = J.at("n_solves").get<int>();
   r.result.n_solve_failures = J.at("n_solve_failures").get<int>();
