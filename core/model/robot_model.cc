@@ -74,14 +74,18 @@ void RobotModel::Finalize(const std::string& source) {
     const double scale = std::max(d.cwiseAbs().maxCoeff(), 1e-300);
     std::ostringstream os;
     os.precision(6);
-    os << "body rooted at link '" << b.name << "': inertia principal moments (" << d.transpose()
-       << ") kg m^2 ";
+    // Each link was checked on its own by the reader (positive semi-definite,
+    // triangle inequality); a body, the links fixed to it included, must have
+    // a positive-definite inertia for the dynamics.
+    os << "link '" << b.name << "' <inertial>: the body rooted at this link (links fixed to it "
+       << "included) has inertia principal moments (" << d[0] << " " << d[1] << " " << d[2]
+       << ") kg m^2, ";
     if (!(d.minCoeff() > 1e-9 * scale) || !d.allFinite()) {
-      fail(os.str() + "are not all positive (the inertia tensor must be positive definite)");
+      fail(os.str() + "not all positive (a rigid body's inertia tensor must be positive definite)");
     }
     const double tol = 1e-6 * scale;
     if (d[0] > d[1] + d[2] + tol || d[1] > d[0] + d[2] + tol || d[2] > d[0] + d[1] + tol) {
-      fail(os.str() + "violate the triangle inequality (no real mass distribution has them)");
+      fail(os.str() + "which violate the triangle inequality (no real mass distribution has them)");
     }
   }
   home_inertia_ = CompositeInertia_B(home_q_);
@@ -162,6 +166,15 @@ double RobotModel::total_mass_kg() const {
   double m = 0.0;
   for (const auto& b : bodies_) m += b.inertial.mass_kg;
   return m;
+}
+
+int RobotModel::BodyOfLink(const std::string& link_name) const {
+  for (std::size_t b = 0; b < bodies_.size(); ++b) {
+    for (const LinkFrame& f : bodies_[b].links) {
+      if (f.name == link_name) return static_cast<int>(b);
+    }
+  }
+  return -1;
 }
 
 std::vector<Eigen::Isometry3d> RobotModel::BodyPoses_B(const Eigen::VectorXd& q_rad) const {

@@ -11,8 +11,12 @@
 // link of the body). p_B_foot = foot sphere centre expressed in B.
 //
 // Reduction: links joined by fixed joints are merged into one rigid body
-// (mass, centre of mass and inertia combined; collision shapes kept). The
-// remaining bodies are the trunk and one body per actuated joint.
+// (mass, centre of mass and inertia combined; collision shapes, visuals and
+// link frames kept). A link with mass 0 or without <inertial> contributes no
+// mass (a sensor frame such as an IMU); every body moved by a joint must end
+// up with mass > 0. The remaining bodies are the trunk and one body per
+// actuated joint. docs/robot_urdf.md describes what is read, ignored and
+// required.
 //
 // Actuated joint order (the order of every joint vector in this project):
 // legs FL, FR, RL, RR, each hip (abduction), thigh (hip pitch), calf (knee).
@@ -40,6 +44,43 @@ struct CollisionShape {
   /// the same convention as pybullet's URDF <capsule>.
   double length_m = 0.0;
   std::string source_link;  ///< URDF link that declared it (before merging)
+};
+
+/// What a URDF <visual> draws, posed in its body's frame. The physics never
+/// reads it (it uses CollisionShape); it is kept so that a viewer, e.g. a
+/// browser replay, can draw the robot as its URDF models it, meshes included
+/// when their URIs resolve. Cylinders and capsules: axis along the visual
+/// frame's z axis, sizes as in CollisionShape.
+struct VisualGeometry {
+  enum class Type { kBox, kSphere, kCylinder, kCapsule, kMesh };
+  Type type = Type::kBox;
+  Eigen::Isometry3d T_L_V = Eigen::Isometry3d::Identity();  ///< visual frame in body frame
+  Eigen::Vector3d box_size_m = Eigen::Vector3d::Zero();     ///< full edge lengths (box)
+  double radius_m = 0.0;                                     ///< sphere, cylinder, capsule
+  double length_m = 0.0;                                     ///< cylinder, capsule (see CollisionShape)
+  /// Mesh: the filename attribute exactly as written (package://pkg/meshes/x.dae,
+  /// file:///..., or a path relative to the URDF file). Not resolved or opened.
+  std::string mesh_uri;
+  Eigen::Vector3d mesh_scale = Eigen::Vector3d::Ones();      ///< mesh <scale>, 1 1 1 if absent
+  std::string name;           ///< <visual name="..">, may be empty
+  std::string material_name;  ///< <material name="..">, may be empty
+  /// Colour of the material: an inline <color rgba> or that of the robot-level
+  /// <material> of the same name (which urdfdom lets win). has_rgba = false
+  /// when neither gives one (rgba then stays opaque white).
+  bool has_rgba = false;
+  Eigen::Vector4d rgba = Eigen::Vector4d::Ones();
+  std::string texture_uri;  ///< <texture filename>, as written, may be empty
+  std::string source_link;  ///< URDF link that declared it (before merging)
+};
+
+/// A URDF link merged into a body: the body's own first link (identity) or a
+/// link attached to it by fixed joints, such as a sensor frame (imu, radar,
+/// camera), kept so that its pose can be looked up after merging.
+struct LinkFrame {
+  std::string name;                                          ///< URDF link name
+  Eigen::Isometry3d T_L_F = Eigen::Isometry3d::Identity();  ///< link frame in body frame
+  double mass_kg = 0.0;        ///< the link's own <inertial> mass (0 when massless or absent)
+  bool has_inertial = false;   ///< the link has an <inertial> element
 };
 
 /// Mass properties of one rigid body.
@@ -79,6 +120,10 @@ struct BodyData {
   Eigen::Vector3d axis_L = Eigen::Vector3d::UnitX();  ///< unit joint axis, body frame
   InertialData inertial;
   std::vector<CollisionShape> shapes;                 ///< in the body frame
+  std::vector<VisualGeometry> visuals;                ///< in the body frame, URDF order
+  /// Links merged into this body, the body's own link first, then the links
+  /// fixed to it in depth-first URDF order.
+  std::vector<LinkFrame> links;
 };
 
 /// One actuated joint.
@@ -132,9 +177,17 @@ class RobotModel {
   /// continuous) joints from the trunk, each ending in a body with a sphere
   /// collision (the foot); a chain's name follows the sign of its first joint's
   /// origin (x > 0 front, y > 0 left).
-  /// Throws tracer::InputError naming the file and what is wrong (missing or
-  /// unreadable file, malformed XML, URDF errors reported by urdfdom, missing
-  /// or non-physical inertia, unsupported joint types, leg structure, limits).
+  /// Accepted as vendors export them: massless links and links without
+  /// <inertial> on fixed joints (merged as frames), mesh visuals (kept in
+  /// BodyData::visuals) and mesh collisions (not used by the physics; see
+  /// warnings()), and elements and attributes urdfdom does not know
+  /// (<gazebo>, <transmission>, dont_collapse, ...), which are ignored.
+  /// Throws tracer::InputError naming the file and the element (e.g.
+  /// "go2.urdf: link 'FL_calf' <inertial>: ...") for what is wrong: missing or
+  /// unreadable file, malformed XML, URDF errors reported by urdfdom, negative
+  /// mass, a moving body without mass, inertia that is not positive
+  /// (semi-)definite or violates the triangle inequality, unsupported joint
+  /// types, leg structure, missing or invalid limits.
   static RobotModel FromUrdfFile(const std::filesystem::path& path);
   /// Same, from URDF text; `source_name` is used in error messages.
   static RobotModel FromUrdfString(const std::string& urdf_xml, const std::string& source_name);
@@ -178,6 +231,17 @@ class RobotModel {
   Eigen::Vector3d home_q_leg_rad(int leg) const;
 
   double total_mass_kg() const;
+
+  /// Index of the body that URDF link `link_name` was merged into (its frame
+  /// is in bodies()[b].links), or -1 if the model has no such link.
+  int BodyOfLink(const std::string& link_name) const;
+
+  /// What the reader accepted but did not use, one sentence each, prefixed
+  /// with the file name like the errors: mesh collisions the physics ignores
+  /// (and links left without a collision shape), inertia given with mass 0,
+  /// urdfdom's own warnings. Empty for the project's models. Library code
+  /// never prints: the caller decides whether to show them.
+  const std::vector<std::string>& warnings() const { return warnings_; }
 
   // ---- Kinematics (all in the trunk frame B) --------------------------------
   /// Pose of every body frame in B for joint positions q (actuated order).
@@ -238,6 +302,7 @@ class RobotModel {
   double body_angular_damping_ = 0.0;
   RigidBodyInertia home_inertia_;
   double nominal_height_m_ = 0.0;
+  std::vector<std::string> warnings_;
 };
 
 }  // namespace tracer
