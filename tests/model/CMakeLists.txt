@@ -1,2 +1,3 @@
 tracer_add_test(robot_model_test SOURCES robot_model_test.cc LIBS tracer::model)
 tracer_add_test(terrain_test SOURCES terrain_test.cc LIBS tracer::model)
+tracer_add_test(urdf_reader_test SOURCES urdf_reader_test.cc LIBS tracer::model)
