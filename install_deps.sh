@@ -16,10 +16,17 @@ PACKAGES=(
   libgtest-dev libgmock-dev
   libbenchmark-dev
   chromium                 # headless: tests/analysis/report_test.cc renders the HTML report
+  nodejs npm               # build time: npm ci + esbuild bundle the replay page (analysis/replay/web)
 )
 
 missing=()
 for p in "${PACKAGES[@]}"; do
+  # A Node.js from elsewhere (e.g. NodeSource's nodejs, which bundles npm
+  # and conflicts with Debian's npm package) serves as well.
+  case "$p" in
+    nodejs) command -v node >/dev/null 2>&1 && continue ;;
+    npm) command -v npm >/dev/null 2>&1 && continue ;;
+  esac
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
     missing+=("$p")
   fi

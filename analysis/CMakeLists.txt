@@ -17,3 +17,4 @@ add_library(tracer::analysis ALIAS tracer_analysis)
 target_include_directories(tracer_analysis PUBLIC ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(tracer_analysis PUBLIC tracer_core tracer_store tracer_model
   PRIVATE tracer_experiment fmt::fmt nlohmann_json::nlohmann_json)
+add_subdirectory(replay)
