@@ -137,7 +137,17 @@ function main() {
   const feet = new Feet(terrain);
   scene.add(feet.group);
 
-  const robotInfo = buildRobot(d.urdf_text, d.mesh_files, d.joint_names);
+  // A URDF that cannot be read still leaves terrain, path, contacts and
+  // plots to look at: say so and go on without the robot.
+  let robotInfo;
+  try {
+    robotInfo = buildRobot(d.urdf_text, d.mesh_files, d.joint_names);
+  } catch (e) {
+    showError(`The robot could not be built from urdf_text: ${e && e.message ? e.message : e}`);
+    console.error(e);
+    robotInfo = { robot: new THREE.Group(), joints: [], missing_joints: [], meshes_loaded: [], meshes_missing: [],
+                  mesh_errors: [] };
+  }
   const robot = robotInfo.robot;
   document.body.dataset.meshesLoaded = String(robotInfo.meshes_loaded.length);
   document.body.dataset.meshesMissing = String(robotInfo.meshes_missing.length + robotInfo.mesh_errors.length);

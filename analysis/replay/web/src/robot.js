@@ -86,9 +86,12 @@ export function buildRobot(urdfText, meshFiles, jointNames) {
       done(null);
     }
   };
-  if (!urdfText.trim()) throw new Error('replay: urdf_text is empty');
-  const robot = loader.parse(urdfText);
-  if (!robot) throw new Error('replay: urdf_text holds no <robot>');
+  if (!urdfText.trim()) throw new Error('urdf_text is empty');
+  const xml = new DOMParser().parseFromString(urdfText, 'text/xml');
+  if (xml.getElementsByTagName('parsererror').length > 0 || !xml.querySelector('robot')) {
+    throw new Error('urdf_text is not XML with a <robot> element');
+  }
+  const robot = loader.parse(xml);
 
   // Capsules, which urdf-loader leaves empty.
   const groups = [];
