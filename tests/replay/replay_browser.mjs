@@ -36,56 +36,63 @@ const bodyAttributes = (page) => page.evaluate(() => {
   for (const a of document.body.attributes) o[a.name] = a.value;
   return o;
 });
-try {
-  for (const { name, page: file, hash, interact } of loads) {
-    const pageUrl = pathToFileURL(resolve(file)).href;
-    const context = await browser.newContext({ viewport: { width: 1280, height: 720 }, deviceScaleFactor: 1 });
-    const page = await context.newPage();
-    const r = { name, hash, console: [], page_errors: [], requests: [] };
-    page.on('console', (m) => {
-      if (m.type() === 'error' || m.type() === 'warning') r.console.push(`${m.type()}: ${m.text()}`);
-    });
-    page.on('pageerror', (e) => r.page_errors.push(String(e && e.stack ? e.stack : e)));
-    await context.route('**/*', (route) => {
-      const url = route.request().url();
-      if (url.split('#')[0] === pageUrl) return route.continue();
-      r.requests.push(url);
-      return route.abort();
-    });
-    const t0 = Date.now();
-    await page.goto(`${pageUrl}#${hash}`, { waitUntil: 'load' });
-    try {
-      await page.waitForSelector('body[data-replay-ready="true"]', { timeout: 30000 });
-    } catch (e) {
-      r.wait_error = String(e.message || e).split('\n')[0];
-    }
-    r.ready_ms = Date.now() - t0;
-    r.body = await bodyAttributes(page);
-    const dom = await page.content();
-    r.dom_bytes = dom.length;
-    writeFileSync(join(args.out, `${name}.dom.html`), dom);
-    r.screenshot = join(args.out, `${name}.png`);
-    await page.screenshot({ path: r.screenshot });
-    if (interact) {
-      // Click the middle of the first plot: the page seeks to the middle of
-      // the episode. Then play at 0.5x for 1.5 s and pause with the button.
-      const over = await page.locator('.plot .u-over').first().boundingBox();
-      await page.mouse.click(over.x + over.width / 2, over.y + over.height / 2);
-      await page.waitForTimeout(300);
-      r.after_click = await bodyAttributes(page);
-      r.after_click.time_label = await page.locator('#time').textContent();
-      await page.selectOption('#speed', '0.5');
-      await page.click('#play');
-      await page.waitForTimeout(1500);
-      await page.click('#play');
-      await page.waitForTimeout(300);
-      r.after_play = await bodyAttributes(page);
-      r.after_play.time_label = await page.locator('#time').textContent();
-      r.after_play.play_label = await page.locator('#play').textContent();
-    }
-    results.push(r);
-    await context.close();
+// Every load in its own context, all at once (each mostly waits on the
+// shared GPU process); results in the order of LOADS.json.
+async function run({ name, page: file, hash, interact }) {
+  const pageUrl = pathToFileURL(resolve(file)).href;
+  const context = await browser.newContext({ viewport: { width: 1280, height: 720 }, deviceScaleFactor: 1 });
+  const page = await context.newPage();
+  const r = { name, hash, console: [], page_errors: [], requests: [] };
+  page.on('console', (m) => {
+    if (m.type() === 'error' || m.type() === 'warning') r.console.push(`${m.type()}: ${m.text()}`);
+  });
+  page.on('pageerror', (e) => r.page_errors.push(String(e && e.stack ? e.stack : e)));
+  await context.route('**/*', (route) => {
+    const url = route.request().url();
+    if (url.split('#')[0] === pageUrl) return route.continue();
+    r.requests.push(url);
+    return route.abort();
+  });
+  const t0 = Date.now();
+  await page.goto(`${pageUrl}#${hash}`, { waitUntil: 'load' });
+  try {
+    await page.waitForSelector('body[data-replay-ready="true"]', { timeout: 30000 });
+  } catch (e) {
+    r.wait_error = String(e.message || e).split('\n')[0];
   }
+  r.ready_ms = Date.now() - t0;
+  r.body = await bodyAttributes(page);
+  const dom = await page.content();
+  r.dom_bytes = dom.length;
+  writeFileSync(join(args.out, `${name}.dom.html`), dom);
+  r.screenshot = join(args.out, `${name}.png`);
+  await page.screenshot({ path: r.screenshot });
+  if (interact) {
+    // Click a quarter of the way along the first plot: the page seeks to a
+    // quarter of the episode. Then play at 0.25x until time has moved on
+    // (software WebGL draws a frame in ~0.1-1 s) and pause with the button.
+    const over = await page.locator('.plot .u-over').first().boundingBox();
+    const before = r.body['data-probe-t'];
+    await page.mouse.click(over.x + over.width / 4, over.y + over.height / 2);
+    await page.waitForFunction((t) => document.body.dataset.probeT !== t, before, { timeout: 15000 })
+      .catch(() => {});
+    r.after_click = await bodyAttributes(page);
+    r.after_click.time_label = await page.locator('#time').textContent();
+    await page.selectOption('#speed', '0.25');
+    await page.click('#play');
+    await page.waitForFunction((t) => Number(document.body.dataset.probeT) > t + 0.05,
+      Number(r.after_click['data-probe-t']), { timeout: 15000 }).catch(() => {});
+    await page.click('#play');
+    await page.waitForTimeout(300);
+    r.after_play = await bodyAttributes(page);
+    r.after_play.time_label = await page.locator('#time').textContent();
+    r.after_play.play_label = await page.locator('#play').textContent();
+  }
+  await context.close();
+  return r;
+}
+try {
+  results.push(...(await Promise.all(loads.map(run))));
 } finally {
   await browser.close();
 }

@@ -203,14 +203,14 @@ TEST(ReplayBrowser, LoadsDrawsAndMovesTheRobot) {
   EXPECT_GT(png_a.size(), 20'000u);
   EXPECT_NE(png_a, png_b);
 
-  // 5. The controls: clicking the middle of a plot seeks to the middle of
-  // the episode (paused); playing at 2x for a while moves time on; the
-  // button pauses again.
+  // 5. The controls: clicking a quarter of the way along a plot seeks to a
+  // quarter of the episode (paused); playing moves time on; the button
+  // pauses again.
   const nlohmann::json& click = loads[1]["after_click"];
   const double t_click = std::stod(Attr(click, "data-probe-t"));
-  EXPECT_NEAR(t_click, 1.5, 0.3) << Attr(click, "time_label");
+  EXPECT_NEAR(t_click, 0.75, 0.25) << Attr(click, "time_label");
   const nlohmann::json& played = loads[1]["after_play"];
-  EXPECT_GT(std::stod(Attr(played, "data-probe-t")), t_click + 0.1) << Attr(played, "time_label");
+  EXPECT_GT(std::stod(Attr(played, "data-probe-t")), t_click + 0.02) << Attr(played, "time_label");
   EXPECT_NE(Attr(played, "play_label").find("Play"), std::string::npos) << "not paused again";
 
   // 6. Meshes: the embedded STL drawn, the missing DAE skipped (that link

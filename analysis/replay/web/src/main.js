@@ -387,7 +387,8 @@ function main() {
   function tick(now) {
     frameQueued = false;
     if (state.playing) {
-      const dtw = lastTick === null ? 0 : Math.min(Math.max((now - lastTick) / 1000, 0), 0.1);
+      // Wall time since the last frame, at most 0.25 s (after a hidden tab).
+      const dtw = lastTick === null ? 0 : Math.min(Math.max((now - lastTick) / 1000, 0), 0.25);
       lastTick = now;
       const t = state.t + dtw * state.speed;
       setTime(t);
