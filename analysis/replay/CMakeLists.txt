@@ -27,16 +27,16 @@ set(_bundle_cc ${CMAKE_BINARY_DIR}/generated/analysis/replay/replay_bundle.cc)
 file(MAKE_DIRECTORY ${_web_bin})
 
 # 1. npm ci into build/…/web/node_modules, again whenever the manifest or
-# the lockfile changes. --ignore-scripts: no package runs code at install
+# the lockfile changes (or node_modules, which holds the stamp, is gone). --ignore-scripts: no package runs code at install
 # (esbuild's binary comes as its platform package, which needs none).
 # playwright-core (a dev dependency, no browser download) drives Debian's
 # chromium in tests/replay; the bundle does not contain it.
 add_custom_command(
-  OUTPUT ${_web_bin}/npm-ci.stamp
+  OUTPUT ${_web_bin}/node_modules/.tracer-npm-ci.stamp
   COMMAND ${CMAKE_COMMAND} -E copy ${_web}/package.json ${_web}/package-lock.json ${_web_bin}
   COMMAND ${CMAKE_COMMAND} -E env npm_config_update_notifier=false npm_config_fund=false npm_config_audit=false
           ${TRACER_NPM} ci --ignore-scripts --prefer-offline --no-audit --no-fund --loglevel=error
-  COMMAND ${CMAKE_COMMAND} -E touch ${_web_bin}/npm-ci.stamp
+  COMMAND ${CMAKE_COMMAND} -E touch ${_web_bin}/node_modules/.tracer-npm-ci.stamp
   WORKING_DIRECTORY ${_web_bin}
   DEPENDS ${_web}/package.json ${_web}/package-lock.json
   COMMENT "replay: npm ci (three, urdf-loader, uplot, esbuild, playwright-core as pinned by package-lock.json)"
@@ -49,7 +49,7 @@ add_custom_command(
   OUTPUT ${_bundle_cc} ${_web_bin}/dist/replay.js ${_web_bin}/dist/replay.css
   COMMAND ${TRACER_NODE} ${_web}/build.mjs --modules ${_web_bin}/node_modules --out ${_web_bin}/dist --cc ${_bundle_cc}
   WORKING_DIRECTORY ${_web_bin}
-  DEPENDS ${_web}/build.mjs ${_web_sources} ${_web_bin}/npm-ci.stamp
+  DEPENDS ${_web}/build.mjs ${_web_sources} ${_web_bin}/node_modules/.tracer-npm-ci.stamp
   COMMENT "replay: esbuild bundle of analysis/replay/web"
   VERBATIM)
 
