@@ -151,7 +151,9 @@ function main() {
   const robot = robotInfo.robot;
   document.body.dataset.meshesLoaded = String(robotInfo.meshes_loaded.length);
   document.body.dataset.meshesMissing = String(robotInfo.meshes_missing.length + robotInfo.mesh_errors.length);
-  robot.position.copy(d.frames.n > 0 ? new THREE.Vector3(...d.frames.base_p_W.subarray(0, 3)) : new THREE.Vector3(0, 0, 0.3));
+  const base0 = F.n > 0 ? new THREE.Vector3(F.base_p_W[0], F.base_p_W[1], F.base_p_W[2])
+                        : new THREE.Vector3(0, 0, 0.3);
+  robot.position.copy(base0);
   scene.add(robot);
   buildLegend(d, terrain, robotInfo);
 
@@ -161,8 +163,6 @@ function main() {
   controls.maxPolarAngle = Math.PI * 0.495;
 
   // --- state -------------------------------------------------------------
-  const base0 = F.n > 0 ? new THREE.Vector3(F.base_p_W[0], F.base_p_W[1], F.base_p_W[2])
-                        : new THREE.Vector3(0, 0, 0.3);
   const state = { t: t0, playing: true, speed: 1, follow: true, probe: false, dirty: true, ready: false };
   const anchor = base0.clone();  // base position the camera last followed
 
