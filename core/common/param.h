@@ -5,6 +5,7 @@
 // `param` rows, so the three can never disagree.
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <string>
@@ -21,6 +22,41 @@ struct ParamSpec {
   double min = -std::numeric_limits<double>::infinity();  ///< inclusive
   double max = std::numeric_limits<double>::infinity();   ///< inclusive
   bool required = false;    ///< must appear in the document
+};
+
+class ParamVisitor;
+
+/// An array of nested objects as ParamVisitor::VisitObjectArray sees it
+/// (e.g. the ground patches of a terrain context). ParamObjectVector adapts
+/// a std::vector<T> whose T has `void VisitParams(ParamVisitor&)`.
+class ParamObjectArray {
+ public:
+  virtual ~ParamObjectArray() = default;
+  virtual std::size_t size() const = 0;
+  /// Replaces the contents with `n` default-constructed elements (a reader
+  /// calls this, then visits each element to fill it in).
+  virtual void Reset(std::size_t n) = 0;
+  /// Walks element `i` (< size()) with `v`.
+  virtual void VisitElement(std::size_t i, ParamVisitor& v) = 0;
+  /// Walks a default-constructed element: the element schema and its
+  /// defaults, for listings (the array itself may be empty).
+  virtual void VisitPrototype(ParamVisitor& v) const = 0;
+};
+
+template <class T>
+class ParamObjectVector final : public ParamObjectArray {
+ public:
+  explicit ParamObjectVector(std::vector<T>& items) : items_(items) {}
+  std::size_t size() const override { return items_.size(); }
+  void Reset(std::size_t n) override { items_.assign(n, T{}); }
+  void VisitElement(std::size_t i, ParamVisitor& v) override { items_.at(i).VisitParams(v); }
+  void VisitPrototype(ParamVisitor& v) const override {
+    T prototype{};
+    prototype.VisitParams(v);
+  }
+
+ private:
+  std::vector<T>& items_;
 };
 
 /// Visitor over the parameters of one object. A visitor may read the value
@@ -44,6 +80,20 @@ class ParamVisitor {
   /// Nested object `name` (e.g. "terrain"); visits inside go under /name/.
   virtual void BeginGroup(const std::string& name, const std::string& description) = 0;
   virtual void EndGroup() = 0;
+
+  /// Array of nested objects `spec.name` (JSON: an array of objects; element
+  /// i's keys live under /name/i/). spec.min and spec.max bound the number of
+  /// elements; unit and required mean what they mean for a scalar. Declared
+  /// last so that the vtable slots of the members above stay where plugins
+  /// built against the previous header expect them.
+  virtual void VisitObjectArray(const ParamSpec& spec, ParamObjectArray& items) = 0;
+
+  /// VisitObjectArray for a std::vector of visitable objects.
+  template <class T>
+  void VisitObjects(const ParamSpec& spec, std::vector<T>& items) {
+    ParamObjectVector<T> array(items);
+    VisitObjectArray(spec, array);
+  }
 };
 
 }  // namespace tracer

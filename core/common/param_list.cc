@@ -2,8 +2,99 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 
 namespace tracer {
+
+namespace {
+
+std::string JsonString(const std::string& s) {
+  std::string out("\"");
+  for (char c : s) {
+    switch (c) {
+      case '"': out += "\\\""; break;
+      case '\\': out += "\\\\"; break;
+      case '\n': out += "\\n"; break;
+      case '\t': out += "\\t"; break;
+      case '\r': out += "\\r"; break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20) {
+          char buf[8];
+          std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned>(static_cast<unsigned char>(c)));
+          out += buf;
+        } else {
+          out += c;
+        }
+    }
+  }
+  return out + "\"";
+}
+
+/// Writes the visited values as compact JSON text, nested like the JSON a
+/// reader accepts: groups become objects, object arrays arrays.
+class JsonTextWriter final : public ParamVisitor {
+ public:
+  JsonTextWriter() { Open('{'); }
+  std::string Finish() {
+    Close('}');
+    return std::move(text_);
+  }
+
+  void Visit(const ParamSpec& s, double& v) override { Key(s.name).append(FormatReal(v)); }
+  void Visit(const ParamSpec& s, std::int64_t& v) override { Key(s.name).append(std::to_string(v)); }
+  void Visit(const ParamSpec& s, bool& v) override { Key(s.name).append(v ? "true" : "false"); }
+  void Visit(const ParamSpec& s, std::string& v, const std::vector<std::string>&) override {
+    Key(s.name).append(JsonString(v));
+  }
+  void Visit(const ParamSpec& s, std::vector<double>& v, std::size_t) override {
+    std::string& t = Key(s.name).append("[");
+    for (std::size_t i = 0; i < v.size(); ++i) t.append(i ? "," : "").append(FormatReal(v[i]));
+    t.append("]");
+  }
+  void VisitSimplex3(const ParamSpec& s, std::array<double, 3>& v) override {
+    std::string& t = Key(s.name).append("[");
+    for (std::size_t i = 0; i < 3; ++i) t.append(i ? "," : "").append(FormatReal(v[i]));
+    t.append("]");
+  }
+  void BeginGroup(const std::string& name, const std::string&) override {
+    Key(name);
+    Open('{');
+  }
+  void EndGroup() override { Close('}'); }
+  void VisitObjectArray(const ParamSpec& s, ParamObjectArray& items) override {
+    Key(s.name);
+    text_ += ArrayText(items);
+  }
+
+  static std::string ArrayText(ParamObjectArray& items) {
+    std::string t("[");
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      JsonTextWriter w;
+      items.VisitElement(i, w);
+      t.append(i ? "," : "").append(w.Finish());
+    }
+    return t.append("]");
+  }
+
+ private:
+  std::string& Key(const std::string& name) {
+    if (!first_.back()) text_ += ',';
+    first_.back() = false;
+    return text_.append(JsonString(name)).append(":");
+  }
+  void Open(char c) {
+    text_ += c;
+    first_.push_back(true);
+  }
+  void Close(char c) {
+    text_ += c;
+    first_.pop_back();
+  }
+  std::string text_;
+  std::vector<bool> first_;
+};
+
+}  // namespace
 
 std::string FormatReal(double v) {
   if (!std::isfinite(v)) return "null";
@@ -49,6 +140,11 @@ void ParamLister::VisitSimplex3(const ParamSpec& spec, std::array<double, 3>& va
 void ParamLister::BeginGroup(const std::string& name, const std::string&) { prefix_.push_back(name); }
 void ParamLister::EndGroup() {
   if (!prefix_.empty()) prefix_.pop_back();
+}
+void ParamLister::VisitObjectArray(const ParamSpec& spec, ParamObjectArray& items) {
+  ParamLister element;
+  items.VisitPrototype(element);
+  Add(spec, "object[]", JsonTextWriter::ArrayText(items)).fields = element.entries_;
 }
 
 }  // namespace tracer

@@ -11,13 +11,16 @@ namespace tracer {
 
 struct ParamEntry {
   std::string path;        ///< slash-joined, e.g. "terrain/seed"
-  std::string type;        ///< "real", "integer", "boolean", "string", "real[N]", "simplex3"
+  std::string type;        ///< "real", "integer", "boolean", "string", "real[N]", "simplex3", "object[]"
   std::string unit;
   std::string description;
   std::string value;       ///< current value as JSON text (the default before parsing)
-  double min = 0.0, max = 0.0;
+  double min = 0.0, max = 0.0;  ///< for "object[]": bounds on the number of elements
   bool has_range = false;
   std::vector<std::string> choices;
+  /// For "object[]": the element's parameters as a new (default) element
+  /// has them, paths relative to the element. `value` holds the whole array.
+  std::vector<ParamEntry> fields;
 };
 
 class ParamLister final : public ParamVisitor {
@@ -30,6 +33,9 @@ class ParamLister final : public ParamVisitor {
   void VisitSimplex3(const ParamSpec& spec, std::array<double, 3>& value) override;
   void BeginGroup(const std::string& name, const std::string& description) override;
   void EndGroup() override;
+  /// One entry for the whole array: value = the array as JSON text, fields =
+  /// the element schema. Elements get no entries of their own.
+  void VisitObjectArray(const ParamSpec& spec, ParamObjectArray& items) override;
 
   const std::vector<ParamEntry>& entries() const { return entries_; }
 
@@ -41,5 +47,6 @@ class ParamLister final : public ParamVisitor {
 
 /// Shortest round-trip text of a double, as JSON (non-finite -> "null").
 std::string FormatReal(double v);
+
 
 }  // namespace tracer

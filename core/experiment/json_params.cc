@@ -108,6 +108,7 @@ bool JsonParamReader::CheckRange(const ParamSpec& spec, double v, const std::str
 void JsonParamReader::Visit(const ParamSpec& spec, double& value) {
   const json* j = Find(spec);
   if (j == nullptr) return;
+  if (j->is_null() && stack_.back().array_element && !spec.required) return;
   const std::string p = PointerOf(spec.name);
   if (!j->is_number()) return Issue(p, "a number", DescribeJson(*j));
   const double v = j->get<double>();
@@ -209,6 +210,35 @@ void JsonParamReader::EndGroup() {
   if (stack_.size() <= 1) return;
   finished_.push_back(std::move(stack_.back()));
   stack_.pop_back();
+}
+
+void JsonParamReader::VisitObjectArray(const ParamSpec& spec, ParamObjectArray& items) {
+  const json* j = Find(spec);
+  if (j == nullptr) return;
+  const std::string p = PointerOf(spec.name);
+  if (!j->is_array()) return Issue(p, "an array of objects", DescribeJson(*j));
+  const double n = static_cast<double>(j->size());
+  if (!(n >= spec.min && n <= spec.max)) {
+    std::ostringstream os;
+    os << "an array of " << FormatReal(std::max(0.0, spec.min));
+    if (std::isfinite(spec.max)) os << " to " << FormatReal(spec.max);
+    else os << " or more";
+    os << " objects";
+    return Issue(p, os.str(), "an array of " + std::to_string(j->size()));
+  }
+  items.Reset(j->size());
+  for (std::size_t i = 0; i < j->size(); ++i) {
+    const json& e = (*j)[i];
+    const std::string pi = p + "/" + std::to_string(i);
+    if (!e.is_object()) {
+      Issue(pi, "an object", DescribeJson(e));
+      continue;
+    }
+    stack_.push_back(Frame{&e, pi, {}, true, true});
+    items.VisitElement(i, *this);
+    finished_.push_back(std::move(stack_.back()));
+    stack_.pop_back();
+  }
 }
 
 void JsonParamReader::ReportUnknown(const Frame& f) {

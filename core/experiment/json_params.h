@@ -29,6 +29,12 @@ class JsonParamReader final : public ParamVisitor {
   void VisitSimplex3(const ParamSpec& spec, std::array<double, 3>& value) override;
   void BeginGroup(const std::string& name, const std::string& description) override;
   void EndGroup() override;
+  /// Reads a JSON array of objects: each element is read like a group at
+  /// /name/i (unknown keys and required keys reported there); a missing key
+  /// leaves the array as it was, a present one replaces it. Inside an
+  /// element a null real that is not required counts as absent (what
+  /// ParamLister writes for a NaN "not given").
+  void VisitObjectArray(const ParamSpec& spec, ParamObjectArray& items) override;
 
   /// Marks `key` of the current object as handled elsewhere (structured
   /// members the caller validates itself), so it is not reported unknown.
@@ -44,6 +50,7 @@ class JsonParamReader final : public ParamVisitor {
     std::string pointer;
     std::set<std::string> consumed;
     bool present;
+    bool array_element = false;  // an element of VisitObjectArray
   };
   const nlohmann::json* Find(const ParamSpec& spec);  // null when absent; records a missing required key
   std::string PointerOf(const std::string& key) const;

@@ -71,5 +71,59 @@ TEST(FormatRealTest, RoundTripsShortest) {
   EXPECT_EQ(FormatReal(NAN), "null");
 }
 
+/// An element type with every kind of parameter, a nested group included.
+struct Waypoint {
+  std::string label = "a \"quoted\" label";
+  double x_m = 1.5;
+  std::int64_t count = 3;
+  bool flag = true;
+  std::vector<double> v{0.25, -1.0};
+  double g_m = 2.0;
+  void VisitParams(ParamVisitor& v) {
+    v.Visit({.name = "label", .description = "label"}, label, {});
+    v.Visit({.name = "x_m", .unit = "m", .description = "x"}, x_m);
+    v.Visit({.name = "count", .unit = "1", .description = "count"}, count);
+    v.Visit({.name = "flag", .description = "flag"}, flag);
+    v.Visit({.name = "v", .unit = "m", .description = "v"}, this->v, 2);
+    v.BeginGroup("inner", "nested");
+    v.Visit({.name = "g_m", .unit = "m", .description = "g"}, g_m);
+    v.EndGroup();
+  }
+};
+
+TEST(ParamListerTest, ListsAnObjectArrayAsOneJsonEntryWithTheElementSchema) {
+  std::vector<Waypoint> points(2);
+  points[1].x_m = NAN;  // listed as null
+  points[1].label = "b";
+  double scalar = 4.0;
+  ParamLister lister;
+  lister.BeginGroup("route", "");
+  lister.VisitObjects({.name = "points", .description = "waypoints", .min = 0, .max = 8}, points);
+  lister.EndGroup();
+  lister.Visit({.name = "after", .unit = "m", .description = "after"}, scalar);
+  ASSERT_EQ(lister.entries().size(), 2u);
+  const ParamEntry& e = lister.entries()[0];
+  EXPECT_EQ(e.path, "route/points");
+  EXPECT_EQ(e.type, "object[]");
+  EXPECT_EQ(e.value,
+            "[{\"label\":\"a \\\"quoted\\\" label\",\"x_m\":1.5,\"count\":3,\"flag\":true,\"v\":[0.25,-1],"
+            "\"inner\":{\"g_m\":2}},"
+            "{\"label\":\"b\",\"x_m\":null,\"count\":3,\"flag\":true,\"v\":[0.25,-1],\"inner\":{\"g_m\":2}}]");
+  EXPECT_TRUE(e.has_range);
+  EXPECT_EQ(e.max, 8.0);
+  ASSERT_EQ(e.fields.size(), 6u);
+  EXPECT_EQ(e.fields[1].path, "x_m");
+  EXPECT_EQ(e.fields[1].value, "1.5");  // a new element's default
+  EXPECT_EQ(e.fields[5].path, "inner/g_m");
+  EXPECT_EQ(lister.entries()[1].path, "after");  // the group closed properly
+  // An empty array is listed too, with its schema.
+  std::vector<Waypoint> none;
+  ParamLister empty;
+  empty.VisitObjects({.name = "points", .description = "waypoints"}, none);
+  ASSERT_EQ(empty.entries().size(), 1u);
+  EXPECT_EQ(empty.entries()[0].value, "[]");
+  EXPECT_EQ(empty.entries()[0].fields.size(), 6u);
+}
+
 }  // namespace
 }  // namespace tracer

@@ -218,6 +218,15 @@ class RecordingVisitor : public ParamVisitor {
   void VisitSimplex3(const ParamSpec& s, std::array<double, 3>&) override { Record(s, nullptr); }
   void BeginGroup(const std::string& name, const std::string&) override { prefix_.push_back(name); }
   void EndGroup() override { prefix_.pop_back(); }
+  /// Records the array, then the element schema under /name/*/.
+  void VisitObjectArray(const ParamSpec& s, ParamObjectArray& items) override {
+    Record(s, nullptr);
+    prefix_.push_back(s.name);
+    prefix_.push_back("*");
+    items.VisitPrototype(*this);
+    prefix_.pop_back();
+    prefix_.pop_back();
+  }
 
  private:
   std::string Record(const ParamSpec& s, double* v) {
