@@ -4,8 +4,10 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <utility>
 
 #include "core/common/error.h"
+#include "core/common/param_list.h"
 #include "core/model/perlin_noise.h"
 #include "core/model/portable_random.h"
 
@@ -21,29 +23,158 @@ int NodeCount(double size_m, double spacing_m) {
   return static_cast<int>(std::lround(size_m / spacing_m)) + 1;
 }
 
+/// Salts of the seed streams (fixed: they define the fields).
+constexpr std::uint64_t kPerlinStream = 0x7e55a1ULL;
+constexpr std::uint64_t kBlockStream = 0xb10c5ULL;
+
+constexpr const char* kTypes[] = {"flat", "perlin", "slope", "stairs", "blocks"};
+
+std::string Quoted(const std::string& s) { return "\"" + s + "\""; }
+
+/// Collects issues with pointers under one base.
+class IssueSink {
+ public:
+  IssueSink(const std::string& file, const std::string& base, std::vector<ValidationIssue>* issues)
+      : file_(file), base_(base), issues_(issues) {}
+  void Add(const std::string& relative_pointer, std::string expected, std::string found, std::string hint = {}) {
+    issues_->push_back(
+        ValidationIssue{file_, base_ + relative_pointer, std::move(expected), std::move(found), std::move(hint)});
+  }
+
+ private:
+  const std::string& file_;
+  const std::string& base_;
+  std::vector<ValidationIssue>* issues_;
+};
+
+/// Checks every visited value against its declared range and choices: the
+/// per-field checks the JSON reader makes, for contexts built in code. Inside
+/// an object array a NaN member counts as "not given" unless it is required.
+class RangeChecker final : public ParamVisitor {
+ public:
+  explicit RangeChecker(IssueSink* sink) : sink_(sink) {}
+
+  void Visit(const ParamSpec& s, double& v) override {
+    if (std::isnan(v) && in_array_ > 0 && !s.required) return;
+    if (std::isnan(v) && s.required) return sink_->Add(Pointer(s.name), "required key '" + s.name + "'", "nothing");
+    if (!(v >= s.min && v <= s.max)) sink_->Add(Pointer(s.name), RangeText(s), FormatReal(v));
+  }
+  void Visit(const ParamSpec& s, std::int64_t& v) override {
+    const double d = static_cast<double>(v);
+    if (!(d >= s.min && d <= s.max)) sink_->Add(Pointer(s.name), RangeText(s), std::to_string(v));
+  }
+  void Visit(const ParamSpec&, bool&) override {}
+  void Visit(const ParamSpec& s, std::string& v, const std::vector<std::string>& choices) override {
+    if (choices.empty() || std::find(choices.begin(), choices.end(), v) != choices.end()) return;
+    std::string list;
+    for (const auto& c : choices) list += (list.empty() ? "" : " | ") + Quoted(c);
+    sink_->Add(Pointer(s.name), "one of " + list, Quoted(v));
+  }
+  void Visit(const ParamSpec& s, std::vector<double>& v, std::size_t length) override {
+    if (v.size() != length) sink_->Add(Pointer(s.name), std::to_string(length) + " numbers", std::to_string(v.size()));
+    for (std::size_t i = 0; i < v.size(); ++i)
+      if (!(v[i] >= s.min && v[i] <= s.max)) sink_->Add(Pointer(s.name) + "/" + std::to_string(i), RangeText(s), FormatReal(v[i]));
+  }
+  void VisitSimplex3(const ParamSpec&, std::array<double, 3>&) override {}
+  void BeginGroup(const std::string& name, const std::string&) override { prefix_.push_back(name); }
+  void EndGroup() override { prefix_.pop_back(); }
+  void VisitObjectArray(const ParamSpec& s, ParamObjectArray& items) override {
+    const double n = static_cast<double>(items.size());
+    if (!(n >= s.min && n <= s.max)) {
+      std::ostringstream os;
+      os << "at most " << FormatReal(s.max) << " elements";
+      sink_->Add(Pointer(s.name), os.str(), std::to_string(items.size()));
+    }
+    ++in_array_;
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      prefix_.push_back(s.name);
+      prefix_.push_back(std::to_string(i));
+      items.VisitElement(i, *this);
+      prefix_.pop_back();
+      prefix_.pop_back();
+    }
+    --in_array_;
+  }
+
+ private:
+  std::string Pointer(const std::string& key) const {
+    std::string p;
+    for (const auto& g : prefix_) p += "/" + g;
+    return p + "/" + key;
+  }
+  static std::string RangeText(const ParamSpec& s) {
+    std::ostringstream os;
+    os << "a value in [" << FormatReal(s.min) << ", " << FormatReal(s.max) << "]";
+    if (!s.unit.empty() && s.unit != "1") os << " " << s.unit;
+    return os.str();
+  }
+  IssueSink* sink_;
+  std::vector<std::string> prefix_;
+  int in_array_ = 0;
+};
+
+/// Perlin field of the perlin family with first-octave amplitude
+/// `amplitude_m` sampled at the grid nodes. `add` = false writes it
+/// (heights[i] = z, bit for bit the historical perlin field), true adds it
+/// to what `heights` holds (the overlay).
+void SamplePerlin(const TerrainParams& t, double amplitude_m, int nx, int ny, double h, const Eigen::Vector2d& origin,
+                  bool add, std::vector<double>* heights) {
+  // Every octave gets its own permutation table and a random lattice offset,
+  // all drawn from the seed: otherwise all octaves vanish together at the
+  // coarse lattice points (Perlin noise is zero on its lattice) and the seed
+  // would only permute, not move, the features.
+  const int K = static_cast<int>(t.octaves);
+  std::vector<PerlinNoise2D> noise;
+  std::vector<double> freq(K), amp(K), off_x(K), off_y(K);
+  SplitMix64 rng(MixSeed(static_cast<std::uint64_t>(t.seed), kPerlinStream));
+  double wavelength = t.base_wavelength_m;
+  double a = amplitude_m;
+  for (int k = 0; k < K; ++k) {
+    noise.emplace_back(rng.Next());
+    freq[k] = 1.0 / wavelength;
+    amp[k] = a;
+    off_x[k] = 256.0 * rng.Uniform01();
+    off_y[k] = 256.0 * rng.Uniform01();
+    wavelength /= t.lacunarity;
+    a *= t.persistence;
+  }
+  for (int iy = 0; iy < ny; ++iy) {
+    const double y = origin.y() + iy * h;
+    for (int ix = 0; ix < nx; ++ix) {
+      const double x = origin.x() + ix * h;
+      double z = 0.0;
+      for (int k = 0; k < K; ++k) z += amp[k] * noise[k](x * freq[k] + off_x[k], y * freq[k] + off_y[k]);
+      double& out = (*heights)[static_cast<std::size_t>(iy) * nx + ix];
+      if (add) out += z;
+      else out = z;
+    }
+  }
+}
+
 }  // namespace
 
 void TerrainParams::VisitParams(ParamVisitor& v) {
-  v.Visit({.name = "type", .unit = "", .description = "height field: flat ground or fractal Perlin noise"},
-          type, {"flat", "perlin"});
-  v.Visit({.name = "seed", .unit = "", .description = "noise seed; changes the field itself",
+  v.Visit({.name = "type", .unit = "",
+           .description = "terrain family: flat ground, fractal Perlin noise, slope, stairs or random blocks"},
+          type, {std::begin(kTypes), std::end(kTypes)});
+  v.Visit({.name = "seed", .unit = "", .description = "seed of the noise and the block heights; changes the field itself",
            .min = 0, .max = 9.007199254740992e15},
           seed);
   v.Visit({.name = "amplitude_m", .unit = "m",
-           .description = "amplitude of the coarsest octave (octave k: amplitude * persistence^k)",
+           .description = "perlin: amplitude of the coarsest octave (octave k: amplitude * persistence^k)",
            .min = 0.0, .max = 1.0},
           amplitude_m);
-  v.Visit({.name = "base_wavelength_m", .unit = "m", .description = "wavelength of the coarsest octave",
-           .min = 0.05, .max = 100.0},
+  v.Visit({.name = "base_wavelength_m", .unit = "m",
+           .description = "perlin and overlay: wavelength of the coarsest octave", .min = 0.05, .max = 100.0},
           base_wavelength_m);
-  v.Visit({.name = "octaves", .unit = "1", .description = "number of noise octaves summed",
+  v.Visit({.name = "octaves", .unit = "1", .description = "perlin and overlay: number of noise octaves summed",
            .min = 1, .max = 12},
           octaves);
-  v.Visit({.name = "persistence", .unit = "1", .description = "amplitude ratio between successive octaves",
-           .min = 0.0, .max = 1.0},
+  v.Visit({.name = "persistence", .unit = "1",
+           .description = "perlin and overlay: amplitude ratio between successive octaves", .min = 0.0, .max = 1.0},
           persistence);
-  v.Visit({.name = "lacunarity", .unit = "1", .description = "wavelength ratio between successive octaves",
-           .min = 1.0, .max = 8.0},
+  v.Visit({.name = "lacunarity", .unit = "1",
+           .description = "perlin and overlay: wavelength ratio between successive octaves", .min = 1.0, .max = 8.0},
           lacunarity);
   v.Visit({.name = "size_x_m", .unit = "m", .description = "extent along x, centred on the origin",
            .min = 0.1, .max = 1000.0},
@@ -52,8 +183,77 @@ void TerrainParams::VisitParams(ParamVisitor& v) {
            .min = 0.1, .max = 1000.0},
           size_y_m);
   v.Visit({.name = "resolution_m", .unit = "m",
-           .description = "grid spacing; keep below the foot radius", .min = 0.002, .max = 1.0},
+           .description = "grid spacing; keep below the foot radius; edges are vertical to within one cell",
+           .min = 0.002, .max = 1.0},
           resolution_m);
+  v.Visit({.name = "roughness_m", .unit = "m",
+           .description = "flat, slope, stairs, blocks: amplitude of a Perlin overlay (0 = none)", .min = 0.0,
+           .max = 0.2},
+          roughness_m);
+  v.Visit({.name = "start_landing_m", .unit = "m",
+           .description = "slope, stairs, blocks: features begin at this x; flat ground z = 0 before it",
+           .min = 0.35, .max = 500.0},
+          start_landing_m);
+  v.Visit({.name = "slope_rad", .unit = "rad",
+           .description = "slope: incline along +x beyond the landing, positive = uphill", .min = -0.5, .max = 0.5},
+          slope_rad);
+  v.Visit({.name = "step_height_m", .unit = "m",
+           .description = "stairs: rise of every step, negative = down", .min = -0.25, .max = 0.25},
+          step_height_m);
+  v.Visit({.name = "step_depth_m", .unit = "m", .description = "stairs: tread depth along x", .min = 0.05,
+           .max = 5.0},
+          step_depth_m);
+  v.Visit({.name = "block_height_m", .unit = "m",
+           .description = "blocks: block heights uniform in [0, block_height_m) from the seed", .min = 0.0,
+           .max = 0.25},
+          block_height_m);
+  v.Visit({.name = "block_size_m", .unit = "m", .description = "blocks: side of the square block footprint",
+           .min = 0.05, .max = 5.0},
+          block_size_m);
+}
+
+bool TerrainParams::UsesGrid() const { return type != "flat" || roughness_m > 0.0; }
+
+double TerrainParams::BlockHeight_m(std::int64_t i, std::int64_t j) const {
+  SplitMix64 g(MixSeed(MixSeed(MixSeed(static_cast<std::uint64_t>(seed), kBlockStream), static_cast<std::uint64_t>(i)),
+                       static_cast<std::uint64_t>(j)));
+  return block_height_m * g.Uniform01();
+}
+
+double TerrainParams::FeatureHeightAt(double x_m, double y_m) const {
+  const double d = x_m - start_landing_m;  // distance beyond the landing
+  if (type == "flat") return 0.0;
+  if (type == "slope") return d >= 0.0 ? d * std::tan(slope_rad) : 0.0;
+  if (type == "stairs") return d >= 0.0 ? step_height_m * (std::floor(d / step_depth_m) + 1.0) : 0.0;
+  if (type == "blocks") {
+    if (d < 0.0) return 0.0;
+    return BlockHeight_m(static_cast<std::int64_t>(std::floor(d / block_size_m)),
+                         static_cast<std::int64_t>(std::floor(y_m / block_size_m + 0.5)));
+  }
+  if (type == "perlin") {
+    std::vector<double> z(1);
+    SamplePerlin(*this, amplitude_m, 1, 1, 1.0, Eigen::Vector2d(x_m, y_m), false, &z);
+    return z[0];
+  }
+  return 0.0;
+}
+
+void GroundPatch::VisitParams(ParamVisitor& v) {
+  v.Visit({.name = "x_from_m", .unit = "m", .description = "strip start along x (inclusive)", .min = -1e4,
+           .max = 1e4, .required = true},
+          x_from_m);
+  v.Visit({.name = "x_to_m", .unit = "m", .description = "strip end along x (exclusive), > x_from_m", .min = -1e4,
+           .max = 1e4, .required = true},
+          x_to_m);
+  v.Visit({.name = "friction", .unit = "1", .description = "ground friction mu in the strip (null: the context's)",
+           .min = 0.0, .max = 5.0},
+          friction);
+  v.Visit({.name = "contact_stiffness_Npm", .unit = "N/m",
+           .description = "contact stiffness in the strip, 0 = rigid (null: the context's)", .min = 0.0, .max = 1e9},
+          contact_stiffness_Npm);
+  v.Visit({.name = "contact_damping_Nspm", .unit = "N*s/m",
+           .description = "contact damping in the strip (null: the context's)", .min = 0.0, .max = 1e8},
+          contact_damping_Nspm);
 }
 
 void TerrainContext::VisitParams(ParamVisitor& v) {
@@ -73,45 +273,195 @@ void TerrainContext::VisitParams(ParamVisitor& v) {
   v.Visit({.name = "payload_kg", .unit = "kg", .description = "extra mass carried by the trunk",
            .min = 0.0, .max = 50.0},
           payload_kg);
+  v.VisitObjects({.name = "patches", .unit = "",
+                  .description = "strips x_from_m <= x < x_to_m with their own friction, stiffness or damping",
+                  .min = 0, .max = 64},
+                 patches);
+}
+
+void TerrainContext::Validate(const std::string& file, const std::string& base_pointer,
+                              std::vector<ValidationIssue>* issues) const {
+  IssueSink sink(file, base_pointer, issues);
+  {
+    TerrainContext copy = *this;  // the visitor interface is non-const
+    RangeChecker ranges(&sink);
+    copy.VisitParams(ranges);
+  }
+  const TerrainParams& t = terrain;
+  const TerrainParams defaults;
+
+  // A parameter of another family is a mistake (often a forgotten "type":
+  // the default type is perlin), not something to ignore silently.
+  struct FamilyParam {
+    const char* key;
+    double value, default_value;
+    std::vector<std::string> used_by;
+  };
+  const FamilyParam family_params[] = {
+      {"amplitude_m", t.amplitude_m, defaults.amplitude_m, {"perlin"}},
+      {"start_landing_m", t.start_landing_m, defaults.start_landing_m, {"slope", "stairs", "blocks"}},
+      {"slope_rad", t.slope_rad, defaults.slope_rad, {"slope"}},
+      {"step_height_m", t.step_height_m, defaults.step_height_m, {"stairs"}},
+      {"step_depth_m", t.step_depth_m, defaults.step_depth_m, {"stairs"}},
+      {"block_height_m", t.block_height_m, defaults.block_height_m, {"blocks"}},
+      {"block_size_m", t.block_size_m, defaults.block_size_m, {"blocks"}},
+  };
+  for (const FamilyParam& p : family_params) {
+    if (std::find(p.used_by.begin(), p.used_by.end(), t.type) != p.used_by.end()) continue;
+    if (p.value == p.default_value) continue;
+    std::string users;
+    for (const auto& u : p.used_by) users += (users.empty() ? "" : ", ") + Quoted(u);
+    sink.Add(std::string("/terrain/") + p.key,
+             "its default " + FormatReal(p.default_value) + " (" + p.key + " is used by type " + users + " only)",
+             FormatReal(p.value) + " with type " + Quoted(t.type),
+             "remove the key; a context overriding context_defaults can set it to null");
+  }
+  if (t.type == "perlin" && t.roughness_m != 0.0) {
+    sink.Add("/terrain/roughness_m", "0 with type \"perlin\" (the overlay would be the same field: raise amplitude_m)",
+             FormatReal(t.roughness_m));
+  }
+
+  if (t.UsesGrid()) {
+    if (!(t.resolution_m > 0.0)) {
+      sink.Add("/terrain/resolution_m", "a grid spacing > 0 m", FormatReal(t.resolution_m));
+    } else {
+      bool sized = true;
+      for (const auto& [key, size] : {std::pair<const char*, double>{"size_x_m", t.size_x_m}, {"size_y_m", t.size_y_m}}) {
+        if (!(size >= 2.0 * t.resolution_m)) {
+          sink.Add(std::string("/terrain/") + key,
+                   "at least two grid cells (>= 2 * resolution_m = " + FormatReal(2.0 * t.resolution_m) + " m)",
+                   FormatReal(size));
+          sized = false;
+        }
+      }
+      const double nodes = static_cast<double>(NodeCount(t.size_x_m, t.resolution_m)) *
+                           static_cast<double>(NodeCount(t.size_y_m, t.resolution_m));
+      if (sized && nodes > kMaxNodes) {
+        sink.Add("/terrain/resolution_m",
+                 "a grid of at most " + FormatReal(kMaxNodes) + " nodes (check size_x_m, size_y_m and resolution_m)",
+                 FormatReal(nodes) + " nodes, which exceeds the limit");
+      }
+      if (t.type == "stairs" && !(t.step_depth_m >= 2.0 * t.resolution_m)) {
+        sink.Add("/terrain/step_depth_m",
+                 "a tread of at least two grid cells (>= 2 * resolution_m = " + FormatReal(2.0 * t.resolution_m) +
+                     " m)",
+                 FormatReal(t.step_depth_m));
+      }
+      if (t.type == "blocks" && !(t.block_size_m >= 2.0 * t.resolution_m)) {
+        sink.Add("/terrain/block_size_m",
+                 "a block of at least two grid cells (>= 2 * resolution_m = " + FormatReal(2.0 * t.resolution_m) +
+                     " m)",
+                 FormatReal(t.block_size_m));
+      }
+    }
+    if ((t.type == "slope" || t.type == "stairs" || t.type == "blocks") && !(t.start_landing_m < 0.5 * t.size_x_m)) {
+      sink.Add("/terrain/start_landing_m",
+               "less than size_x_m / 2 = " + FormatReal(0.5 * t.size_x_m) + " m (the features must lie on the grid)",
+               FormatReal(t.start_landing_m));
+    }
+  }
+
+  if (contact_damping_Nspm > 0.0 && !(contact_stiffness_Npm > 0.0)) {
+    sink.Add("/contact_damping_Nspm", "0 while contact_stiffness_Npm is 0 (rigid contact ignores damping)",
+             FormatReal(contact_damping_Nspm), "set contact_stiffness_Npm > 0 or remove the damping");
+  }
+
+  // Patches: a proper strip, an override, damping only with stiffness, no
+  // overlaps (checked in x order, reported at the later patch).
+  std::vector<std::size_t> order;
+  for (std::size_t i = 0; i < patches.size(); ++i) {
+    const GroundPatch& p = patches[i];
+    const std::string at = "/patches/" + std::to_string(i);
+    if (!std::isfinite(p.x_from_m) || !std::isfinite(p.x_to_m)) continue;  // reported by the range check
+    if (!(p.x_to_m > p.x_from_m)) {
+      sink.Add(at + "/x_to_m", "a strip end > x_from_m = " + FormatReal(p.x_from_m) + " m", FormatReal(p.x_to_m));
+      continue;
+    }
+    if (std::isnan(p.friction) && std::isnan(p.contact_stiffness_Npm) && std::isnan(p.contact_damping_Nspm)) {
+      sink.Add(at, "at least one of friction, contact_stiffness_Npm, contact_damping_Nspm",
+               "a patch that changes nothing");
+    }
+    const double k = std::isnan(p.contact_stiffness_Npm) ? contact_stiffness_Npm : p.contact_stiffness_Npm;
+    if (!std::isnan(p.contact_damping_Nspm) && p.contact_damping_Nspm > 0.0 && !(k > 0.0)) {
+      sink.Add(at + "/contact_damping_Nspm", "0 while the strip's contact_stiffness_Npm is 0 (rigid contact ignores damping)",
+               FormatReal(p.contact_damping_Nspm), "give the patch a contact_stiffness_Npm > 0");
+    }
+    order.push_back(i);
+  }
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return patches[a].x_from_m < patches[b].x_from_m; });
+  for (std::size_t k = 1; k < order.size(); ++k) {
+    const GroundPatch& prev = patches[order[k - 1]];
+    const GroundPatch& cur = patches[order[k]];
+    if (cur.x_from_m < prev.x_to_m) {
+      sink.Add("/patches/" + std::to_string(order[k]) + "/x_from_m",
+               "a strip not overlapping patch " + std::to_string(order[k - 1]) + " [" + FormatReal(prev.x_from_m) +
+                   ", " + FormatReal(prev.x_to_m) + ") m, i.e. >= " + FormatReal(prev.x_to_m),
+               FormatReal(cur.x_from_m));
+    }
+  }
 }
 
 void TerrainContext::Validate() const {
-  auto fail = [&](const std::string& what) {
-    throw InputError("terrain context '" + name + "': " + what);
-  };
-  const TerrainParams& t = terrain;
-  if (t.type != "flat" && t.type != "perlin") fail("terrain.type must be flat or perlin, found " + t.type);
-  if (t.type == "perlin") {
-    if (!(t.resolution_m > 0.0)) fail("terrain.resolution_m must be > 0");
-    if (!(t.size_x_m >= 2.0 * t.resolution_m) || !(t.size_y_m >= 2.0 * t.resolution_m)) {
-      fail("terrain.size_x_m and size_y_m must span at least two grid cells");
-    }
-    const double nodes = static_cast<double>(NodeCount(t.size_x_m, t.resolution_m)) *
-                         static_cast<double>(NodeCount(t.size_y_m, t.resolution_m));
-    if (nodes > kMaxNodes) {
-      std::ostringstream os;
-      os << "terrain grid of " << nodes << " nodes exceeds the limit of " << kMaxNodes
-         << " (check size and resolution)";
-      fail(os.str());
-    }
-    if (t.octaves < 1) fail("terrain.octaves must be >= 1");
-    if (!(t.base_wavelength_m > 0.0)) fail("terrain.base_wavelength_m must be > 0");
-  }
-  if (contact_damping_Nspm > 0.0 && !(contact_stiffness_Npm > 0.0)) {
-    fail("contact_damping_Nspm is set but contact_stiffness_Npm is 0 (rigid contact ignores damping)");
-  }
-  if (!(friction >= 0.0)) fail("friction must be >= 0");
-  if (!(payload_kg >= 0.0)) fail("payload_kg must be >= 0");
+  std::vector<ValidationIssue> issues;
+  Validate("context '" + name + "'", "", &issues);
+  if (!issues.empty()) throw ValidationError(std::move(issues));
 }
 
 ContextFeatures TerrainContext::Features() const {
   ContextFeatures f;
   f.name = name;
-  f.terrain_amplitude_m = terrain.type == "flat" ? 0.0 : terrain.amplitude_m;
+  f.terrain_amplitude_m = terrain.type == "perlin" ? terrain.amplitude_m : terrain.roughness_m;
   f.friction = friction;
   f.payload_kg = payload_kg;
   f.compliant_ground = contact_stiffness_Npm > 0.0;
   return f;
+}
+
+GroundMaterial TerrainContext::BaseGround() const {
+  return GroundMaterial{friction, contact_stiffness_Npm, contact_damping_Nspm};
+}
+
+namespace {
+GroundMaterial Resolve(const GroundMaterial& base, const GroundPatch& p) {
+  GroundMaterial m = base;
+  if (!std::isnan(p.friction)) m.friction = p.friction;
+  if (!std::isnan(p.contact_stiffness_Npm)) m.contact_stiffness_Npm = p.contact_stiffness_Npm;
+  if (!std::isnan(p.contact_damping_Nspm)) m.contact_damping_Nspm = p.contact_damping_Nspm;
+  return m;
+}
+}  // namespace
+
+GroundMaterial TerrainContext::GroundAt(double x_m, double /*y_m*/) const {
+  for (const GroundPatch& p : patches) {
+    if (p.Contains(x_m)) return Resolve(BaseGround(), p);
+  }
+  return BaseGround();
+}
+
+std::vector<GroundStrip> TerrainContext::GroundStrips() const {
+  std::vector<GroundStrip> out;
+  for (const GroundPatch& p : patches) out.push_back(GroundStrip{p.x_from_m, p.x_to_m, Resolve(BaseGround(), p)});
+  std::stable_sort(out.begin(), out.end(),
+                   [](const GroundStrip& a, const GroundStrip& b) { return a.x_from_m < b.x_from_m; });
+  return out;
+}
+
+double StaticSinkageBound_m(const GroundMaterial& ground, double total_mass_kg, const SinkageBoundOptions& o) {
+  if (ground.rigid()) return 0.0;
+  const int feet = std::max(1, o.min_support_feet);
+  return o.safety_factor * total_mass_kg * o.gravity_mps2 / (ground.contact_stiffness_Npm * feet);
+}
+
+double TerrainContext::StaticSinkageBoundAt_m(double x_m, double y_m, double total_mass_kg,
+                                              const SinkageBoundOptions& options) const {
+  return StaticSinkageBound_m(GroundAt(x_m, y_m), total_mass_kg, options);
+}
+
+double TerrainContext::MaxStaticSinkageBound_m(double total_mass_kg, const SinkageBoundOptions& options) const {
+  double b = StaticSinkageBound_m(BaseGround(), total_mass_kg, options);
+  for (const GroundStrip& s : GroundStrips()) b = std::max(b, StaticSinkageBound_m(s.material, total_mass_kg, options));
+  return b;
 }
 
 // ---------------------------------------------------------------------------
@@ -155,41 +505,26 @@ void TerrainMap::UpdateRange() {
 TerrainMap TerrainMap::FromContext(const TerrainContext& context) {
   context.Validate();
   const TerrainParams& t = context.terrain;
-  if (t.type == "flat") return Flat();
+  if (!t.UsesGrid()) return Flat();
 
   const int nx = NodeCount(t.size_x_m, t.resolution_m);
   const int ny = NodeCount(t.size_y_m, t.resolution_m);
   const double h = t.resolution_m;
   const Eigen::Vector2d origin(-0.5 * (nx - 1) * h, -0.5 * (ny - 1) * h);
-
-  // Every octave gets its own permutation table and a random lattice offset,
-  // all drawn from the seed: otherwise all octaves vanish together at the
-  // coarse lattice points (Perlin noise is zero on its lattice) and the seed
-  // would only permute, not move, the features.
-  const int K = static_cast<int>(t.octaves);
-  std::vector<PerlinNoise2D> noise;
-  std::vector<double> freq(K), amp(K), off_x(K), off_y(K);
-  SplitMix64 rng(MixSeed(static_cast<std::uint64_t>(t.seed), 0x7e55a1ULL));
-  double wavelength = t.base_wavelength_m;
-  double a = t.amplitude_m;
-  for (int k = 0; k < K; ++k) {
-    noise.emplace_back(rng.Next());
-    freq[k] = 1.0 / wavelength;
-    amp[k] = a;
-    off_x[k] = 256.0 * rng.Uniform01();
-    off_y[k] = 256.0 * rng.Uniform01();
-    wavelength /= t.lacunarity;
-    a *= t.persistence;
-  }
-  std::vector<double> heights(static_cast<std::size_t>(nx) * ny);
-  for (int iy = 0; iy < ny; ++iy) {
-    const double y = origin.y() + iy * h;
-    for (int ix = 0; ix < nx; ++ix) {
-      const double x = origin.x() + ix * h;
-      double z = 0.0;
-      for (int k = 0; k < K; ++k) z += amp[k] * noise[k](x * freq[k] + off_x[k], y * freq[k] + off_y[k]);
-      heights[static_cast<std::size_t>(iy) * nx + ix] = z;
+  std::vector<double> heights(static_cast<std::size_t>(nx) * ny, 0.0);
+  if (t.type == "perlin") {
+    // Exactly the historical perlin field (golden values in the tests).
+    SamplePerlin(t, t.amplitude_m, nx, ny, h, origin, /*add=*/false, &heights);
+  } else {
+    if (t.type != "flat") {
+      for (int iy = 0; iy < ny; ++iy) {
+        const double y = origin.y() + iy * h;
+        for (int ix = 0; ix < nx; ++ix) {
+          heights[static_cast<std::size_t>(iy) * nx + ix] = t.FeatureHeightAt(origin.x() + ix * h, y);
+        }
+      }
     }
+    if (t.roughness_m > 0.0) SamplePerlin(t, t.roughness_m, nx, ny, h, origin, /*add=*/true, &heights);
   }
   return TerrainMap(nx, ny, h, origin, std::move(heights));
 }

@@ -248,13 +248,16 @@ TEST(TerrainContextTest, VisitorSeesEveryFieldWithUnitsAndRanges) {
   const std::set<std::string> expected = {
       "/name", "/terrain/type", "/terrain/seed", "/terrain/amplitude_m", "/terrain/base_wavelength_m",
       "/terrain/octaves", "/terrain/persistence", "/terrain/lacunarity", "/terrain/size_x_m",
-      "/terrain/size_y_m", "/terrain/resolution_m", "/friction", "/contact_stiffness_Npm",
-      "/contact_damping_Nspm", "/payload_kg"};
+      "/terrain/size_y_m", "/terrain/resolution_m", "/terrain/roughness_m", "/terrain/start_landing_m",
+      "/terrain/slope_rad", "/terrain/step_height_m", "/terrain/step_depth_m", "/terrain/block_height_m",
+      "/terrain/block_size_m", "/friction", "/contact_stiffness_Npm", "/contact_damping_Nspm", "/payload_kg",
+      "/patches", "/patches/*/x_from_m", "/patches/*/x_to_m", "/patches/*/friction",
+      "/patches/*/contact_stiffness_Npm", "/patches/*/contact_damping_Nspm"};
   std::set<std::string> seen;
   for (const auto& [path, spec] : v.specs) {
     seen.insert(path);
     EXPECT_FALSE(spec.description.empty()) << path;
-    if (path != "/name" && path != "/terrain/type" && path != "/terrain/seed") {
+    if (path != "/name" && path != "/terrain/type" && path != "/terrain/seed" && path != "/patches") {
       EXPECT_FALSE(spec.unit.empty()) << path;
       EXPECT_TRUE(std::isfinite(spec.min) && std::isfinite(spec.max)) << path;
     }
