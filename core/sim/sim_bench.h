@@ -2,6 +2,12 @@
 // `tracer bench sim`: physics throughput of a robot held standing by joint
 // PD on a terrain context (the CLI prints us_per_step and realtime_factor).
 
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
 #include "core/model/robot_model.h"
 #include "core/model/terrain.h"
 #include "core/sim/world.h"
@@ -20,5 +26,23 @@ struct SimBenchResult {
 /// a bad context and InvariantError for steps <= 0.
 SimBenchResult RunStandingBench(const RobotModel& model, const TerrainContext& context, int steps,
                                 const WorldOptions& options = {});
+
+/// The same, with the robot reset at (p_W_start_m.x, p_W_start_m.y) (yaw 0)
+/// instead of the origin: e.g. on the steps or blocks beyond the landing.
+SimBenchResult RunStandingBench(const RobotModel& model, const TerrainContext& context, int steps,
+                                const WorldOptions& options, const Eigen::Vector2d& p_W_start_m);
+
+/// Names BenchContext knows: "flat", "perlin", "slope", "stairs", "blocks",
+/// "patches", "soft".
+std::vector<std::string> BenchContextNames();
+
+/// A representative context per terrain family for `tracer bench sim`
+/// (docs/simulation.md section 6): "perlin" is the default rough context
+/// (seed `seed`); "slope" 0.2 rad, "stairs" 0.1 m steps 0.3 m deep, "blocks"
+/// up to 0.08 m on 0.3 m squares, each with a 5 mm roughness overlay;
+/// "patches" the perlin context with an ice strip (μ 0.1) under the start
+/// and a soft strip (2e3 N/m) beyond it; "soft" the perlin context on
+/// 2e3 N/m, 100 N s/m ground. Throws InputError for another name.
+TerrainContext BenchContext(const std::string& name, std::int64_t seed = 1);
 
 }  // namespace tracer

@@ -2,3 +2,10 @@ tracer_add_test(world_test SOURCES world_test.cc LIBS tracer::sim)
 tracer_add_test(terrain_probe_test SOURCES terrain_probe_test.cc LIBS tracer::sim)
 tracer_add_test(sim_bench_test SOURCES sim_bench_test.cc LIBS tracer::sim)
 tracer_add_test(ground_material_test SOURCES ground_material_test.cc LIBS tracer::sim)
+
+# Standing benchmark per terrain family (or a context file), not registered
+# with ctest: build/tests/sim_bench_tool --help.
+add_executable(sim_bench_tool sim_bench_tool.cc)
+target_link_libraries(sim_bench_tool PRIVATE tracer::sim tracer::experiment)
+target_compile_definitions(sim_bench_tool PRIVATE TRACER_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+set_target_properties(sim_bench_tool PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
