@@ -5,7 +5,6 @@
 #include <sstream>
 
 #include "core/common/param_list.h"
-#include "core/layers/messages.h"
 
 namespace tracer {
 
@@ -186,7 +185,7 @@ void JsonParamReader::VisitSimplex3(const ParamSpec& spec, std::array<double, 3>
   if (!j->is_array() || j->size() != 3 || !(*j)[0].is_number() || !(*j)[1].is_number() || !(*j)[2].is_number())
     return Issue(p, "an array of 3 numbers [motion, stability, energy]", DescribeJson(*j));
   const std::array<double, 3> v{(*j)[0].get<double>(), (*j)[1].get<double>(), (*j)[2].get<double>()};
-  const std::string why = SimplexWeights::Violation(v);
+  const std::string why = SimplexViolation(v);
   if (!why.empty()) return Issue(p, "three non-negative weights summing to 1 (the simplex)", DescribeJson(*j) + ", " + why);
   value = v;
 }

@@ -13,6 +13,13 @@
 
 namespace tracer {
 
+/// Tolerance of the simplex check on a sum of weights.
+inline constexpr double kSimplexTolerance = 1e-6;
+/// Empty when `w` is three non-negative finite weights summing to one
+/// (±kSimplexTolerance), else a description of why not. The one check
+/// behind VisitSimplex3 and the η/β types (core/layers/messages.h).
+std::string SimplexViolation(const std::array<double, 3>& w);
+
 /// Static description of one tunable. The default is the field's value at
 /// the time it is visited (objects initialise members to their defaults).
 struct ParamSpec {

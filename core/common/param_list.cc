@@ -3,8 +3,29 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <sstream>
 
 namespace tracer {
+
+std::string SimplexViolation(const std::array<double, 3>& w) {
+  double sum = 0.0;
+  for (double v : w) {
+    if (!std::isfinite(v)) return "a non-finite weight";
+    if (v < -kSimplexTolerance) {
+      std::ostringstream os;
+      os << "a negative weight " << v;
+      return os.str();
+    }
+    sum += v;
+  }
+  if (std::abs(sum - 1.0) > kSimplexTolerance) {
+    std::ostringstream os;
+    os.precision(10);
+    os << "weights summing to " << sum;
+    return os.str();
+  }
+  return {};
+}
 
 namespace {
 

@@ -250,13 +250,9 @@ void SpecParser::ParseContexts(const json& doc, ExperimentSpec& spec) {
       ctx.terrain.VisitParams(reader);
       reader.ReportUnknownKeys();
       ctx.terrain.name = ctx.name;
-      if (issues_.size() == before) {
-        try {
-          ctx.terrain.Validate();  // cross-field checks, e.g. grid size vs spacing
-        } catch (const InputError& e) {
-          Issue(p, "a terrain context that can be built", e.what());
-        }
-      }
+      // Cross-field checks (grid size vs spacing, family parameters, patches),
+      // each issue at the pointer of its field.
+      if (issues_.size() == before) ctx.terrain.Validate(file_, p, &issues_);
       spec.contexts.push_back(std::move(ctx));
     }
   }

@@ -7,25 +7,7 @@
 
 namespace tracer {
 
-std::string SimplexWeights::Violation(const std::array<double, 3>& w) {
-  double sum = 0.0;
-  for (double v : w) {
-    if (!std::isfinite(v)) return "a non-finite weight";
-    if (v < -kTolerance) {
-      std::ostringstream os;
-      os << "a negative weight " << v;
-      return os.str();
-    }
-    sum += v;
-  }
-  if (std::abs(sum - 1.0) > kTolerance) {
-    std::ostringstream os;
-    os.precision(10);
-    os << "weights summing to " << sum;
-    return os.str();
-  }
-  return {};
-}
+std::string SimplexWeights::Violation(const std::array<double, 3>& w) { return SimplexViolation(w); }
 
 SimplexWeights::SimplexWeights(const std::array<double, 3>& w, const char* what) : w_(w) {
   const std::string why = Violation(w);

@@ -12,6 +12,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "core/common/param.h"
+
 namespace tracer {
 
 /// Index of an objective in every 3-vector of weights or costs.
@@ -21,7 +23,7 @@ enum class ObjectiveIndex : int { kMotion = 0, kStability = 1, kEnergy = 2 };
 /// construct through the derived types so η and β never mix.
 class SimplexWeights {
  public:
-  static constexpr double kTolerance = 1e-6;
+  static constexpr double kTolerance = kSimplexTolerance;
   /// Empty string when `w` lies on the simplex, else a description of why not.
   static std::string Violation(const std::array<double, 3>& w);
 

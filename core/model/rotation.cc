@@ -22,10 +22,4 @@ Eigen::Vector3d RollPitchYaw(const Eigen::Quaterniond& q_WB) {
   return RollPitchYaw(q_WB.normalized().toRotationMatrix());
 }
 
-Eigen::Quaterniond QuaternionFromRollPitchYaw(double roll_rad, double pitch_rad, double yaw_rad) {
-  return Eigen::Quaterniond(Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()) *
-                            Eigen::AngleAxisd(pitch_rad, Eigen::Vector3d::UnitY()) *
-                            Eigen::AngleAxisd(roll_rad, Eigen::Vector3d::UnitX()));
-}
-
 }  // namespace tracer

@@ -13,7 +13,5 @@ namespace tracer {
 Eigen::Vector3d RollPitchYaw(const Eigen::Quaterniond& q_WB);
 Eigen::Vector3d RollPitchYaw(const Eigen::Matrix3d& R_WB);
 
-/// Inverse of RollPitchYaw: R_WB = Rz(yaw) Ry(pitch) Rx(roll).
-Eigen::Quaterniond QuaternionFromRollPitchYaw(double roll_rad, double pitch_rad, double yaw_rad);
 
 }  // namespace tracer

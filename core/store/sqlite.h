@@ -53,7 +53,6 @@ class Statement {
   std::int64_t Int(std::string_view column) const { return ColumnInt(Column(column)); }
   double Double(std::string_view column) const { return ColumnDouble(Column(column)); }
   std::string Text(std::string_view column) const { return ColumnText(Column(column)); }
-  bool IsNull(std::string_view column) const { return ColumnType(Column(column)) == Type::kNull; }
   int Column(std::string_view column) const;
 
  private:

@@ -343,20 +343,27 @@ std::string PhysicsViolation(const World& world, const PhysicsBounds& b) {
              Format(std::abs(x.qd_radps[j])) + " rad/s, bound " + Format(bound) + " rad/s";
   }
   const TerrainMap& terrain = world.terrain();
+  const double mass_kg = model.total_mass_kg() + world.context().payload_kg;
   for (int leg = 0; leg < 4; ++leg) {
     const Eigen::Vector3d& p = world.Feet()[leg].p_W_foot_m;
     if (!terrain.Contains(p.x(), p.y())) continue;
+    // Compliant ground sinks under load by design: the bound grows by the
+    // ground's expected static sinkage there (zero on rigid ground).
+    const double bound = b.max_penetration_m + std::min(b.max_ground_sinkage_m,
+                                                        world.context().StaticSinkageBoundAt_m(p.x(), p.y(), mass_kg));
     const double depth = terrain.HeightAt(p.x(), p.y()) - (p.z() - model.foot_radius_m(leg));
-    if (depth > b.max_penetration_m)
+    if (depth > bound)
       return "interpenetration: foot " + model.leg(leg).name + " " + Format(depth) +
-             " m below the terrain surface, bound " + Format(b.max_penetration_m) + " m";
+             " m below the terrain surface, bound " + Format(bound) + " m";
   }
   const Eigen::Vector3d& p = x.p_W_base_m;
   if (terrain.Contains(p.x(), p.y())) {
+    const double bound =
+        b.max_penetration_m + std::min(b.max_ground_sinkage_m, world.context().MaxStaticSinkageBound_m(mass_kg));
     const double depth = terrain.HeightAt(p.x(), p.y()) - p.z();
-    if (depth > b.max_penetration_m)
+    if (depth > bound)
       return "interpenetration: trunk origin " + Format(depth) + " m below the terrain surface, bound " +
-             Format(b.max_penetration_m) + " m";
+             Format(bound) + " m";
   }
   return {};
 }

@@ -81,6 +81,11 @@ struct PhysicsBounds {
   /// origin, this far below the terrain surface (only where there is terrain:
   /// off the grid there is no ground to penetrate).
   double max_penetration_m = 0.05;
+  /// On compliant ground the bound grows by the ground's expected static
+  /// sinkage under the robot's weight (TerrainContext::StaticSinkageBoundAt_m),
+  /// but by at most this much: a foot deeper than that has gone through the
+  /// ground, whatever its stiffness (e.g. k = 10 N/m, "quicksand").
+  double max_ground_sinkage_m = 0.10;
 };
 
 /// Empty when the world's true state is within `bounds`; else what is not,

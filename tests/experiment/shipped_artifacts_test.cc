@@ -1,5 +1,5 @@
 // The artifacts the main job depends on are consistent with the specs that
-// made them (issue 6): training contexts disjoint from the held-out ones,
+// made them: training contexts disjoint from the held-out ones,
 // the shipped policy trained from the shipped training spec, and the Fixed
 // command computed from the shipped policy. A stale file fails here rather
 // than silently changing Table I.
@@ -49,11 +49,25 @@ TEST_F(ShippedArtifactsTest, TrainingContextsAreDisjointFromTheHeldOutOnes) {
   }
 }
 
+// The shipped policy was trained before training specs named their layers:
+// the trainer then ran `none` as Interaction, its own β as Objective and the
+// policy network as Strategy — what train_hl.json's `interaction`,
+// `objective` and `strategy` now say (docs/training.md, "Shipped policy").
+// Its recorded hash is that of train_hl.json without those three keys.
+std::string HashWithoutLayerChoices(const ExperimentSpec& spec) {
+  nlohmann::json doc = spec.effective;
+  for (const char* k : {"objective", "interaction", "strategy"}) doc.erase(k);
+  return Sha256Hex(doc.dump());
+}
+
 TEST_F(ShippedArtifactsTest, ShippedPolicyWasTrainedFromTheShippedSpec) {
   const ExperimentSpec train = LoadSpec(kExperiments / "train_hl.json", {}, registry_, SpecKind::kTraining);
   const nlohmann::json policy = ReadJson(kExperiments / "policies/go2_hl.json");
   const nlohmann::json& meta = policy.at("metadata");
-  EXPECT_EQ(meta.at("training_spec_hash"), train.hash)
+  EXPECT_EQ(train.training_layers.interaction.plugin, "none");
+  EXPECT_EQ(train.training_layers.objective.plugin, "identity");
+  EXPECT_EQ(train.training_layers.strategy.plugin, "policy");
+  EXPECT_EQ(meta.at("training_spec_hash"), HashWithoutLayerChoices(train))
       << "experiments/policies/go2_hl.json was trained from another version of experiments/train_hl.json: "
          "retrain (tracer train experiments/train_hl.json) or restore the spec";
   EXPECT_EQ(meta.at("iterations_done"), train.effective.at("training").at("iterations"));

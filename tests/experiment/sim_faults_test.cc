@@ -101,17 +101,30 @@ std::vector<std::array<std::string, 3>> Sweep(const std::vector<std::string>& se
   return rows;
 }
 
-TEST(SimFaultsTest, SoftGroundEndsTheEpisodeAsInterpenetration) {
+TEST(SimFaultsTest, CompliantGroundIsNotAFaultButSinkingThroughItIs) {
   const fs::path dir = fs::temp_directory_path() / ("tracer_sim_faults_soft_" + std::to_string(::getpid()));
   fs::remove_all(dir);
+  // Standing on 2e3 N/m ground the feet sink centimetres: within the bound
+  // that grows with the ground's expected sinkage, so the episode is done.
   const auto rows = Sweep({}, dir / "soft.sqlite");
-  ASSERT_EQ(rows.size(), 2u);
+  ASSERT_EQ(rows.size(), 3u);
   EXPECT_EQ(rows[0][0], "sound");
   EXPECT_EQ(rows[0][1], "done") << rows[0][2];
-  EXPECT_EQ(rows[1][0], "quicksand");
-  EXPECT_EQ(rows[1][1], "failed");
-  EXPECT_NE(rows[1][2].find("simulation: interpenetration: foot"), std::string::npos) << rows[1][2];
-  EXPECT_NE(rows[1][2].find(" at t = "), std::string::npos) << rows[1][2];
+  EXPECT_EQ(rows[1][0], "soft_2e3");
+  EXPECT_EQ(rows[1][1], "done") << rows[1][2];
+  // At 10 N/m the robot sinks: by default its trunk drops below the fall
+  // height first (a fall, status done) ...
+  EXPECT_EQ(rows[2][0], "quicksand");
+  EXPECT_EQ(rows[2][1], "done") << rows[2][2];
+  // ... and with the fall test lowered, the feet go deeper than any
+  // compliant contact (max_ground_sinkage_m): a simulation fault.
+  const auto deep = Sweep({"metrics.fall_height_fraction=0.05"}, dir / "deep.sqlite");
+  ASSERT_EQ(deep.size(), 3u);
+  EXPECT_EQ(deep[1][1], "done") << deep[1][2];
+  EXPECT_EQ(deep[2][1], "failed");
+  EXPECT_NE(deep[2][2].find("simulation: interpenetration: foot"), std::string::npos) << deep[2][2];
+  EXPECT_NE(deep[2][2].find("bound 0.15 m"), std::string::npos) << deep[2][2];
+  EXPECT_NE(deep[2][2].find(" at t = "), std::string::npos) << deep[2][2];
   fs::remove_all(dir);
 }
 
@@ -122,7 +135,7 @@ TEST(SimFaultsTest, AbsurdTorquesEndTheEpisodeAsExplodingVelocity) {
                                "/tracer_wild_execution.so\"}",
                            std::string("robot=\"") + ABSURD_ROBOT_URDF + "\""},
                           dir / "wild.sqlite");
-  ASSERT_EQ(rows.size(), 2u);
+  ASSERT_EQ(rows.size(), 3u);
   for (const auto& r : rows) {
     EXPECT_EQ(r[1], "failed") << r[0];
     EXPECT_NE(r[2].find("simulation: exploding velocity"), std::string::npos) << r[0] << ": " << r[2];
@@ -138,7 +151,8 @@ TEST(SimFaultsTest, SolverFailuresAreCountedPerEpisode) {
   const fs::path db = dir / "solver.sqlite";
   Sweep({std::string("execution={\"plugin\": \"solver_stub_execution\", \"path\": \"") + FIXTURE_PLUGIN_DIR +
              "/tracer_solver_stub_execution.so\", \"params\": {\"solve_every\": 100}}",
-         "contexts.1.contact_stiffness_Npm=0", "contexts.1.contact_damping_Nspm=0"},
+         "contexts.1.contact_stiffness_Npm=0", "contexts.1.contact_damping_Nspm=0",
+         "contexts.2.contact_stiffness_Npm=0", "contexts.2.contact_damping_Nspm=0"},
         db);
   auto store = ResultStore::Open(db, ResultStore::Access::kReadOnly);
   const QueryResult e = store->Query(
@@ -146,7 +160,7 @@ TEST(SimFaultsTest, SolverFailuresAreCountedPerEpisode) {
       "(SELECT count(*) FROM solver_stat s WHERE s.episode_id = e.episode_id), "
       "(SELECT group_concat(converged, '') FROM (SELECT converged FROM solver_stat s "
       " WHERE s.episode_id = e.episode_id ORDER BY seq)) FROM episode e ORDER BY episode_id");
-  ASSERT_EQ(e.rows.size(), 2u);
+  ASSERT_EQ(e.rows.size(), 3u);
   for (const auto& r : e.rows) {
     EXPECT_EQ(std::get<std::string>(r[0]), "done");
     EXPECT_EQ(std::get<std::int64_t>(r[1]), 5);  // 1 s at 0.2 s per decision, 100 steps each

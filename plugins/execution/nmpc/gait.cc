@@ -60,10 +60,6 @@ void GaitScheduler::Advance(double dt_s, const GaitTiming& timing) {
 
 double GaitScheduler::LegPhase(int leg) const { return Wrap01(phase_ + offsets_[leg]); }
 
-double GaitScheduler::StanceProgress(int leg) const {
-  return InStance(leg) ? LegPhase(leg) / timing_.duty_factor : 0.0;
-}
-
 double GaitScheduler::SwingProgress(int leg) const {
   return InStance(leg) ? 0.0 : (LegPhase(leg) - timing_.duty_factor) / (1.0 - timing_.duty_factor);
 }

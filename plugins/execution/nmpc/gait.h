@@ -50,8 +50,7 @@ class GaitScheduler {
   /// Leg phase in [0, 1): stance on [0, duty), swing on [duty, 1).
   double LegPhase(int leg) const;
   bool InStance(int leg) const { return LegPhase(leg) < timing_.duty_factor; }
-  /// Progress through the current stance or swing, in [0, 1).
-  double StanceProgress(int leg) const;
+  /// Progress through the current swing, in [0, 1) (0 in stance).
   double SwingProgress(int leg) const;
   double stance_duration_s() const { return timing_.duty_factor * timing_.period_s; }
   double swing_duration_s() const { return (1.0 - timing_.duty_factor) * timing_.period_s; }

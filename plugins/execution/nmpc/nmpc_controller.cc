@@ -310,167 +310,211 @@ struct LegsNow {
   std::array<Eigen::Matrix3d, kNumLegs> J_B;
 };
 
-}  // namespace
+// One control tick: the steps of DoControl in order, each a function.
+class ControlTick {
+ public:
+  ControlTick(NmpcController::Impl& m, const NmpcParams& params, NmpcSolver& solver, ControllerSnapshot& snapshot,
+              const std::function<void(const NlpData&, const SolveOutcome&)>& observer, const RobotState& x,
+              const StrategyAction& theta)
+      : m_(m), params_(params), solver_(solver), snapshot_(snapshot), observer_(observer), x_(x), theta_(theta) {}
 
-JointTorques NmpcController::DoControl(const RobotState& x, const StrategyAction& theta) {
-  Impl& m = *impl_;
-  TRACER_CHECK_MSG(m.robot != nullptr && solver_ != nullptr, "nmpc: Control before Configure and Reset");
-  const RobotModel& robot = *m.robot;
-  const int N = m.shape.num_stages;
-  const double dt = m.shape.dt_s;
+  JointTorques Run() {
+    AdvanceGait();
+    EstimateTrunk();
+    ReadLegs();
+    PlanFootholds();
+    if (m_.last_solve_tick < 0 || m_.tick - m_.last_solve_tick >= m_.steps_per_solve) Solve();
+    Eigen::VectorXd tau = LegTorques();
+    snapshot_.srb_state = trunk_.x0;
+    ++m_.tick;
+    JointTorques u;
+    u.tau_Nm = m_.guard.Apply(tau, x_.q_rad, x_.qd_radps);
+    return u;
+  }
 
-  // ---- Gait timing: Θ's optional fields when present (kept sane), else nominal.
-  GaitTiming timing = m.nominal_timing;
-  if (theta.gait_period_s) timing.period_s = std::clamp(*theta.gait_period_s, 0.2, 2.0);
-  if (theta.duty_factor) timing.duty_factor = std::clamp(*theta.duty_factor, 0.3, 0.95);
-  const double swing_height = std::max(0.0, theta.swing_height_m.value_or(params_.swing_height_m));
-  m.gait.Advance(m.tick == 0 ? 0.0 : m.dt_sim_s, timing);
-  const double swing_s = m.gait.swing_duration_s();
+ private:
+  // Gait timing: Θ's optional fields when present (kept sane), else nominal.
+  void AdvanceGait() {
+    GaitTiming timing = m_.nominal_timing;
+    if (theta_.gait_period_s) timing.period_s = std::clamp(*theta_.gait_period_s, 0.2, 2.0);
+    if (theta_.duty_factor) timing.duty_factor = std::clamp(*theta_.duty_factor, 0.3, 0.95);
+    swing_height_ = std::max(0.0, theta_.swing_height_m.value_or(params_.swing_height_m));
+    m_.gait.Advance(m_.tick == 0 ? 0.0 : m_.dt_sim_s, timing);
+    swing_s_ = m_.gait.swing_duration_s();
+  }
 
-  // ---- Trunk: the single-rigid-body state x0 refers to the centre of mass.
-  TrunkEstimate trunk;
-  trunk.R_WB = x.q_WB.normalized().toRotationMatrix();
-  const Eigen::Vector3d rpy = RollPitchYaw(trunk.R_WB);
-  m.yaw_unwrapped = m.tick == 0 ? rpy.z() : m.yaw_unwrapped + WrapToPi(rpy.z() - m.yaw_unwrapped);
-  trunk.yaw = m.yaw_unwrapped;
-  trunk.r_com_W = trunk.R_WB * m.p_B_com;
-  trunk.x0.segment<3>(StateIndex::kPos) = x.p_W_base_m + trunk.r_com_W;
-  trunk.x0.segment<3>(StateIndex::kVel) = x.v_W_base_mps + x.w_W_base_radps.cross(trunk.r_com_W);
-  trunk.x0.segment<3>(StateIndex::kRpy) << rpy.x(), rpy.y(), trunk.yaw;
-  trunk.x0.segment<3>(StateIndex::kOmega) = trunk.R_WB.transpose() * x.w_W_base_radps;
+  // The single-rigid-body state x0 refers to the centre of mass.
+  void EstimateTrunk() {
+    trunk_.R_WB = x_.q_WB.normalized().toRotationMatrix();
+    const Eigen::Vector3d rpy = RollPitchYaw(trunk_.R_WB);
+    m_.yaw_unwrapped = m_.tick == 0 ? rpy.z() : m_.yaw_unwrapped + WrapToPi(rpy.z() - m_.yaw_unwrapped);
+    trunk_.yaw = m_.yaw_unwrapped;
+    trunk_.r_com_W = trunk_.R_WB * m_.p_B_com;
+    trunk_.x0.segment<3>(StateIndex::kPos) = x_.p_W_base_m + trunk_.r_com_W;
+    trunk_.x0.segment<3>(StateIndex::kVel) = x_.v_W_base_mps + x_.w_W_base_radps.cross(trunk_.r_com_W);
+    trunk_.x0.segment<3>(StateIndex::kRpy) << rpy.x(), rpy.y(), trunk_.yaw;
+    trunk_.x0.segment<3>(StateIndex::kOmega) = trunk_.R_WB.transpose() * x_.w_W_base_radps;
+  }
 
-  // ---- Legs: kinematics, and the lift-off point of each new swing.
-  LegsNow legs;
-  for (int leg = 0; leg < kNumLegs; ++leg) {
-    for (int j = 0; j < 3; ++j) {
-      legs.q[leg](j) = x.q_rad(m.joint_index[leg][j]);
-      legs.qd[leg](j) = x.qd_radps(m.joint_index[leg][j]);
+  // Leg kinematics, and the lift-off point of each new swing.
+  void ReadLegs() {
+    const RobotModel& robot = *m_.robot;
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      for (int j = 0; j < 3; ++j) {
+        legs_.q[leg](j) = x_.q_rad(m_.joint_index[leg][j]);
+        legs_.qd[leg](j) = x_.qd_radps(m_.joint_index[leg][j]);
+      }
+      legs_.p_B_foot[leg] = robot.FootPosition_B(leg, legs_.q[leg]);
+      legs_.J_B[leg] = robot.FootJacobian_B(leg, legs_.q[leg]);
+      legs_.p_W_foot[leg] = x_.p_W_base_m + trunk_.R_WB * legs_.p_B_foot[leg];
+      const bool stance = m_.gait.InStance(leg);
+      if (m_.tick == 0 || (m_.legs[leg].stance && !stance)) m_.legs[leg].p_W_liftoff = legs_.p_W_foot[leg];
+      m_.legs[leg].stance = stance;
     }
-    legs.p_B_foot[leg] = robot.FootPosition_B(leg, legs.q[leg]);
-    legs.J_B[leg] = robot.FootJacobian_B(leg, legs.q[leg]);
-    legs.p_W_foot[leg] = x.p_W_base_m + trunk.R_WB * legs.p_B_foot[leg];
-    const bool stance = m.gait.InStance(leg);
-    if (m.tick == 0 || (m.legs[leg].stance && !stance)) m.legs[leg].p_W_liftoff = legs.p_W_foot[leg];
-    m.legs[leg].stance = stance;
   }
 
-  // ---- Footholds of every leg's next touchdown (re-planned every tick).
-  std::array<Foothold, kNumLegs> foothold;
-  for (int leg = 0; leg < kNumLegs; ++leg) {
-    FootholdQuery q;
-    q.p_W_base_xy_m = x.p_W_base_m.head<2>();
-    q.yaw_rad = trunk.yaw;
-    q.v_W_xy_mps = trunk.x0.segment<2>(StateIndex::kVel);
-    q.v_x_ref_mps = theta.v_x_mps;
-    q.omega_z_ref_radps = theta.omega_z_radps;
-    q.time_to_touchdown_s =
-        m.legs[leg].stance ? m.gait.TimeToLiftoff(leg) + swing_s : m.gait.TimeToTouchdown(leg);
-    q.stance_duration_s = m.gait.stance_duration_s();
-    q.height_m = theta.body_height_m;
-    q.p_B_hip_xy_m = m.hip_xy_B[leg];
-    q.foot_radius_m = m.foot_radius_m[leg];
-    foothold[leg] = m.planner.Plan(q, *m.terrain);
+  // Footholds of every leg's next touchdown (re-planned every tick).
+  void PlanFootholds() {
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      FootholdQuery q;
+      q.p_W_base_xy_m = x_.p_W_base_m.head<2>();
+      q.yaw_rad = trunk_.yaw;
+      q.v_W_xy_mps = trunk_.x0.segment<2>(StateIndex::kVel);
+      q.v_x_ref_mps = theta_.v_x_mps;
+      q.omega_z_ref_radps = theta_.omega_z_radps;
+      q.time_to_touchdown_s =
+          m_.legs[leg].stance ? m_.gait.TimeToLiftoff(leg) + swing_s_ : m_.gait.TimeToTouchdown(leg);
+      q.stance_duration_s = m_.gait.stance_duration_s();
+      q.height_m = theta_.body_height_m;
+      q.p_B_hip_xy_m = m_.hip_xy_B[leg];
+      q.foot_radius_m = m_.foot_radius_m[leg];
+      foothold_[leg] = m_.planner.Plan(q, *m_.terrain);
+    }
   }
 
-  // ---- NMPC, at its own rate.
-  if (m.last_solve_tick < 0 || m.tick - m.last_solve_tick >= m.steps_per_solve) {
-    NlpData& d = m.data;
-    d.x0 = trunk.x0;
-    d.x_ref.resize(N);
-    d.contacts.resize(N);
-    d.friction_coefficient = m.mu;
-    d.max_normal_force_N =
-        params_.max_normal_force_factor * m.model_mass_kg * solver_->nlp().params().gravity_W_mps2.norm();
-    // Reference: the command integrated along the horizon, the height
-    // command above the terrain under the footprint, a level trunk.
-    Eigen::Vector2d p_xy = trunk.x0.segment<2>(StateIndex::kPos);
-    double ground_prev = m.GroundReference(x.p_W_base_m.head<2>(), trunk.yaw);
+  // The reference along the horizon: the command integrated, the height
+  // command above the terrain under the footprint, a level trunk; and each
+  // stage's contacts.
+  void FillReferenceAndContacts(NlpData& d) {
+    const int N = m_.shape.num_stages;
+    const double dt = m_.shape.dt_s;
+    Eigen::Vector2d p_xy = trunk_.x0.segment<2>(StateIndex::kPos);
+    double ground_prev = m_.GroundReference(x_.p_W_base_m.head<2>(), trunk_.yaw);
     for (int k = 0; k < N; ++k) {
       const double t_node = (k + 1) * dt;
-      const double yaw_k = trunk.yaw + theta.omega_z_radps * t_node;
-      const Eigen::Vector2d v_xy = theta.v_x_mps * Eigen::Vector2d(std::cos(yaw_k), std::sin(yaw_k));
+      const double yaw_k = trunk_.yaw + theta_.omega_z_radps * t_node;
+      const Eigen::Vector2d v_xy = theta_.v_x_mps * Eigen::Vector2d(std::cos(yaw_k), std::sin(yaw_k));
       p_xy += v_xy * dt;
-      const double ground = m.GroundReference(p_xy - trunk.r_com_W.head<2>(), yaw_k);
+      const double ground = m_.GroundReference(p_xy - trunk_.r_com_W.head<2>(), yaw_k);
       State r = State::Zero();
       r.segment<2>(StateIndex::kPos) = p_xy;
-      r(StateIndex::kPos + 2) = ground + theta.body_height_m + m.p_B_com.z();
+      r(StateIndex::kPos + 2) = ground + theta_.body_height_m + m_.p_B_com.z();
       r.segment<2>(StateIndex::kVel) = v_xy;
       r(StateIndex::kVel + 2) = (ground - ground_prev) / dt;
       r(StateIndex::kRpy + 2) = yaw_k;
-      r(StateIndex::kOmega + 2) = theta.omega_z_radps;
+      r(StateIndex::kOmega + 2) = theta_.omega_z_radps;
       d.x_ref[k] = r;
       ground_prev = ground;
-
-      // Contacts: a leg in the stance it is in now pushes where its foot is;
-      // a later stance pushes at its planned foothold.
-      const double t_stage = k * dt;
-      for (int leg = 0; leg < kNumLegs; ++leg) {
-        ContactNode& c = d.contacts[k][leg];
-        c.in_stance = m.gait.InStanceAfter(leg, t_stage);
-        const bool current_stance = m.legs[leg].stance && m.gait.TimeToLiftoff(leg) > t_stage;
-        if (current_stance) {
-          const Eigen::Vector3d& p = legs.p_W_foot[leg];
-          c.n_W = m.terrain->NormalAt(p.x(), p.y());
-          c.p_W_foot = p - m.foot_radius_m[leg] * c.n_W;
-        } else {
-          c.n_W = foothold[leg].n_W;
-          c.p_W_foot = foothold[leg].p_W_ground_m;
-        }
-        c.t1_W = TangentAlong(c.n_W, yaw_k);
-      }
+      FillContacts(d, k, k * dt, yaw_k);
     }
-    const double elapsed = m.last_solve_tick < 0 ? 0.0 : (m.tick - m.last_solve_tick) * m.dt_sim_s;
-    const SolveOutcome out = solver_->Solve(d, elapsed);
-    m.last_solve_tick = m.tick;
-    SolveRecord rec;
-    rec.t_s = x.t_s;
-    rec.status = out.status;
-    rec.converged = out.converged;
-    rec.used_fallback = out.used_fallback;
-    rec.iterations = out.iterations;
-    rec.solve_time_ms = out.solve_time_ms;
-    rec.cost = out.cost;
-    rec.constraint_violation = out.constraint_violation;
-    m.records.push_back(rec);
+  }
+
+  // A leg in the stance it is in now pushes where its foot is; a later
+  // stance pushes at its planned foothold.
+  void FillContacts(NlpData& d, int k, double t_stage, double yaw_k) {
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      ContactNode& c = d.contacts[k][leg];
+      c.in_stance = m_.gait.InStanceAfter(leg, t_stage);
+      const bool current_stance = m_.legs[leg].stance && m_.gait.TimeToLiftoff(leg) > t_stage;
+      if (current_stance) {
+        const Eigen::Vector3d& p = legs_.p_W_foot[leg];
+        c.n_W = m_.terrain->NormalAt(p.x(), p.y());
+        c.p_W_foot = p - m_.foot_radius_m[leg] * c.n_W;
+      } else {
+        c.n_W = foothold_[leg].n_W;
+        c.p_W_foot = foothold_[leg].p_W_ground_m;
+      }
+      c.t1_W = TangentAlong(c.n_W, yaw_k);
+    }
+  }
+
+  // The NMPC, at its own rate.
+  void Solve() {
+    NlpData& d = m_.data;
+    const int N = m_.shape.num_stages;
+    d.x0 = trunk_.x0;
+    d.x_ref.resize(N);
+    d.contacts.resize(N);
+    d.friction_coefficient = m_.mu;
+    d.max_normal_force_N =
+        params_.max_normal_force_factor * m_.model_mass_kg * solver_.nlp().params().gravity_W_mps2.norm();
+    FillReferenceAndContacts(d);
+    const double elapsed = m_.last_solve_tick < 0 ? 0.0 : (m_.tick - m_.last_solve_tick) * m_.dt_sim_s;
+    const SolveOutcome out = solver_.Solve(d, elapsed);
+    m_.last_solve_tick = m_.tick;
+    SolveRecord rec = out;  // the recorded part of the outcome
+    rec.t_s = x_.t_s;
+    m_.records.push_back(rec);
     if (observer_) observer_(d, out);
   }
 
-  // ---- Torques: planned forces for stance legs, the swing spline for the others.
-  const int stage = std::clamp(static_cast<int>((m.tick - m.last_solve_tick) * m.dt_sim_s / dt + 1e-9), 0, N - 1);
-  Eigen::VectorXd tau = Eigen::VectorXd::Zero(robot.num_joints());
-  const Eigen::Matrix3d& R_WB = trunk.R_WB;
-  for (int leg = 0; leg < kNumLegs; ++leg) {
-    Eigen::Vector3d tau_leg;
-    snapshot_.stance[leg] = m.legs[leg].stance;
-    snapshot_.foothold_W[leg] = foothold[leg].p_W_foot_m;
-    if (m.legs[leg].stance) {
-      Eigen::Vector3d f = solver_->PlannedForceW(stage, leg);
-      // A leg that touched down since the solve was planned as swing for
-      // this stage; the plan's next stage has it in stance.
-      if (f.isZero(0.0) && stage + 1 < N) f = solver_->PlannedForceW(stage + 1, leg);
-      tau_leg = StanceTorque(legs.J_B[leg], R_WB, f);
-      snapshot_.force_W[leg] = f;
-    } else {
-      const SwingSample s = SwingTrajectory(m.legs[leg].p_W_liftoff, foothold[leg].p_W_foot_m, swing_height, swing_s,
-                                            m.gait.SwingProgress(leg));
-      // The spline is in the world; the leg tracks it relative to the trunk.
-      const Eigen::Vector3d r_W = s.p_m - x.p_W_base_m;
-      const Eigen::Vector3d p_des_B = R_WB.transpose() * r_W;
-      const Eigen::Vector3d v_des_B = R_WB.transpose() * (s.v_mps - x.v_W_base_mps - x.w_W_base_radps.cross(r_W));
-      const Eigen::Vector3d a_des_B = R_WB.transpose() * s.a_mps2;
-      tau_leg = SwingTorque(legs.J_B[leg], legs.p_B_foot[leg], legs.J_B[leg] * legs.qd[leg], p_des_B, v_des_B,
-                            a_des_B, params_.swing);
-      snapshot_.swing_target_W[leg] = s.p_m;
-      snapshot_.force_W[leg].setZero();
+  // Planned forces for stance legs, the swing spline for the others.
+  Eigen::VectorXd LegTorques() {
+    const int N = m_.shape.num_stages;
+    const int stage =
+        std::clamp(static_cast<int>((m_.tick - m_.last_solve_tick) * m_.dt_sim_s / m_.shape.dt_s + 1e-9), 0, N - 1);
+    Eigen::VectorXd tau = Eigen::VectorXd::Zero(m_.robot->num_joints());
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      snapshot_.stance[leg] = m_.legs[leg].stance;
+      snapshot_.foothold_W[leg] = foothold_[leg].p_W_foot_m;
+      const Eigen::Vector3d tau_leg = m_.legs[leg].stance ? StanceLegTorque(leg, stage, N) : SwingLegTorque(leg);
+      for (int j = 0; j < 3; ++j) tau(m_.joint_index[leg][j]) = tau_leg(j);
     }
-    for (int j = 0; j < 3; ++j) tau(m.joint_index[leg][j]) = tau_leg(j);
+    return tau;
   }
-  snapshot_.srb_state = trunk.x0;
-  ++m.tick;
 
-  JointTorques u;
-  u.tau_Nm = m.guard.Apply(tau, x.q_rad, x.qd_radps);
-  return u;
+  Eigen::Vector3d StanceLegTorque(int leg, int stage, int N) {
+    Eigen::Vector3d f = solver_.PlannedForceW(stage, leg);
+    // A leg that touched down since the solve was planned as swing for this
+    // stage; the plan's next stage has it in stance.
+    if (f.isZero(0.0) && stage + 1 < N) f = solver_.PlannedForceW(stage + 1, leg);
+    snapshot_.force_W[leg] = f;
+    return StanceTorque(legs_.J_B[leg], trunk_.R_WB, f);
+  }
+
+  Eigen::Vector3d SwingLegTorque(int leg) {
+    const Eigen::Matrix3d& R_WB = trunk_.R_WB;
+    const SwingSample s = SwingTrajectory(m_.legs[leg].p_W_liftoff, foothold_[leg].p_W_foot_m, swing_height_,
+                                          swing_s_, m_.gait.SwingProgress(leg));
+    // The spline is in the world; the leg tracks it relative to the trunk.
+    const Eigen::Vector3d r_W = s.p_m - x_.p_W_base_m;
+    const Eigen::Vector3d p_des_B = R_WB.transpose() * r_W;
+    const Eigen::Vector3d v_des_B = R_WB.transpose() * (s.v_mps - x_.v_W_base_mps - x_.w_W_base_radps.cross(r_W));
+    const Eigen::Vector3d a_des_B = R_WB.transpose() * s.a_mps2;
+    snapshot_.swing_target_W[leg] = s.p_m;
+    snapshot_.force_W[leg].setZero();
+    return SwingTorque(legs_.J_B[leg], legs_.p_B_foot[leg], legs_.J_B[leg] * legs_.qd[leg], p_des_B, v_des_B,
+                       a_des_B, params_.swing);
+  }
+
+  NmpcController::Impl& m_;
+  const NmpcParams& params_;
+  NmpcSolver& solver_;
+  ControllerSnapshot& snapshot_;
+  const std::function<void(const NlpData&, const SolveOutcome&)>& observer_;
+  const RobotState& x_;
+  const StrategyAction& theta_;
+  double swing_height_ = 0.0, swing_s_ = 0.0;
+  TrunkEstimate trunk_;
+  LegsNow legs_;
+  std::array<Foothold, kNumLegs> foothold_;
+};
+
+}  // namespace
+
+JointTorques NmpcController::DoControl(const RobotState& x, const StrategyAction& theta) {
+  TRACER_CHECK_MSG(impl_->robot != nullptr && solver_ != nullptr, "nmpc: Control before Configure and Reset");
+  return ControlTick(*impl_, params_, *solver_, snapshot_, observer_, x, theta).Run();
 }
 
 std::vector<SolveRecord> NmpcController::DoTakeSolveRecords() {

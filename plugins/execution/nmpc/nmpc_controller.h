@@ -106,6 +106,10 @@ class NmpcController final : public ExecutionLayer {
   /// The solver in use (after Reset), or null.
   const NmpcSolver* solver() const { return solver_.get(); }
 
+  /// Run and episode state (defined in the .cc; public only so that the
+  /// .cc's per-tick helper can name it).
+  struct Impl;
+
  private:
   void DoVisitParams(ParamVisitor& v) override;
   void DoConfigure(const LayerConfig& config) override;
@@ -113,7 +117,6 @@ class NmpcController final : public ExecutionLayer {
   JointTorques DoControl(const RobotState& x, const StrategyAction& theta) override;
   std::vector<SolveRecord> DoTakeSolveRecords() override;
 
-  struct Impl;
   std::unique_ptr<Impl> impl_;
   NmpcParams params_;
   std::unique_ptr<NmpcSolver> solver_;

@@ -331,10 +331,5 @@ Eigen::Vector3d NmpcSolver::PlannedForceW(int k, int leg) const {
   return plan_forces_W_[k][leg];
 }
 
-State NmpcSolver::PlannedState(int k) const {
-  TRACER_CHECK(k >= 0 && k <= nlp_.shape().num_stages);
-  if (k == 0) return plan_x0_;
-  return Eigen::Map<const State>(plan_.x.data() + CentroidalNlp::StateAfterStage(k - 1));
-}
 
 }  // namespace tracer::nmpc

@@ -17,6 +17,7 @@
 
 #include <Eigen/Core>
 
+#include "core/layers/messages.h"
 #include "plugins/execution/nmpc/centroidal_nlp.h"
 #include "plugins/execution/nmpc/ipopt_tnlp.h"
 
@@ -50,16 +51,13 @@ struct SolverOptions {
   std::string ldlt_library;       ///< path of libtracer_nmpc_ldlt.so; empty = next to this build
 };
 
-/// What one solve did (recorded as a SolveRecord by the controller).
-struct SolveOutcome {
-  int status = 0;               ///< Ipopt ApplicationReturnStatus
-  bool converged = false;       ///< Solve_Succeeded or Solved_To_Acceptable_Level
-  bool used_fallback = false;   ///< plan is the shifted previous solution
+/// What one solve did: the SolveRecord the controller records (status =
+/// Ipopt ApplicationReturnStatus; converged = Solve_Succeeded or
+/// Solved_To_Acceptable_Level; used_fallback = the plan is the shifted
+/// previous solution; cost and max-norm violation of the returned plan;
+/// t_s is set by the controller), plus what only the solver knows.
+struct SolveOutcome : SolveRecord {
   bool warm_started = false;
-  int iterations = 0;
-  double solve_time_ms = 0.0;   ///< wall clock, whole call
-  double cost = 0.0;            ///< NLP cost of the returned plan
-  double constraint_violation = 0.0;  ///< max-norm, of the returned plan
 };
 
 class NmpcSolver {
@@ -86,8 +84,6 @@ class NmpcSolver {
 
   /// World-frame force of `leg` over stage k of the current plan, N.
   Eigen::Vector3d PlannedForceW(int k, int leg) const;
-  /// Planned state at node k (k = 0 is the measured state of the last solve).
-  State PlannedState(int k) const;
   /// The primal-dual iterate of the current plan.
   const PrimalDual& plan() const { return plan_; }
 
