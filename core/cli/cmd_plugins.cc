@@ -42,6 +42,10 @@ void AddPluginsCommand(CLI::App& app, Action& action) {
             std::string range;
             if (q.contains("range")) range = fmt::format(" in [{}, {}]", q["range"][0].get<std::string>(),
                                                          q["range"][1].get<std::string>());
+            if (q.contains("choices")) {
+              range += " one of";
+              for (const auto& c : q["choices"]) range += " " + c.get<std::string>();
+            }
             fmt::print("    {:<22} {:<9} [{}] default {}{}  {}\n", q["name"].get<std::string>(),
                        q["type"].get<std::string>(), q["unit"].get<std::string>(), q["default"].dump(), range,
                        q["description"].get<std::string>());

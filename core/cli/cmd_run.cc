@@ -84,14 +84,18 @@ void AddRunCommand(CLI::App& app, Action& action) {
         };
       }
       const RunSummary s = RunSweep(spec, registry, opt);
-      fmt::print("{}: experiment {} '{}': {} trials, {} already stored, {} run, {} failed\n", opt.db.string(),
-                 s.experiment_id, spec.name, s.trials, s.skipped, s.ran, s.failed);
+      fmt::print("{}: experiment {} '{}': {} trials, {} already stored, {} run{}, {} failed\n", opt.db.string(),
+                 s.experiment_id, spec.name, s.trials, s.skipped, s.ran,
+                 s.rerun ? fmt::format(" ({} of them failed before)", s.rerun) : std::string(), s.failed);
+      if (s.unfinished > 0)
+        fmt::print(stderr, "{} of the {} trials are stored failed or timed out (tracer run --resume reruns them)\n",
+                   s.unfinished, s.trials);
       if (s.ran > 0)
         fmt::print("  wall {:.2f} s with {} workers; episodes {:.2f} s in total; writing records {:.3f} s "
                    "({:.2f} % of episode time)\n",
                    s.wall_time_s, opt.jobs, s.episode_wall_time_s, s.write_time_s,
                    100.0 * s.write_time_s / std::max(1e-9, s.episode_wall_time_s));
-      return s.failed > 0 ? 1 : 0;
+      return s.unfinished > 0 ? 1 : 0;
     };
   });
 }

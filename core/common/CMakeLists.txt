@@ -6,6 +6,7 @@ add_library(tracer_core SHARED
   sha256.cc
   param_list.cc
   json_params.cc
+  input_file.cc
   ../layers/layer.cc
   ../layers/messages.cc)
 add_library(tracer::core ALIAS tracer_core)

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "core/common/input_file.h"
 #include "core/common/param_list.h"
 
 namespace tracer {
@@ -152,6 +153,13 @@ void JsonParamReader::Visit(const ParamSpec& spec, std::string& value, const std
     std::string list;
     for (const auto& c : choices) list += (list.empty() ? "" : " | ") + ("\"" + c + "\"");
     return Issue(p, "one of " + list, DescribeJson(*j), DidYouMean(v, choices));
+  }
+  if (spec.file && !v.empty()) {
+    const std::filesystem::path path = std::filesystem::path(v).is_absolute() ? std::filesystem::path(v) : file_dir_ / v;
+    if (const std::string problem = InputFileProblem(path); !problem.empty())
+      return Issue(p, "a regular file of at most " + std::to_string(kMaxInputFileBytes >> 20) + " MiB",
+                   "'" + v + "' (" + path.string() + "): " + problem);
+    files_.push_back({p, path});
   }
   value = v;
 }

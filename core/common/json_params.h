@@ -3,6 +3,7 @@
 // keys, and unknown keys with a did-you-mean. Never throws on bad input;
 // every problem becomes a ValidationIssue so that all are reported at once.
 
+#include <filesystem>
 #include <set>
 #include <string>
 #include <vector>
@@ -44,6 +45,17 @@ class JsonParamReader final : public ParamVisitor {
   /// consumed. Call once after the visit.
   void ReportUnknownKeys();
 
+  /// File parameters (ParamSpec::file) resolve against `dir` and are
+  /// checked to be regular files under the size cap (InputFileProblem).
+  void ResolveFilesAgainst(std::filesystem::path dir) { file_dir_ = std::move(dir); }
+  /// A file parameter that was given: its JSON pointer and resolved path.
+  struct FileParam {
+    std::string pointer;
+    std::filesystem::path path;
+  };
+  /// The file parameters read so far, in visiting order.
+  const std::vector<FileParam>& files() const { return files_; }
+
  private:
   struct Frame {
     const nlohmann::json* object;  // null when absent
@@ -59,6 +71,8 @@ class JsonParamReader final : public ParamVisitor {
   void ReportUnknown(const Frame& f);
 
   std::string file_;
+  std::filesystem::path file_dir_;
+  std::vector<FileParam> files_;
   std::vector<ValidationIssue>* issues_;
   std::vector<Frame> stack_;
   std::vector<Frame> finished_;

@@ -29,7 +29,16 @@ struct ParamSpec {
   double min = -std::numeric_limits<double>::infinity();  ///< inclusive
   double max = std::numeric_limits<double>::infinity();   ///< inclusive
   bool required = false;    ///< must appear in the document
+  /// A string naming a file the layer reads, relative to the spec's folder:
+  /// the JSON reader checks that it is a regular file of at most
+  /// kMaxInputFileBytes (so a FIFO or a device never blocks validation), and
+  /// its contents are part of the experiment's identity (a changed file is
+  /// a changed experiment).
+  bool file = false;
 };
+
+/// Size cap of every file a spec references (robot, policy, command, model).
+inline constexpr std::uintmax_t kMaxInputFileBytes = 64ull << 20;
 
 class ParamVisitor;
 

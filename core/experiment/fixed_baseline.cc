@@ -27,6 +27,11 @@ json FixedBaselineSpec(const json& training_spec, const fs::path& policy) {
     condition["strategy"]["params"]["file"] = fs::absolute(policy).string();
   doc.erase("training");
   doc["name"] = doc.value("name", std::string("train")) + "_fixed_baseline";
+  // The rollouts are cached in a database under this spec; naming the
+  // policy's contents here keys the cache on them, so a retrained policy
+  // gets its own rollouts instead of resuming another policy's.
+  doc["description"] = "Balanced rollouts of the policy with sha256 " + Sha256FileHex(fs::absolute(policy)) +
+                       " on the training contexts (tracer baseline fixed)";
   doc["conditions"] = json::array({condition});
   return doc;
 }
@@ -65,7 +70,7 @@ FixedCommand DeriveFixedCommand(const FixedBaselineOptions& o, PluginRegistry& r
                 {"database", run.db.string()},
                 {"n_decisions", mean.n_decisions},
                 {"n_episodes", mean.n_episodes},
-                {"failed_episodes", s.failed},
+                {"failed_episodes", s.unfinished},
                 {"git_commit", TRACER_GIT_COMMIT}}}};
   std::ofstream(out.out) << out.file.dump(2) << "\n";
   return out;

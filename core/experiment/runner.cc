@@ -96,6 +96,9 @@ ExperimentIds StoreExperiment(ResultStore& store, const ExperimentSpec& spec, Pl
   e.tracer_version = TRACER_VERSION;
 #endif
   e.constants_json = ConstantsJson(spec);
+  e.identity_hash = spec.identity_hash;
+  std::vector<InputFileRecord> files;
+  for (const InputFile& f : spec.input_files) files.push_back({f.pointer, f.path.string(), f.sha256});
 
   std::vector<ParamRecord> params;
   std::set<std::string> used_plugins{spec.execution.plugin};
@@ -134,7 +137,31 @@ ExperimentIds StoreExperiment(ResultStore& store, const ExperimentSpec& spec, Pl
   for (const PluginDescriptor& d : registry.Loaded())
     if (used_plugins.count(d.name))
       plugins.push_back({d.name, ToString(d.layer), d.version, d.build_id, d.path.string(), d.sha256});
-  return store.InsertExperiment(e, plugins, conditions, contexts, params);
+  return store.InsertExperiment(e, plugins, conditions, contexts, params, files);
+}
+
+// A stored experiment of the same spec text must have read the same files
+// and plugins: resuming it with other inputs would mix two experiments
+// under one provenance. Empty when they agree, else what differs.
+std::vector<std::string> InputDifferences(const StoredInputs& stored, const ExperimentSpec& spec) {
+  std::vector<std::string> out;
+  std::map<std::string, const InputFileRecord*> by_pointer;
+  for (const InputFileRecord& f : stored.files) by_pointer[f.pointer] = &f;
+  for (const InputFile& f : spec.input_files) {
+    const auto it = by_pointer.find(f.pointer);
+    if (it == by_pointer.end()) out.push_back(f.pointer + " (" + f.path.string() + "): not among the stored inputs");
+    else if (it->second->sha256 != f.sha256)
+      out.push_back(f.pointer + " (" + f.path.string() + "): stored sha256 " + it->second->sha256.substr(0, 12) +
+                    ", now " + f.sha256.substr(0, 12));
+    if (it != by_pointer.end()) by_pointer.erase(it);
+  }
+  for (const auto& [pointer, f] : by_pointer) out.push_back(pointer + " (" + f->path + "): stored, no longer read");
+  for (const auto& [name, sha] : spec.plugin_sha256) {
+    const auto it = stored.plugin_sha256.find(name);
+    if (it != stored.plugin_sha256.end() && it->second != sha)
+      out.push_back("plugin '" + name + "': stored sha256 " + it->second.substr(0, 12) + ", now " + sha.substr(0, 12));
+  }
+  return out;
 }
 
 }  // namespace
@@ -173,7 +200,8 @@ class SweepWriter {
   // a trial it stored since the resume check is not run again.
   bool StillToRun(int i) {
     const Trial& t = trials_.at(static_cast<std::size_t>(i));
-    if (!store_.HasEpisode(ids_.experiment_id, ConditionId(t), ContextId(t), t.repeat)) return true;
+    if (!store_.HasEpisode(ids_.experiment_id, ConditionId(t), ContextId(t), t.repeat, /*finished_only=*/true))
+      return true;
     Skipped();
     return false;
   }
@@ -188,7 +216,7 @@ class SweepWriter {
     const auto write_start = Clock::now();
     std::int64_t written = 0;
     try {
-      written = store_.WriteEpisode(rec, ResultStore::IfStored::kSkip);
+      written = store_.WriteEpisode(rec, ResultStore::IfStored::kReplaceUnfinished);
     } catch (const StoreError& e) {
       // The transaction rolled back: nothing of this episode is stored and
       // every episode committed before is intact.
@@ -248,25 +276,38 @@ RunSummary RunSweep(const ExperimentSpec& spec, PluginRegistry& registry, const 
   if (!options.db.parent_path().empty()) fs::create_directories(options.db.parent_path());
   auto store = ResultStore::Open(options.db, ResultStore::Access::kReadWrite);
   std::optional<ExperimentIds> ids = store->FindExperiment(spec.hash);
-  std::set<std::tuple<std::int64_t, std::int64_t, int>> done;
+  std::map<ResultStore::EpisodeKey, EpisodeStatus> stored;
   if (ids) {
-    for (const auto& k : store->CompletedEpisodes(ids->experiment_id)) done.insert(k);
-    if (!done.empty() && !options.resume)
+    if (const auto diff = InputDifferences(store->InputsOf(ids->experiment_id), spec); !diff.empty()) {
+      std::string list;
+      for (const std::string& d : diff) list += "\n  " + d;
+      throw InputError(options.db.string() + ": holds experiment '" + spec.name + "' (spec " + spec.hash.substr(0, 12) +
+                       ") run with other inputs; continuing it would mix two experiments:" + list +
+                       "\nWrite to another --db, or restore the inputs it was run with.");
+    }
+    stored = store->StoredEpisodes(ids->experiment_id);
+    if (!stored.empty() && !options.resume)
       throw InputError(options.db.string() + ": already holds experiment '" + spec.name + "' (spec " +
-                       spec.hash.substr(0, 12) + ") with " + std::to_string(done.size()) +
-                       " stored episodes; pass --resume to continue it, or --db to write elsewhere");
+                       spec.hash.substr(0, 12) + ") with " + std::to_string(stored.size()) +
+                       " stored episodes; pass --resume to continue it (failed episodes are rerun), or --db to "
+                       "write elsewhere");
   } else {
     ids = StoreExperiment(*store, spec, registry);
   }
   summary.experiment_id = ids->experiment_id;
 
+  // Done episodes are kept; failed and timed-out ones are run again (same
+  // seeds) and replaced.
   std::deque<int> queue;
+  auto key_of = [&](const Trial& t) {
+    return std::make_tuple(ids->condition_id.at(spec.conditions[t.condition].name),
+                           ids->context_id.at(spec.contexts[t.context].name), t.repeat);
+  };
   for (std::size_t i = 0; i < trials.size(); ++i) {
-    const Trial& t = trials[i];
-    const auto key = std::make_tuple(ids->condition_id.at(spec.conditions[t.condition].name),
-                                     ids->context_id.at(spec.contexts[t.context].name), t.repeat);
-    if (done.count(key)) ++summary.skipped;
+    const auto it = stored.find(key_of(trials[i]));
+    if (it != stored.end() && it->second == EpisodeStatus::kDone) ++summary.skipped;
     else queue.push_back(static_cast<int>(i));
+    if (it != stored.end() && it->second != EpisodeStatus::kDone) ++summary.rerun;
   }
 
   const RobotModel robot = RobotModel::FromUrdfFile(spec.robot);
@@ -280,6 +321,13 @@ RunSummary RunSweep(const ExperimentSpec& spec, PluginRegistry& registry, const 
   RunTrials(registry, setting, inputs, std::move(queue), run, nullptr,
             [&](int i, TrialResult r) { writer.Write(i, std::move(r.record)); });
   summary.wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();
+  // The outcome of the run is the state of the database afterwards: a
+  // resumed shard whose episodes still fail is not a success.
+  const auto after = store->StoredEpisodes(ids->experiment_id);
+  for (const Trial& t : trials) {
+    const auto it = after.find(key_of(t));
+    if (it != after.end() && it->second != EpisodeStatus::kDone) ++summary.unfinished;
+  }
   return summary;
 }
 

@@ -46,7 +46,7 @@ struct RunProgress {
 struct RunOptions {
   std::filesystem::path db;
   int jobs = 1;                 ///< worker processes; 0 = run in this process (debugging)
-  bool resume = false;          ///< skip episodes already stored
+  bool resume = false;          ///< keep stored done episodes, rerun stored failed ones
   std::vector<std::string> conditions, contexts;  ///< subsets (empty = all)
   double episode_budget_s = 1800.0;  ///< per-episode wall-clock limit
   /// Shard contract (docs/scaling.md): run only trials whose index in the
@@ -62,7 +62,9 @@ struct RunSummary {
   int trials = 0;     ///< in the (filtered) spec
   int skipped = 0;    ///< already stored (resume)
   int ran = 0;
-  int failed = 0;     ///< status failed or timeout
+  int failed = 0;     ///< run by this invocation with status failed or timeout
+  int rerun = 0;      ///< stored failed/timed-out episodes run again (resume)
+  int unfinished = 0; ///< of the trials, stored with status failed or timeout at the end
   double wall_time_s = 0.0;          ///< whole sweep
   double episode_wall_time_s = 0.0;  ///< Σ of the episodes' own wall times (all workers)
   double write_time_s = 0.0;         ///< time the writer spent in database transactions

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "core/common/error.h"
+#include "core/common/input_file.h"
 #include "core/common/param_list.h"
 #include "core/common/sha256.h"
 #include "core/common/json_params.h"
@@ -63,6 +64,10 @@ class SpecParser {
   std::vector<ValidationIssue> issues_;
   std::unique_ptr<RobotModel> robot_;
   LayerConfig layer_config_;
+
+ public:
+  std::vector<InputFile> input_files_;
+  std::map<std::string, std::string> plugin_sha256_;
 };
 
 bool SpecParser::CheckName(const json& obj, const std::string& pointer, std::set<std::string>& seen,
@@ -121,7 +126,7 @@ PluginChoice SpecParser::ParsePluginChoice(const json* j, const std::string& poi
   if (choice.plugin.empty()) return choice;
 
   try {
-    registry_.Resolve(choice.plugin, layer, choice.path);
+    plugin_sha256_[choice.plugin] = registry_.Resolve(choice.plugin, layer, choice.path).sha256;
   } catch (const PluginError& e) {
     const auto names = registry_.NamesOf(layer);
     std::string expected = std::string("the name of an available ") + ToString(layer) + " plugin";
@@ -140,8 +145,10 @@ PluginChoice SpecParser::ParsePluginChoice(const json* j, const std::string& poi
     LayerPtr<Layer> instance = registry_.Create(choice.plugin);
     const std::size_t before = issues_.size();
     JsonParamReader reader(&choice.params, file_, pointer + "/params", &issues_);
+    reader.ResolveFilesAgainst(dir_);
     instance->VisitParams(reader);
     reader.ReportUnknownKeys();
+    for (const auto& f : reader.files()) input_files_.push_back({f.pointer, f.path, Sha256FileHex(f.path)});
     if (issues_.size() == before && robot_ != nullptr) {
       try {
         instance->Configure(layer_config_);
@@ -182,13 +189,21 @@ void SpecParser::Parse(const json& doc, ExperimentSpec& spec) {
   spec.metrics.VisitParams(top);
   top.EndGroup();
   top.ReportUnknownKeys();
+  // The name makes file names (results/<name>.sqlite) and job names.
+  if (!spec.name.empty() && !std::regex_match(spec.name, kNamePattern))
+    Issue("/name", "a name of letters, digits, '_', '-' or '.', starting with a letter or digit",
+          DescribeJson(json(spec.name)));
   if (!(spec.metrics.v_unsafe_mps > spec.metrics.v_db_mps))
     Issue("/metrics/v_unsafe_mps", "a value above metrics.v_db_mps", FormatReal(spec.metrics.v_unsafe_mps));
 
   // Robot first: plugins are configured against it.
   if (!robot.empty()) {
     spec.robot = dir_ / robot;
-    try {
+    if (const std::string problem = InputFileProblem(spec.robot); !problem.empty()) {
+      Issue("/robot", "a robot URDF: a regular file of at most " + std::to_string(kMaxInputFileBytes >> 20) + " MiB",
+            "'" + robot + "' (" + spec.robot.string() + "): " + problem);
+    } else try {
+      input_files_.push_back({"/robot", spec.robot, Sha256FileHex(spec.robot)});
       robot_ = std::make_unique<RobotModel>(RobotModel::FromUrdfFile(spec.robot));
       layer_config_.robot = robot_.get();
       layer_config_.dt_sim_s = spec.timing.dt_sim_s;
@@ -379,8 +394,11 @@ void ApplyOverrides(json& doc, const std::vector<std::string>& overrides, const 
 
 ExperimentSpec LoadSpec(const fs::path& file, const std::vector<std::string>& overrides, PluginRegistry& registry,
                         SpecKind kind) {
+  if (const std::string problem = InputFileProblem(file); !problem.empty())
+    throw InputError(file.string() + ": expected a spec file (JSON, a regular file of at most " +
+                     std::to_string(kMaxInputFileBytes >> 20) + " MiB), found " + problem);
   std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(file.string() + ": cannot read spec file (does it exist?)");
+  if (!in) throw InputError(file.string() + ": cannot read spec file");
   std::stringstream buf;
   buf << in.rdbuf();
   return LoadSpecText(buf.str(), file, overrides, registry, kind);
@@ -415,10 +433,21 @@ ExperimentSpec LoadSpecText(const std::string& text, const fs::path& file, const
   parser.Parse(doc, spec);
   for (auto& i : parser.issues()) issues.push_back(std::move(i));
   if (!issues.empty()) throw ValidationError(std::move(issues));
+  spec.input_files = std::move(parser.input_files_);
+  spec.plugin_sha256 = std::move(parser.plugin_sha256_);
+  spec.identity_hash = IdentityHash(spec);
   return spec;
 }
 
+std::string IdentityHash(const ExperimentSpec& spec) {
+  std::string text = spec.canonical_json;
+  for (const InputFile& f : spec.input_files) text += "\nfile " + f.pointer + " " + f.sha256;
+  for (const auto& [name, sha] : spec.plugin_sha256) text += "\nplugin " + name + " " + sha;
+  return Sha256Hex(text);
+}
+
 SpecKind DetectSpecKind(const fs::path& file) {
+  if (!InputFileProblem(file).empty()) return SpecKind::kExperiment;  // LoadSpec then reports it
   std::ifstream in(file);
   const json doc = json::parse(in, nullptr, /*allow_exceptions=*/false);
   return doc.is_object() && doc.contains("training") ? SpecKind::kTraining : SpecKind::kExperiment;

@@ -6,6 +6,7 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -40,6 +41,13 @@ struct ContextSpec {
   nlohmann::json json;  ///< the context's effective JSON (defaults merged)
 };
 
+/// A file the experiment reads, with the SHA-256 of its contents.
+struct InputFile {
+  std::string pointer;           ///< where the spec names it, e.g. "/conditions/1/strategy/params/file"
+  std::filesystem::path path;    ///< resolved against the spec's folder
+  std::string sha256;
+};
+
 struct ExperimentSpec {
   std::string file;                 ///< as given on the command line
   std::filesystem::path dir;        ///< folder relative paths resolve against
@@ -60,6 +68,15 @@ struct ExperimentSpec {
   std::vector<ConditionSpec> conditions;
   std::vector<ContextSpec> contexts;
   ConditionSpec training_layers;    ///< training specs only: the layers `tracer train` runs
+
+  /// What the experiment's results depend on besides the spec text: every
+  /// file it reads (the robot, each plugin's file parameters) and every
+  /// plugin shared object (name -> SHA-256), in spec order.
+  std::vector<InputFile> input_files;
+  std::map<std::string, std::string> plugin_sha256;
+  /// SHA-256 over the spec text, the input files' hashes and the plugins'
+  /// hashes: two runs with the same identity read the same inputs.
+  std::string identity_hash;
 
   /// The four plugin choices of a condition with the spec's Execution.
   LayerChoices LayersOf(const ConditionSpec& c) const { return {c.objective, c.interaction, c.strategy, execution}; }
@@ -91,6 +108,10 @@ ExperimentSpec LoadSpec(const std::filesystem::path& file, const std::vector<std
 ExperimentSpec LoadSpecText(const std::string& text, const std::filesystem::path& file,
                             const std::vector<std::string>& overrides, PluginRegistry& registry,
                             SpecKind kind = SpecKind::kExperiment);
+
+/// SHA-256 of the spec text with the hashes of its input files (by JSON
+/// pointer) and plugins (by name): ExperimentSpec::identity_hash.
+std::string IdentityHash(const ExperimentSpec& spec);
 
 /// kTraining when the file's top-level object has a "training" key, else
 /// kExperiment (also for unreadable files: LoadSpec then reports the problem).

@@ -46,15 +46,23 @@ std::vector<fs::path> PluginRegistry::DefaultSearchPath() {
     while (std::getline(ss, item, ':'))
       if (!item.empty()) path.emplace_back(item);
   }
-#ifdef TRACER_BUILD_PLUGIN_DIR
-  path.emplace_back(TRACER_BUILD_PLUGIN_DIR);
-#endif
-#ifdef TRACER_INSTALL_PLUGIN_DIR
-  // The install prefix is found from the running executable (<prefix>/bin/x),
-  // so an installed tree stays relocatable.
+  // Then the executable's own plugin folder, one of two: an installed tracer
+  // (<prefix>/bin/tracer, found from the running executable so an installed
+  // tree stays relocatable) uses <prefix>/lib/tracer/plugins; only a tracer
+  // without one (the build tree's) uses the build folder. So an installed
+  // tracer never picks up a source tree's build, and the two never both
+  // offer the same plugin.
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) path.push_back(exe.parent_path().parent_path() / TRACER_INSTALL_PLUGIN_DIR);
+#ifdef TRACER_INSTALL_PLUGIN_DIR
+  const fs::path installed = exe.parent_path().parent_path() / TRACER_INSTALL_PLUGIN_DIR;
+  if (!ec && fs::is_directory(installed, ec)) {
+    path.push_back(installed);
+    return path;
+  }
+#endif
+#ifdef TRACER_BUILD_PLUGIN_DIR
+  path.emplace_back(TRACER_BUILD_PLUGIN_DIR);
 #endif
   return path;
 }
@@ -104,9 +112,11 @@ const PluginDescriptor& PluginRegistry::LoadFile(const fs::path& file_in) {
   if (info->n_benches > 0 && info->benches == nullptr)
     throw PluginError(Field(file, "benches", "a table of n_benches entries", "null"));
   const std::string name = info->name;
-  if (auto it = by_name_.find(name); it != by_name_.end())
+  if (auto it = by_name_.find(name); it != by_name_.end()) {
+    duplicates_.emplace(name, std::make_pair(it->second->descriptor.path, file));
     throw PluginError(Field(file, "name", "a name not already registered",
                             "'" + name + "', already loaded from " + it->second->descriptor.path.string()));
+  }
 
   entry->info = info;
   entry->descriptor.name = name;
@@ -120,31 +130,40 @@ const PluginDescriptor& PluginRegistry::LoadFile(const fs::path& file_in) {
   return entry->descriptor;
 }
 
+namespace {
+
+// Every tracer_<name>.so in `dir`, sorted (a deterministic order).
+std::vector<fs::path> PluginFiles(const fs::path& dir) {
+  std::vector<fs::path> files;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return files;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string fname = e.path().filename().string();
+    if (e.is_regular_file() && fname.rfind("tracer_", 0) == 0 && e.path().extension() == ".so")
+      files.push_back(e.path());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+std::string TwoFiles(const std::string& name, const fs::path& a, const fs::path& b) {
+  return "plugin '" + name + "' is offered by two files, " + a.string() + " and " + b.string() +
+         ": remove one, or change TRACER_PLUGIN_PATH so that only one is on the search path";
+}
+
+}  // namespace
+
 std::vector<std::string> PluginRegistry::DiscoverAll() {
   std::vector<std::string> problems;
-  std::map<std::string, fs::path> earlier_folder;  // name -> folder it came from
-  for (const fs::path& dir : search_path_) {
-    std::error_code ec;
-    if (!fs::is_directory(dir, ec)) continue;
-    std::vector<fs::path> files;
-    for (const auto& e : fs::directory_iterator(dir, ec)) {
-      const std::string fname = e.path().filename().string();
-      if (e.is_regular_file() && fname.rfind("tracer_", 0) == 0 && e.path().extension() == ".so")
-        files.push_back(e.path());
-    }
-    std::sort(files.begin(), files.end());  // deterministic order
-    for (const fs::path& f : files) {
-      // Shadowed by a higher-priority folder: the same file name was already taken.
-      const std::string stem = f.stem().string().substr(7);
-      if (auto it = earlier_folder.find(stem); it != earlier_folder.end() && it->second != dir) continue;
+  for (const fs::path& dir : search_path_)
+    for (const fs::path& f : PluginFiles(dir)) {
       try {
-        const PluginDescriptor& d = LoadFile(f);
-        earlier_folder[d.name] = dir;
+        LoadFile(f);
       } catch (const PluginError& e) {
         problems.emplace_back(e.what());
       }
     }
-  }
+  for (const auto& [name, files] : duplicates_) problems.push_back(TwoFiles(name, files.first, files.second));
   return problems;
 }
 
@@ -157,23 +176,31 @@ const PluginDescriptor& PluginRegistry::Resolve(const std::string& name, LayerKi
     found = &LoadFile(*explicit_path);
     if (found->name != name)
       throw PluginError(Field(found->path, "name", "'" + name + "' (as named in the spec)", "'" + found->name + "'"));
-  } else if (auto it = by_name_.find(name); it != by_name_.end()) {
-    found = &it->second->descriptor;
   } else {
+    if (auto d = duplicates_.find(name); d != duplicates_.end())
+      throw PluginError(TwoFiles(name, d->second.first, d->second.second));
+    // Every file of that name on the search path: two are an error, not a
+    // silent precedence.
+    std::vector<fs::path> candidates;
     for (const fs::path& dir : search_path_) {
       const fs::path candidate = dir / ("tracer_" + name + ".so");
       std::error_code ec;
       if (fs::exists(candidate, ec)) {
-        found = &LoadFile(candidate);
-        break;
+        const fs::path c = fs::weakly_canonical(candidate, ec);
+        if (std::find(candidates.begin(), candidates.end(), c) == candidates.end()) candidates.push_back(c);
       }
     }
-    if (found == nullptr) {
+    if (candidates.size() > 1) throw PluginError(TwoFiles(name, candidates[0], candidates[1]));
+    if (auto it = by_name_.find(name); it != by_name_.end()) {
+      found = &it->second->descriptor;
+    } else if (!candidates.empty()) {
+      found = &LoadFile(candidates[0]);
+    } else {
       std::ostringstream os;
       os << "no " << ToString(layer) << " plugin named '" << name << "' (looked for tracer_" << name
          << ".so in:";
       for (const auto& d : search_path_) os << " " << d.string();
-      os << ")";
+      os << "; folders in TRACER_PLUGIN_PATH, colon-separated, are searched first)";
       throw PluginError(os.str());
     }
   }

@@ -36,9 +36,9 @@ using LayerPtr = std::unique_ptr<T, std::function<void(Layer*)>>;
 
 class PluginRegistry {
  public:
-  /// Default search path, highest priority first: each entry of
-  /// $TRACER_PLUGIN_PATH (colon-separated), the build tree's plugin folder,
-  /// then the install prefix's plugin folder.
+  /// Default search path: each entry of $TRACER_PLUGIN_PATH (colon-
+  /// separated), then the executable's own plugin folder: the install
+  /// prefix's when the executable is installed, else the build tree's.
   static std::vector<std::filesystem::path> DefaultSearchPath();
 
   explicit PluginRegistry(std::vector<std::filesystem::path> search_path = DefaultSearchPath());
@@ -51,17 +51,17 @@ class PluginRegistry {
   /// expected and actual. Loading the same file twice is a no-op.
   const PluginDescriptor& LoadFile(const std::filesystem::path& file);
 
-  /// Loads every `tracer_*.so` in the search path. A name found in an earlier
-  /// (higher-priority) folder shadows the same name later; the same name
-  /// twice in one folder is an error. Returns the problems found (one
-  /// message per broken file) instead of throwing, so one bad file does not
-  /// hide the others.
+  /// Loads every `tracer_*.so` in the search path. Returns the problems
+  /// found (one message per broken file, and one per plugin name offered by
+  /// two files, which Resolve then refuses) instead of throwing, so one bad
+  /// file does not hide the others.
   std::vector<std::string> DiscoverAll();
 
-  /// Finds a plugin by name and layer: already loaded, else `explicit_path`
-  /// when given, else `tracer_<name>.so` along the search path. Throws
-  /// PluginError when not found (listing the folders searched) or when the
-  /// plugin is of another layer.
+  /// Finds a plugin by name and layer: `explicit_path` when given, else
+  /// `tracer_<name>.so` on the search path (or already loaded). Throws
+  /// PluginError when not found (listing the folders searched and naming
+  /// TRACER_PLUGIN_PATH), when two files on the search path offer the name,
+  /// or when the plugin is of another layer.
   const PluginDescriptor& Resolve(const std::string& name, LayerKind layer,
                                   const std::optional<std::filesystem::path>& explicit_path = std::nullopt);
 
@@ -99,6 +99,8 @@ class PluginRegistry {
   std::vector<std::filesystem::path> search_path_;
   std::map<std::string, std::shared_ptr<Entry>> by_name_;
   std::map<std::filesystem::path, std::string> name_by_path_;
+  /// Names offered by two files on the search path (first two seen).
+  std::map<std::string, std::pair<std::filesystem::path, std::filesystem::path>> duplicates_;
 };
 
 }  // namespace tracer

@@ -244,7 +244,8 @@ std::optional<ExperimentIds> ResultStore::FindExperiment(const std::string& spec
 ExperimentIds ResultStore::InsertExperiment(const ExperimentRecord& e, const std::vector<PluginRecord>& plugins,
                                             const std::vector<ConditionRecord>& conditions,
                                             const std::vector<ContextRecord>& contexts,
-                                            const std::vector<ParamRecord>& params) {
+                                            const std::vector<ParamRecord>& params,
+                                            const std::vector<InputFileRecord>& input_files) {
   Transaction tx(*c_);
   // Another run of the same spec on this database may have stored it since
   // the caller's FindExperiment: under the write lock, reuse its rows.
@@ -257,12 +258,21 @@ ExperimentIds ResultStore::InsertExperiment(const ExperimentRecord& e, const std
   {
     Statement s = c_->Prepare(
         "INSERT INTO experiment (name, spec_file, spec_json, spec_hash, overrides_json, seed, git_commit, "
-        "tracer_version, constants_json, created_utc) VALUES (?,?,?,?,?,?,?,?,?,?)");
+        "tracer_version, constants_json, created_utc, identity_hash) VALUES (?,?,?,?,?,?,?,?,?,?,?)");
     s.Bind(1, e.name).Bind(2, e.spec_file).Bind(3, e.spec_json).Bind(4, e.spec_hash).Bind(5, e.overrides_json);
     s.Bind(6, e.seed).Bind(7, e.git_commit).Bind(8, e.tracer_version).Bind(9, e.constants_json);
     s.Bind(10, UtcNowIso8601());
+    if (e.identity_hash.empty()) s.BindNull(11);
+    else s.Bind(11, e.identity_hash);
     s.Run();
     ids.experiment_id = c_->LastInsertRowId();
+  }
+  {
+    Statement s = c_->Prepare("INSERT INTO input_file (experiment_id, pointer, path, sha256) VALUES (?,?,?,?)");
+    for (const InputFileRecord& f : input_files) {
+      s.Bind(1, ids.experiment_id).Bind(2, f.pointer).Bind(3, f.path).Bind(4, f.sha256);
+      s.Run();
+    }
   }
   {
     Statement s = c_->Prepare(
@@ -306,22 +316,43 @@ ExperimentIds ResultStore::InsertExperiment(const ExperimentRecord& e, const std
   return ids;
 }
 
-std::vector<std::tuple<std::int64_t, std::int64_t, int>> ResultStore::CompletedEpisodes(std::int64_t experiment_id) {
-  std::vector<std::tuple<std::int64_t, std::int64_t, int>> out;
+std::map<ResultStore::EpisodeKey, EpisodeStatus> ResultStore::StoredEpisodes(std::int64_t experiment_id) {
+  std::map<EpisodeKey, EpisodeStatus> out;
   Statement s = c_->Prepare(
-      "SELECT condition_id, context_id, repeat_index FROM episode WHERE experiment_id = ? ORDER BY episode_id");
+      "SELECT condition_id, context_id, repeat_index, status FROM episode WHERE experiment_id = ? ORDER BY episode_id");
   s.Bind(1, experiment_id);
   while (s.Step())
-    out.emplace_back(s.Int("condition_id"), s.Int("context_id"), static_cast<int>(s.Int("repeat_index")));
+    out[{s.Int("condition_id"), s.Int("context_id"), static_cast<int>(s.Int("repeat_index"))}] =
+        ParseEpisodeStatus(s.Text("status"));
   return out;
 }
 
 bool ResultStore::HasEpisode(std::int64_t experiment_id, std::int64_t condition_id, std::int64_t context_id,
-                             int repeat_index) {
+                             int repeat_index, bool finished_only) {
   Statement s = c_->Prepare(
-      "SELECT 1 FROM episode WHERE experiment_id = ? AND condition_id = ? AND context_id = ? AND repeat_index = ?");
+      std::string("SELECT 1 FROM episode WHERE experiment_id = ? AND condition_id = ? AND context_id = ? AND "
+                  "repeat_index = ?") +
+      (finished_only ? " AND status = 'done'" : ""));
   s.Bind(1, experiment_id).Bind(2, condition_id).Bind(3, context_id).Bind(4, repeat_index);
   return s.Step();
+}
+
+StoredInputs ResultStore::InputsOf(std::int64_t experiment_id) {
+  StoredInputs in;
+  {
+    Statement s = c_->Prepare("SELECT coalesce(identity_hash, '') AS identity_hash FROM experiment WHERE experiment_id = ?");
+    s.Bind(1, experiment_id);
+    if (s.Step()) in.identity_hash = s.Text("identity_hash");
+  }
+  {
+    Statement s = c_->Prepare("SELECT pointer, path, sha256 FROM input_file WHERE experiment_id = ? ORDER BY rowid");
+    s.Bind(1, experiment_id);
+    while (s.Step()) in.files.push_back({s.Text("pointer"), s.Text("path"), s.Text("sha256")});
+  }
+  Statement s = c_->Prepare("SELECT name, sha256 FROM plugin WHERE experiment_id = ?");
+  s.Bind(1, experiment_id);
+  while (s.Step()) in.plugin_sha256[s.Text("name")] = s.Text("sha256");
+  return in;
 }
 
 std::int64_t ResultStore::WriteEpisode(const EpisodeRecord& ep, IfStored if_stored) {
@@ -330,6 +361,15 @@ std::int64_t ResultStore::WriteEpisode(const EpisodeRecord& ep, IfStored if_stor
   if (if_stored == IfStored::kSkip &&
       HasEpisode(ep.experiment_id, ep.condition_id, ep.context_id, ep.repeat_index))
     return 0;  // tx rolls back: nothing written
+  if (if_stored == IfStored::kReplaceUnfinished) {
+    if (HasEpisode(ep.experiment_id, ep.condition_id, ep.context_id, ep.repeat_index, /*finished_only=*/true)) return 0;
+    // The unfinished episode and (cascade) its decision, solver and metric
+    // rows go in the transaction that writes their replacement.
+    Statement d = c_->Prepare(
+        "DELETE FROM episode WHERE experiment_id = ? AND condition_id = ? AND context_id = ? AND repeat_index = ?");
+    d.Bind(1, ep.experiment_id).Bind(2, ep.condition_id).Bind(3, ep.context_id).Bind(4, ep.repeat_index);
+    d.Run();
+  }
   const EpisodeResult& r = ep.result;
   std::int64_t id = 0;
   {
@@ -451,102 +491,6 @@ void ResultStore::WriteTrainingIteration(std::int64_t run_id, const TrainingIter
     s.Run();
   }
   tx.Commit();
-}
-
-std::pair<std::string, int> ResultStore::MergeShard(const fs::path& shard, const std::string& expected_hash) {
-  const std::string p = shard.string();
-  std::string hash;
-  {
-    // Opening read-only runs every check Open does (not SQLite, foreign, newer schema).
-    auto in = ResultStore::Open(shard, Access::kReadOnly);
-    if (in->schema_version() != schema_version_)
-      throw StoreError(p + ": expected schema version " + std::to_string(schema_version_) + ", found " +
-                       std::to_string(in->schema_version()));
-    const QueryResult x = in->Query("SELECT spec_hash FROM experiment");
-    if (x.rows.size() != 1)
-      throw StoreError(p + ": expected a shard holding exactly one experiment, found " + std::to_string(x.rows.size()));
-    hash = std::get<std::string>(x.rows[0][0]);
-    if (!expected_hash.empty() && hash != expected_hash)
-      throw StoreError(p + ": expected a shard of spec " + expected_hash.substr(0, 12) + ", found spec " +
-                       hash.substr(0, 12) + " (shards of different specs cannot be merged)");
-  }
-  {
-    Statement a = c_->Prepare("ATTACH DATABASE ? AS shard");
-    a.Bind(1, p);
-    a.Run();
-  }
-  int added = 0;
-  try {
-    Transaction tx(*c_);
-    const bool have = [&] {
-      Statement s = c_->Prepare("SELECT count(*) AS n FROM experiment WHERE spec_hash = ?");
-      s.Bind(1, hash);
-      s.Step();
-      return s.Int("n") > 0;
-    }();
-    if (!have) {
-      c_->Exec(
-          "INSERT INTO experiment (name, spec_file, spec_json, spec_hash, overrides_json, seed, git_commit, "
-          "tracer_version, constants_json, created_utc) SELECT name, spec_file, spec_json, spec_hash, overrides_json, "
-          "seed, git_commit, tracer_version, constants_json, created_utc FROM shard.experiment");
-      const std::string new_id = "(SELECT experiment_id FROM main.experiment WHERE spec_hash = (SELECT spec_hash FROM shard.experiment))";
-      c_->Exec("INSERT INTO plugin (experiment_id, name, layer, version, build_id, path, sha256) SELECT " + new_id +
-               ", name, layer, version, build_id, path, sha256 FROM shard.plugin ORDER BY plugin_id");
-      c_->Exec("INSERT INTO condition (experiment_id, name, objective_plugin, interaction_plugin, strategy_plugin, "
-               "eta_m, eta_s, eta_e, spec_json) SELECT " + new_id +
-               ", name, objective_plugin, interaction_plugin, strategy_plugin, eta_m, eta_s, eta_e, spec_json FROM "
-               "shard.condition ORDER BY condition_id");
-      c_->Exec("INSERT INTO context (experiment_id, name, terrain_type, terrain_seed, friction, payload_kg, spec_json) "
-               "SELECT " + new_id + ", name, terrain_type, terrain_seed, friction, payload_kg, spec_json FROM "
-               "shard.context ORDER BY context_id");
-      c_->Exec("INSERT INTO param (experiment_id, scope, name, value_json, unit) SELECT " + new_id +
-               ", scope, name, value_json, unit FROM shard.param");
-    }
-    // Episode ids keep their trial index under the new experiment id
-    // (DeterministicEpisodeId), so a merged database equals a single run.
-    c_->Exec(R"SQL(
-      CREATE TEMP TABLE episode_map AS
-      SELECT se.episode_id AS old_id,
-             mx.experiment_id * 10000000 + (se.episode_id - sx.experiment_id * 10000000) AS new_id,
-             mx.experiment_id AS experiment_id, mk.condition_id AS condition_id, mc.context_id AS context_id
-      FROM shard.episode se
-      JOIN shard.experiment sx ON sx.experiment_id = se.experiment_id
-      JOIN main.experiment mx ON mx.spec_hash = sx.spec_hash
-      JOIN shard.condition sk ON sk.condition_id = se.condition_id
-      JOIN main.condition mk ON mk.experiment_id = mx.experiment_id AND mk.name = sk.name
-      JOIN shard.context sc ON sc.context_id = se.context_id
-      JOIN main.context mc ON mc.experiment_id = mx.experiment_id AND mc.name = sc.name
-      WHERE NOT EXISTS (SELECT 1 FROM main.episode me WHERE me.experiment_id = mx.experiment_id
-                        AND me.condition_id = mk.condition_id AND me.context_id = mc.context_id
-                        AND me.repeat_index = se.repeat_index))SQL");
-    c_->Exec(R"SQL(
-      INSERT INTO main.episode SELECT m.new_id, m.experiment_id, m.condition_id, m.context_id, e.repeat_index, e.seed,
-        e.status, e.outcome, e.success, e.completion_time_s, e.roll_rms_rad, e.pitch_rms_rad, e.energy_J, e.n_decisions,
-        e.n_solves, e.n_solve_failures, e.solve_time_median_ms, e.failure_reason, e.wall_time_s, e.finished_utc,
-        e.attitude_rms_rad, e.slip_m
-      FROM shard.episode e JOIN episode_map m ON m.old_id = e.episode_id ORDER BY m.new_id)SQL");
-    added = static_cast<int>(c_->QueryInt("SELECT changes()"));
-    c_->Exec("INSERT INTO main.decision SELECT m.new_id, d.step, d.t_s, d.beta_m, d.beta_s, d.beta_e, d.v_x_mps, "
-             "d.omega_z_radps, d.body_height_m, d.swing_height_m, d.gait_period_s, d.duty_factor, d.c_m, d.c_s, d.c_e, "
-             "d.c_aux, d.c_posture, d.c_traction, d.reward, d.base_x_m, d.base_y_m, d.base_yaw_rad, d.roll_rad, "
-             "d.pitch_rad, d.goal_distance_m FROM shard.decision d JOIN episode_map m ON m.old_id = d.episode_id");
-    c_->Exec("INSERT INTO main.solver_stat SELECT m.new_id, s.seq, s.t_s, s.status, s.converged, s.used_fallback, "
-             "s.iterations, s.solve_time_ms, s.cost, s.constraint_violation FROM shard.solver_stat s JOIN episode_map m "
-             "ON m.old_id = s.episode_id");
-    c_->Exec("INSERT INTO main.metric SELECT m.new_id, x.name, x.value, x.unit FROM shard.metric x JOIN episode_map m "
-             "ON m.old_id = x.episode_id");
-    c_->Exec("DROP TABLE episode_map");
-    tx.Commit();
-  } catch (...) {
-    try {
-      c_->Exec("DROP TABLE IF EXISTS temp.episode_map");
-      c_->Exec("DETACH DATABASE shard");
-    } catch (...) {
-    }
-    throw;
-  }
-  c_->Exec("DETACH DATABASE shard");
-  return {hash, added};
 }
 
 QueryResult ResultStore::Query(const std::string& sql, const std::map<std::string, SqlValue>& params) {

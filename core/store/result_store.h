@@ -33,6 +33,19 @@ struct ExperimentRecord {
   std::string git_commit;
   std::string tracer_version;
   std::string constants_json;  ///< fixed constants (metrics etc.) in force
+  std::string identity_hash;   ///< spec text + input files + plugins (ExperimentSpec::identity_hash)
+};
+
+/// A file the experiment read, with the SHA-256 of its contents.
+struct InputFileRecord {
+  std::string pointer, path, sha256;
+};
+
+/// What an experiment's results depend on besides the spec text, as stored.
+struct StoredInputs {
+  std::string identity_hash;  ///< empty for experiments stored before schema v5
+  std::vector<InputFileRecord> files;
+  std::map<std::string, std::string> plugin_sha256;  ///< plugin name -> SHA-256
 };
 
 struct PluginRecord {
@@ -111,21 +124,29 @@ class ResultStore {
   ExperimentIds InsertExperiment(const ExperimentRecord& e, const std::vector<PluginRecord>& plugins,
                                  const std::vector<ConditionRecord>& conditions,
                                  const std::vector<ContextRecord>& contexts,
-                                 const std::vector<ParamRecord>& params);
+                                 const std::vector<ParamRecord>& params,
+                                 const std::vector<InputFileRecord>& input_files = {});
 
-  /// (condition_id, context_id, repeat_index) of every stored episode.
-  std::vector<std::tuple<std::int64_t, std::int64_t, int>> CompletedEpisodes(std::int64_t experiment_id);
+  /// The identity, input files and plugin hashes stored with an experiment.
+  StoredInputs InputsOf(std::int64_t experiment_id);
+
+  /// (condition_id, context_id, repeat_index) -> status of every stored episode.
+  using EpisodeKey = std::tuple<std::int64_t, std::int64_t, int>;
+  std::map<EpisodeKey, EpisodeStatus> StoredEpisodes(std::int64_t experiment_id);
 
   /// Writes the episode and all its rows in one transaction; returns its id.
-  /// An episode already stored (same experiment, condition, context and
-  /// repeat) is a StoreError with kFail; with kSkip nothing is written and 0
-  /// is returned (two runs writing one database at once each skip what the
-  /// other stored; episodes are deterministic, so the rows are the same).
-  enum class IfStored { kFail, kSkip };
+  /// For an episode already stored (same experiment, condition, context and
+  /// repeat): kFail is a StoreError; kSkip writes nothing and returns 0 (two
+  /// runs writing one database at once each skip what the other stored;
+  /// episodes are deterministic, so the rows are the same);
+  /// kReplaceUnfinished replaces a stored failed or timed-out episode and
+  /// all its rows (in the same transaction) and skips a done one.
+  enum class IfStored { kFail, kSkip, kReplaceUnfinished };
   std::int64_t WriteEpisode(const EpisodeRecord& episode, IfStored if_stored = IfStored::kFail);
 
-  /// True when that episode is stored.
-  bool HasEpisode(std::int64_t experiment_id, std::int64_t condition_id, std::int64_t context_id, int repeat_index);
+  /// True when that episode is stored (with `finished_only`: with status done).
+  bool HasEpisode(std::int64_t experiment_id, std::int64_t condition_id, std::int64_t context_id, int repeat_index,
+                  bool finished_only = false);
 
   /// MeanAction over the episodes of `experiment_id` whose status is done.
   MeanAction MeanActionOfFinishedEpisodes(std::int64_t experiment_id);

@@ -313,10 +313,25 @@ LEFT JOIN solver_stat s ON s.episode_id = e.episode_id
 GROUP BY e.episode_id;
 )SQL";
 
+// Schema v5: an experiment's identity by content — the hash of its spec
+// text, every file it reads and every plugin — and the files themselves, so
+// that --resume can refuse inputs that changed.
+constexpr std::string_view kV5 = R"SQL(
+ALTER TABLE experiment ADD COLUMN identity_hash TEXT CHECK (identity_hash IS NULL OR length(identity_hash) = 64);
+
+CREATE TABLE input_file (
+  experiment_id  INTEGER NOT NULL REFERENCES experiment(experiment_id) ON DELETE CASCADE,
+  pointer        TEXT NOT NULL,
+  path           TEXT NOT NULL,
+  sha256         TEXT NOT NULL CHECK (length(sha256) = 64),
+  PRIMARY KEY (experiment_id, pointer)
+) STRICT;
+)SQL";
+
 }  // namespace
 
 const std::vector<Migration>& Migrations() {
-  static const std::vector<Migration> kAll = {{1, kV1}, {2, kV2}, {3, kV3}, {4, kV4}};
+  static const std::vector<Migration> kAll = {{1, kV1}, {2, kV2}, {3, kV3}, {4, kV4}, {5, kV5}};
   return kAll;
 }
 

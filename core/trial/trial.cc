@@ -17,6 +17,7 @@ LayerPtr<T> BuildLayer(PluginRegistry& registry, const PluginChoice& choice, con
   LayerPtr<T> layer = registry.CreateAs<T>(choice.plugin);
   std::vector<ValidationIssue> issues;
   JsonParamReader reader(&choice.params, "", choice.pointer + "/params", &issues);
+  reader.ResolveFilesAgainst(config.spec_dir);
   layer->VisitParams(reader);
   reader.ReportUnknownKeys();
   if (!issues.empty()) throw ValidationError(std::move(issues));

@@ -36,3 +36,6 @@ add_dependencies(shipped_artifacts_test tracer_plugin_anchor tracer_plugin_none 
 tracer_add_test(golden_rows_test SOURCES golden_rows_test.cc LIBS tracer_experiment)
 add_dependencies(golden_rows_test tracer_plugin_anchor tracer_plugin_none tracer_plugin_constant tracer_plugin_policy tracer_plugin_identity
   tracer_plugin_nmpc)
+
+tracer_add_test(identity_test SOURCES identity_test.cc LIBS tracer_experiment)
+add_dependencies(identity_test tracer_plugin_anchor tracer_plugin_none tracer_plugin_constant tracer_plugin_joint_pd)

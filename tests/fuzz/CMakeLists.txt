@@ -1,7 +1,24 @@
-# libFuzzer targets (docs/reliability.md, "Fuzzing"). Built only with
-# -DTRACER_FUZZ=ON, which needs clang (the top-level CMakeLists.txt adds
-# -fsanitize=fuzzer-no-link,address,undefined to everything).
+# libFuzzer targets (docs/reliability.md, "Fuzzing"). The fuzzers are built
+# only with -DTRACER_FUZZ=ON, which needs clang (the top-level CMakeLists.txt
+# adds -fsanitize=fuzzer-no-link,address,undefined to everything). Without it
+# the same targets are linked to a plain driver that replays the seed corpus
+# once, as an ordinary test on any compiler.
+set(_spec_seeds ${CMAKE_SOURCE_DIR}/experiments ${CMAKE_SOURCE_DIR}/tests/fixtures/specs
+  ${CMAKE_CURRENT_SOURCE_DIR}/seeds/spec)
+set(_policy_seeds ${CMAKE_SOURCE_DIR}/experiments/policies ${CMAKE_SOURCE_DIR}/tests/fixtures/policies
+  ${CMAKE_CURRENT_SOURCE_DIR}/seeds/policy)
 if(NOT TRACER_FUZZ)
+  foreach(t spec_parser policy_parser)
+    add_executable(fuzz_${t}_replay fuzz_${t}.cc replay_main.cc)
+    target_compile_definitions(fuzz_${t}_replay PRIVATE TRACER_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+      TRACER_PLUGIN_DIR="${TRACER_PLUGIN_OUTPUT_DIR}")
+  endforeach()
+  target_link_libraries(fuzz_spec_parser_replay PRIVATE tracer_training)
+  target_link_libraries(fuzz_policy_parser_replay PRIVATE tracer_learning)
+  add_dependencies(fuzz_spec_parser_replay tracer_plugin_anchor tracer_plugin_none tracer_plugin_constant
+    tracer_plugin_policy tracer_plugin_identity tracer_plugin_joint_pd)
+  add_test(NAME FuzzCorpusReplay.SpecParser COMMAND fuzz_spec_parser_replay ${_spec_seeds})
+  add_test(NAME FuzzCorpusReplay.PolicyParser COMMAND fuzz_policy_parser_replay ${_policy_seeds})
   return()
 endif()
 
@@ -21,10 +38,6 @@ add_dependencies(fuzz_spec_parser tracer_plugin_anchor tracer_plugin_none tracer
 
 # Seed corpora: the shipped specs and policies (read-only: libFuzzer writes
 # new inputs into the first folder given, a scratch folder in the build tree).
-set(_spec_seeds ${CMAKE_SOURCE_DIR}/experiments ${CMAKE_SOURCE_DIR}/tests/fixtures/specs
-  ${CMAKE_CURRENT_SOURCE_DIR}/seeds/spec)
-set(_policy_seeds ${CMAKE_SOURCE_DIR}/experiments/policies ${CMAKE_SOURCE_DIR}/tests/fixtures/policies
-  ${CMAKE_CURRENT_SOURCE_DIR}/seeds/policy)
 string(REPLACE ";" " " _spec_seeds_txt "${_spec_seeds}")
 string(REPLACE ";" " " _policy_seeds_txt "${_policy_seeds}")
 file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz/corpus/spec_parser ${CMAKE_BINARY_DIR}/fuzz/corpus/policy_parser)

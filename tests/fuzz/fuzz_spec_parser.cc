@@ -9,17 +9,22 @@
 // Contract checked: bad input raises InputError (or a subclass) and nothing
 // else; anything else that escapes, and every sanitizer report, is a finding.
 //
-// Filesystem: the document is never written to disk. So that mutations
-// cannot make the parser read arbitrary files (a /dev/zero "robot" would
-// hang it) or dlopen arbitrary libraries, after the overrides are applied
-// every "path" member (explicit plugin file) is removed and every "robot"
-// or "file" string is replaced by the file of that base name in one of the
-// repository's fixture folders, or by a missing file there. So the
-// filesystem read is limited to those folders and the plugin folder.
+// Filesystem: the document is never written to disk. File references stay
+// file references, but confined to a scratch folder made at start-up: every
+// "robot", "file" and "path" string keeps only its base name and resolves
+// inside that folder, which holds valid robots and policies, a FIFO, a
+// directory, a link to /dev/zero, a sparse file above the 64 MiB cap, a
+// text file named like a plugin and nothing else. So mutations exercise the
+// regular-file and size checks (a FIFO must be refused, not block) without
+// reading or loading anything outside the folder and the plugin folder.
 #include <cstddef>
 #include <cstdint>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -40,24 +45,43 @@ const fs::path kSource = TRACER_SOURCE_DIR;
 // Relative paths in the document resolve against this (never read) file's folder.
 const fs::path kLabel = kSource / "tests/fixtures/specs/fuzz_input.json";
 
-fs::path Allowed(const std::string& value) {
-  static const std::vector<fs::path> kDirs = {kSource / "experiments/robots", kSource / "experiments/policies",
-                                              kSource / "tests/fixtures/robots", kSource / "tests/fixtures/policies"};
-  const fs::path name = fs::path(value).filename();
-  if (!name.empty() && name != "." && name != "..") {
-    for (const fs::path& d : kDirs) {
-      std::error_code ec;
-      if (fs::is_regular_file(d / name, ec)) return d / name;
+// The scratch folder of file references (see the top of the file).
+const fs::path& Scratch() {
+  static const fs::path dir = [] {
+    const fs::path d = fs::temp_directory_path() / ("tracer_fuzz_files_" + std::to_string(::getpid()));
+    fs::create_directories(d / "a_directory");
+    for (const char* f : {"experiments/robots/go2.urdf", "experiments/robots/aliengo.urdf",
+                          "experiments/policies/go2_hl.json", "experiments/policies/fixed_command.json",
+                          "tests/fixtures/robots/broken.urdf"})
+      fs::copy_file(kSource / f, d / fs::path(f).filename(), fs::copy_options::overwrite_existing);
+    ::mkfifo((d / "a_fifo").c_str(), 0600);
+    fs::create_symlink("/dev/zero", d / "dev_zero");
+    {
+      std::ofstream big(d / "too_big.json");
+      big.seekp((65ll << 20), std::ios::beg);  // sparse: no disk used
+      big << '}';
     }
-  }
-  return kSource / "tests/fixtures/robots/no_such_file";
+    std::ofstream(d / "tracer_fake.so") << "not a shared object\n";
+    std::atexit([] {
+      std::error_code ec;
+      fs::remove_all(Scratch(), ec);
+    });
+    return d;
+  }();
+  return dir;
+}
+
+fs::path Confined(const std::string& value) {
+  const fs::path name = fs::path(value).filename();
+  if (name.empty() || name == "." || name == "..") return Scratch() / "no_such_file";
+  return Scratch() / name;
 }
 
 void Confine(json& j) {
   if (j.is_object()) {
-    j.erase("path");
     for (auto& [key, value] : j.items()) {
-      if ((key == "robot" || key == "file") && value.is_string()) value = Allowed(value.get<std::string>()).string();
+      if ((key == "robot" || key == "file" || key == "path") && value.is_string())
+        value = Confined(value.get<std::string>()).string();
       else Confine(value);
     }
   } else if (j.is_array()) {

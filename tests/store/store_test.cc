@@ -88,7 +88,9 @@ TEST_F(StoreTest, WritesEpisodeWithAllRowsAndViews) {
   const QueryResult dec = s->Query("SELECT step, c_m FROM v_decision ORDER BY step");
   ASSERT_EQ(dec.rows.size(), 2u);
   EXPECT_DOUBLE_EQ(std::get<double>(dec.rows[1][1]), 0.25);
-  EXPECT_EQ(s->CompletedEpisodes(ids.experiment_id).size(), 1u);
+  const auto stored = s->StoredEpisodes(ids.experiment_id);
+  ASSERT_EQ(stored.size(), 1u);
+  EXPECT_EQ(stored.begin()->second, EpisodeStatus::kDone);
   EXPECT_EQ(s->Info().experiments.at(0).decisions, 2);
 }
 

@@ -34,7 +34,8 @@ class ConstantStrategy final : public StrategyLayer {
             duty_factor_);
     v.Visit({.name = "file", .unit = "",
              .description = "JSON with v_x_mps, omega_z_radps, body_height_m (e.g. `tracer baseline fixed`); "
-                            "overrides those three params when set"},
+                            "overrides those three params when set",
+             .file = true},
             file_, {});
   }
 

@@ -27,7 +27,8 @@ class PolicyStrategy final : public StrategyLayer, public learning::TrainableStr
  private:
   void DoVisitParams(ParamVisitor& v) override {
     v.Visit({.name = "file", .unit = "",
-             .description = "policy file (JSON), relative to the spec; required except in a training spec"},
+             .description = "policy file (JSON), relative to the spec; required except in a training spec",
+             .file = true},
             file_, {});
   }
   void DoConfigure(const LayerConfig& config) override {
