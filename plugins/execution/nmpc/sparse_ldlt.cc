@@ -95,6 +95,62 @@ void SubtractScaled(double a, const double* __restrict x, double* __restrict y, 
   for (int i = 0; i < n; ++i) y[i] -= a * x[i];
 }
 
+// How the nodes of one pattern split into primal and dual, and where their
+// diagonal entries are: the first step of a symbolic analysis.
+struct NodeSplit {
+  std::vector<int> diag_entry;    // node -> value index of its diagonal
+  std::vector<int> primal_index;  // node -> index among the primals, or -1
+  std::vector<int> dual_index;    // node -> index among the duals, or -1
+  int n_primal = 0;
+};
+
+// The off-diagonal structure by block, in dual and primal indices.
+struct BlockEntries {
+  std::vector<std::vector<std::pair<int, int>>> couplings;  // per primal: (dual index, value index)
+  std::vector<std::array<int, 3>> dd_entries;               // dual i, dual j, value index
+};
+
+// Adjacency lists (without self loops) of S = K_DD − K_DP H⁻¹ K_PD over the
+// dual indices: the dual-dual entries, and every pair of duals coupled to a
+// common primal (eliminating that primal fills their entry).
+std::vector<std::vector<int>> SchurGraph(int n_dual, const BlockEntries& blocks) {
+  std::vector<std::vector<int>> adj(n_dual);
+  for (const auto& t : blocks.dd_entries)
+    if (t[0] != t[1]) {
+      adj[t[0]].push_back(t[1]);
+      adj[t[1]].push_back(t[0]);
+    }
+  for (const auto& c : blocks.couplings)
+    for (const auto& a : c)
+      for (const auto& b : c)
+        if (a.first != b.first) adj[a.first].push_back(b.first);
+  for (auto& l : adj) {
+    std::sort(l.begin(), l.end());
+    l.erase(std::unique(l.begin(), l.end()), l.end());
+  }
+  return adj;
+}
+
+// Two candidate orders of the dual nodes (order[position] = dual index); keep
+// the one whose column envelope costs fewer flops. (1) By the first primal
+// each multiplier touches: a problem written stage by stage (as this NMPC
+// is) then interleaves each stage's multipliers, which makes S block-banded.
+// (2) Reverse Cuthill-McKee on S's graph, for problems ordered otherwise.
+// `no_primal` sorts the duals coupled to no primal last.
+std::vector<int> DualOrder(const std::vector<std::vector<int>>& adj, const BlockEntries& blocks, int no_primal) {
+  const int n_dual = static_cast<int>(adj.size());
+  const int n_primal = static_cast<int>(blocks.couplings.size());
+  std::vector<int> first_primal(n_dual, no_primal);
+  for (int j = 0; j < n_primal; ++j)
+    for (const auto& c : blocks.couplings[j]) first_primal[c.first] = std::min(first_primal[c.first], j);
+  std::vector<int> by_stage(n_dual);
+  std::iota(by_stage.begin(), by_stage.end(), 0);
+  std::stable_sort(by_stage.begin(), by_stage.end(),
+                   [&](int a, int b) { return first_primal[a] < first_primal[b]; });
+  std::vector<int> rcm = ReverseCuthillMcKee(adj);
+  return ColumnEnvelopeFlops(adj, by_stage) <= ColumnEnvelopeFlops(adj, rcm) ? std::move(by_stage) : std::move(rcm);
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------------------
@@ -130,23 +186,46 @@ struct SparseLdlt::SchurStructure {
   bool Build(int n, const int* cp, const int* ri, const double* values) {
     col_ptr.assign(cp, cp + n + 1);
     row_idx.assign(ri, ri + cp[n]);
-    std::vector<int> diag_entry(n, -1);
+    NodeSplit split;
+    if (!SplitNodes(n, cp, ri, values, &split)) return false;
+    BlockEntries blocks;
+    if (!SplitEntries(n, cp, ri, split, &blocks)) return false;
+    // Pattern of S = K_DD − K_DP H⁻¹ K_PD and an envelope-reducing order.
+    const std::vector<std::vector<int>> adj = SchurGraph(n_dual, blocks);
+    const std::vector<int> order = DualOrder(adj, blocks, n);
+    std::vector<int> pos(n_dual);
+    for (int k = 0; k < n_dual; ++k) pos[order[k]] = k;
+    LayOutEnvelope(adj, order, pos);
+    IndexPrimals(n, split, pos, &blocks.couplings);
+    IndexDualEntries(blocks.dd_entries, pos);
+    return true;
+  }
+
+  // Classifies the nodes by the sign of their diagonal (> 0: primal). False
+  // when a diagonal entry is missing or no node is dual.
+  bool SplitNodes(int n, const int* cp, const int* ri, const double* values, NodeSplit* s) {
+    s->diag_entry.assign(n, -1);
     for (int j = 0; j < n; ++j)
       for (int e = cp[j]; e < cp[j + 1]; ++e)
-        if (ri[e] == j) diag_entry[j] = e;
+        if (ri[e] == j) s->diag_entry[j] = e;
     primal.assign(n, 0);
     for (int j = 0; j < n; ++j) {
-      if (diag_entry[j] < 0) return false;
-      primal[j] = values[diag_entry[j]] > 0.0;
+      if (s->diag_entry[j] < 0) return false;
+      primal[j] = values[s->diag_entry[j]] > 0.0;
     }
-    std::vector<int> primal_index(n, -1), dual_index(n, -1);
-    int n_primal = 0;
+    s->primal_index.assign(n, -1);
+    s->dual_index.assign(n, -1);
+    s->n_primal = 0;
     n_dual = 0;
-    for (int j = 0; j < n; ++j) (primal[j] ? primal_index[j] = n_primal++ : dual_index[j] = n_dual++);
-    if (n_dual == 0) return false;
+    for (int j = 0; j < n; ++j) (primal[j] ? s->primal_index[j] = s->n_primal++ : s->dual_index[j] = n_dual++);
+    return n_dual > 0;
+  }
 
-    std::vector<std::vector<std::pair<int, int>>> couplings(n_primal);  // (dual index, value index)
-    std::vector<std::array<int, 3>> dd_entries;                          // dual i, dual j, value index
+  // Sorts the entries into primal-dual couplings and dual-dual entries. False
+  // when the primal block is not diagonal: then eliminating the primals
+  // first is no longer a division by each primal's pivot.
+  bool SplitEntries(int n, const int* cp, const int* ri, const NodeSplit& s, BlockEntries* b) const {
+    b->couplings.resize(s.n_primal);
     for (int j = 0; j < n; ++j)
       for (int e = cp[j]; e < cp[j + 1]; ++e) {
         const int i = ri[e];
@@ -154,47 +233,18 @@ struct SparseLdlt::SchurStructure {
           if (i != j) return false;  // non-diagonal primal block
         } else if (primal[i] != primal[j]) {
           const int p = primal[i] ? i : j, d = primal[i] ? j : i;
-          couplings[primal_index[p]].push_back({dual_index[d], e});
+          b->couplings[s.primal_index[p]].push_back({s.dual_index[d], e});
         } else {
-          dd_entries.push_back({dual_index[i], dual_index[j], e});
+          b->dd_entries.push_back({s.dual_index[i], s.dual_index[j], e});
         }
       }
+    return true;
+  }
 
-    // Pattern of S = K_DD − K_DP H⁻¹ K_PD and an envelope-reducing order.
-    std::vector<std::vector<int>> adj(n_dual);
-    for (const auto& t : dd_entries)
-      if (t[0] != t[1]) {
-        adj[t[0]].push_back(t[1]);
-        adj[t[1]].push_back(t[0]);
-      }
-    for (const auto& c : couplings)
-      for (const auto& a : c)
-        for (const auto& b : c)
-          if (a.first != b.first) adj[a.first].push_back(b.first);
-    for (auto& l : adj) {
-      std::sort(l.begin(), l.end());
-      l.erase(std::unique(l.begin(), l.end()), l.end());
-    }
-    // Two candidate orders of the dual nodes; keep the one whose column
-    // envelope costs fewer flops. (1) By the first primal each multiplier
-    // touches: a problem written stage by stage (as this NMPC is) then
-    // interleaves each stage's multipliers, which makes S block-banded. (2)
-    // Reverse Cuthill-McKee on S's graph, for problems ordered otherwise.
-    std::vector<int> first_primal(n_dual, n);
-    for (int j = 0; j < n_primal; ++j)
-      for (const auto& c : couplings[j]) first_primal[c.first] = std::min(first_primal[c.first], j);
-    std::vector<int> by_stage(n_dual);
-    std::iota(by_stage.begin(), by_stage.end(), 0);
-    std::stable_sort(by_stage.begin(), by_stage.end(),
-                     [&](int a, int b) { return first_primal[a] < first_primal[b]; });
-    std::vector<int> rcm = ReverseCuthillMcKee(adj);
-    const std::vector<int> order =
-        ColumnEnvelopeFlops(adj, by_stage) <= ColumnEnvelopeFlops(adj, rcm) ? std::move(by_stage) : std::move(rcm);
-    std::vector<int> pos(n_dual);
-    for (int k = 0; k < n_dual; ++k) pos[order[k]] = k;
-
-    // Column envelope, closed under fill: last[j] = max(last row of S's
-    // column j, last[j − 1]).
+  // Column envelope of S in the order `order` (pos its inverse), closed under
+  // fill: last[j] = max(last row of S's column j, last[j − 1]).
+  void LayOutEnvelope(const std::vector<std::vector<int>>& adj, const std::vector<int>& order,
+                      const std::vector<int>& pos) {
     last.resize(n_dual);
     for (int j = 0; j < n_dual; ++j) {
       int l = j;
@@ -205,10 +255,16 @@ struct SparseLdlt::SchurStructure {
     col_start[0] = 0;
     for (int j = 0; j < n_dual; ++j) col_start[j + 1] = col_start[j] + (last[j] - j + 1);
     envelope = col_start[n_dual];
+  }
 
+  // The node of every envelope position, and each primal's node, diagonal
+  // and couplings, the latter by decreasing position as Factorize's
+  // elimination needs them (it then only touches lower entries).
+  void IndexPrimals(int n, const NodeSplit& s, const std::vector<int>& pos,
+                    std::vector<std::vector<std::pair<int, int>>>* couplings) {
     dual_node.assign(n_dual, -1);
     for (int j = 0; j < n; ++j)
-      if (!primal[j]) dual_node[pos[dual_index[j]]] = j;
+      if (!primal[j]) dual_node[pos[s.dual_index[j]]] = j;
     primal_node.clear();
     primal_diag.clear();
     coupling_begin.assign(1, 0);
@@ -218,8 +274,8 @@ struct SparseLdlt::SchurStructure {
     for (int j = 0; j < n; ++j) {
       if (!primal[j]) continue;
       primal_node.push_back(j);
-      primal_diag.push_back(diag_entry[j]);
-      auto& c = couplings[primal_index[j]];
+      primal_diag.push_back(s.diag_entry[j]);
+      auto& c = (*couplings)[s.primal_index[j]];
       std::sort(c.begin(), c.end(), [&](const auto& a, const auto& b) { return pos[a.first] > pos[b.first]; });
       for (const auto& e : c) {
         const int p = pos[e.first];
@@ -229,6 +285,10 @@ struct SparseLdlt::SchurStructure {
       }
       coupling_begin.push_back(static_cast<int>(coupling_pos.size()));
     }
+  }
+
+  // Envelope index of every dual-dual entry (in the lower triangle).
+  void IndexDualEntries(const std::vector<std::array<int, 3>>& dd_entries, const std::vector<int>& pos) {
     dd_index.clear();
     dd_val.clear();
     for (const auto& t : dd_entries) {
@@ -236,7 +296,6 @@ struct SparseLdlt::SchurStructure {
       dd_index.push_back(Index(std::max(a, b), std::min(a, b)));
       dd_val.push_back(t[2]);
     }
-    return true;
   }
 
   bool SameKey(int n, const int* cp, const int* ri, const double* values) const {
