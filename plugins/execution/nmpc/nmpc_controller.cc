@@ -25,6 +25,131 @@ Eigen::Vector3d TangentAlong(const Eigen::Vector3d& n, double heading_rad) {
   return t.normalized();
 }
 
+// DoVisitParams in its groups, one function each. The visiting order is the
+// order of `tracer plugins` and of the stored param rows: keep it. The last
+// four groups are sub-objects (BeginGroup) so that their JSON paths nest.
+
+// The periodic gait and the swing apex used when Θ does not set them.
+void VisitGaitParams(ParamVisitor& v, NmpcParams& p) {
+  v.Visit({.name = "gait", .unit = "", .description = "periodic gait"}, p.gait, {"trot", "pace", "crawl"});
+  v.Visit({.name = "gait_period_s", .unit = "s", .description = "cycle when Θ has none; 0 = the gait's nominal",
+           .min = 0.0, .max = 2.0},
+          p.gait_period_s);
+  v.Visit({.name = "duty_factor", .unit = "1", .description = "stance fraction when Θ has none; 0 = nominal",
+           .min = 0.0, .max = 0.95},
+          p.duty_factor);
+  v.Visit({.name = "swing_height_m", .unit = "m", .description = "swing apex when Θ has none", .min = 0.0, .max = 0.2},
+          p.swing_height_m);
+}
+
+// How often the NMPC re-solves and how far and how finely it looks ahead.
+void VisitHorizonParams(ParamVisitor& v, NmpcParams& p) {
+  v.Visit({.name = "mpc_rate_hz", .unit = "Hz", .description = "NMPC re-solve rate", .min = 10.0, .max = 500.0},
+          p.mpc_rate_hz);
+  v.Visit({.name = "horizon_stages", .unit = "1", .description = "NMPC stages N (horizon N·stage_dt_s)", .min = 2,
+           .max = 50},
+          p.horizon_stages);
+  v.Visit({.name = "stage_dt_s", .unit = "s", .description = "NMPC node spacing", .min = 0.005, .max = 0.05},
+          p.stage_dt_s);
+}
+
+// The contact-force bounds: the friction pyramid and the normal-force cap,
+// the latter in robot weights, hence the payload that adds to the weight.
+void VisitContactParams(ParamVisitor& v, NmpcParams& p) {
+  v.Visit({.name = "friction_coefficient", .unit = "1", .description = "μ of the friction pyramid (upper bound)",
+           .min = 0.05, .max = 2.0},
+          p.friction_coefficient);
+  v.Visit({.name = "friction_safety", .unit = "1",
+           .description = "μ is at most this fraction of the context's friction", .min = 0.1, .max = 1.0},
+          p.friction_safety);
+  v.Visit({.name = "max_normal_force_factor", .unit = "1", .description = "f_max per foot in robot weights",
+           .min = 0.2, .max = 5.0},
+          p.max_normal_force_factor);
+  v.Visit({.name = "use_context_payload", .unit = "", .description = "add the context's payload to the model mass"},
+          p.use_context_payload);
+}
+
+void VisitCostWeights(ParamVisitor& v, CostWeights& w) {
+  v.BeginGroup("weights", "NMPC cost weights, 1/unit² of each tracked quantity");
+  v.Visit({.name = "position_xy", .unit = "1/m^2", .description = "drift from the commanded path", .min = 1e-6, .max = 1e6},
+          w.position_xy);
+  v.Visit({.name = "height", .unit = "1/m^2", .description = "trunk height", .min = 1e-6, .max = 1e6}, w.height);
+  v.Visit({.name = "velocity_xy", .unit = "1/(m/s)^2", .description = "horizontal velocity", .min = 1e-6, .max = 1e6},
+          w.velocity_xy);
+  v.Visit({.name = "velocity_z", .unit = "1/(m/s)^2", .description = "vertical velocity", .min = 1e-6, .max = 1e6},
+          w.velocity_z);
+  v.Visit({.name = "roll_pitch", .unit = "1/rad^2", .description = "level posture", .min = 1e-6, .max = 1e6},
+          w.roll_pitch);
+  v.Visit({.name = "yaw", .unit = "1/rad^2", .description = "heading along the yaw-rate command", .min = 1e-6, .max = 1e6},
+          w.yaw);
+  v.Visit({.name = "angular_rate_xy", .unit = "1/(rad/s)^2", .description = "roll and pitch rates", .min = 1e-6,
+           .max = 1e6},
+          w.angular_rate_xy);
+  v.Visit({.name = "yaw_rate", .unit = "1/(rad/s)^2", .description = "yaw-rate tracking", .min = 1e-6, .max = 1e6},
+          w.yaw_rate);
+  v.Visit({.name = "force", .unit = "1", .description = "force coefficients about the static split (body weights)",
+           .min = 1e-6, .max = 1e6},
+          w.force);
+  v.Visit({.name = "terminal_factor", .unit = "1", .description = "state weights at the last node ×", .min = 1.0,
+           .max = 100.0},
+          w.terminal_factor);
+  v.EndGroup();
+}
+
+void VisitFootholdParams(ParamVisitor& v, FootholdParams& f) {
+  v.BeginGroup("foothold", "Raibert + capture-point foothold heuristic");
+  v.Visit({.name = "capture_gain", .unit = "1", .description = "× √(h/g) on the velocity error", .min = 0.0, .max = 3.0},
+          f.capture_gain);
+  v.Visit({.name = "max_capture_offset_m", .unit = "m", .description = "clip of the capture-point term", .min = 0.0,
+           .max = 0.3},
+          f.max_capture_offset_m);
+  v.Visit({.name = "max_step_offset_m", .unit = "m", .description = "clip of the offset from the hip", .min = 0.0,
+           .max = 0.5},
+          f.max_step_offset_m);
+  v.EndGroup();
+}
+
+void VisitSwingGains(ParamVisitor& v, SwingGains& s) {
+  v.BeginGroup("swing", "swing-leg task-space control");
+  v.Visit({.name = "kp_Npm", .unit = "N/m", .description = "stiffness", .min = 0.0, .max = 1e5}, s.kp_Npm);
+  v.Visit({.name = "kd_Nspm", .unit = "N·s/m", .description = "damping", .min = 0.0, .max = 1e4}, s.kd_Nspm);
+  v.Visit({.name = "feedforward_mass_kg", .unit = "kg", .description = "acceleration feed-forward mass", .min = 0.0,
+           .max = 5.0},
+          s.feedforward_mass_kg);
+  v.EndGroup();
+}
+
+void VisitSolverParams(ParamVisitor& v, NmpcParams& p) {
+  v.BeginGroup("solver", "Ipopt and its linear solver");
+  v.Visit({.name = "linear_solver", .unit = "", .description = "KKT solver: this plugin's LDLᵀ or Ipopt's MUMPS"},
+          p.linear_solver, {"ldlt", "mumps"});
+  v.Visit({.name = "swing_leg_forces", .unit = "",
+           .description = "swing legs: zero force map (constant structure) or bounds at zero"},
+          p.swing_leg_forces, {"zero_force_map", "bounded_at_zero"});
+  v.Visit({.name = "max_iterations", .unit = "1", .description = "Ipopt iterations per solve", .min = 1, .max = 500},
+          p.max_iterations);
+  v.Visit({.name = "tolerance", .unit = "1", .description = "Ipopt tol", .min = 1e-10, .max = 1.0}, p.tolerance);
+  v.Visit({.name = "mu_init", .unit = "1", .description = "initial barrier parameter of warm starts", .min = 1e-10,
+           .max = 1.0},
+          p.mu_init);
+  v.Visit({.name = "max_solve_time_ms", .unit = "ms",
+           .description = "wall-clock hang guard per solve (a tight one makes results load-dependent)", .min = 0.1,
+           .max = 1e5},
+          p.max_solve_time_ms);
+  v.Visit({.name = "warm_start", .unit = "", .description = "warm-start from the shifted previous solution"},
+          p.warm_start);
+  v.Visit({.name = "warm_start_rollout", .unit = "",
+           .description = "warm start re-simulates the shifted forces from the new state (dynamics-feasible)"},
+          p.warm_start_rollout);
+  v.Visit({.name = "ldlt_library", .unit = "",
+           .description = "path of libtracer_nmpc_ldlt.so; empty = the build's or next to the plugin"},
+          p.ldlt_library, {});
+  v.Visit({.name = "tune_allocator", .unit = "",
+           .description = "keep glibc from returning heap to the kernel between solves (process-wide)"},
+          p.tune_allocator);
+  v.EndGroup();
+}
+
 }  // namespace
 
 RigidBodyInertia SrbInertiaLumpedAtHips(const RobotModel& model) {
@@ -131,107 +256,13 @@ NmpcController::~NmpcController() = default;
 
 void NmpcController::DoVisitParams(ParamVisitor& v) {
   NmpcParams& p = params_;
-  v.Visit({.name = "gait", .unit = "", .description = "periodic gait"}, p.gait, {"trot", "pace", "crawl"});
-  v.Visit({.name = "gait_period_s", .unit = "s", .description = "cycle when Θ has none; 0 = the gait's nominal",
-           .min = 0.0, .max = 2.0},
-          p.gait_period_s);
-  v.Visit({.name = "duty_factor", .unit = "1", .description = "stance fraction when Θ has none; 0 = nominal",
-           .min = 0.0, .max = 0.95},
-          p.duty_factor);
-  v.Visit({.name = "swing_height_m", .unit = "m", .description = "swing apex when Θ has none", .min = 0.0, .max = 0.2},
-          p.swing_height_m);
-  v.Visit({.name = "mpc_rate_hz", .unit = "Hz", .description = "NMPC re-solve rate", .min = 10.0, .max = 500.0},
-          p.mpc_rate_hz);
-  v.Visit({.name = "horizon_stages", .unit = "1", .description = "NMPC stages N (horizon N·stage_dt_s)", .min = 2,
-           .max = 50},
-          p.horizon_stages);
-  v.Visit({.name = "stage_dt_s", .unit = "s", .description = "NMPC node spacing", .min = 0.005, .max = 0.05},
-          p.stage_dt_s);
-  v.Visit({.name = "friction_coefficient", .unit = "1", .description = "μ of the friction pyramid (upper bound)",
-           .min = 0.05, .max = 2.0},
-          p.friction_coefficient);
-  v.Visit({.name = "friction_safety", .unit = "1",
-           .description = "μ is at most this fraction of the context's friction", .min = 0.1, .max = 1.0},
-          p.friction_safety);
-  v.Visit({.name = "max_normal_force_factor", .unit = "1", .description = "f_max per foot in robot weights",
-           .min = 0.2, .max = 5.0},
-          p.max_normal_force_factor);
-  v.Visit({.name = "use_context_payload", .unit = "", .description = "add the context's payload to the model mass"},
-          p.use_context_payload);
-
-  v.BeginGroup("weights", "NMPC cost weights, 1/unit² of each tracked quantity");
-  CostWeights& w = p.weights;
-  v.Visit({.name = "position_xy", .unit = "1/m^2", .description = "drift from the commanded path", .min = 1e-6, .max = 1e6},
-          w.position_xy);
-  v.Visit({.name = "height", .unit = "1/m^2", .description = "trunk height", .min = 1e-6, .max = 1e6}, w.height);
-  v.Visit({.name = "velocity_xy", .unit = "1/(m/s)^2", .description = "horizontal velocity", .min = 1e-6, .max = 1e6},
-          w.velocity_xy);
-  v.Visit({.name = "velocity_z", .unit = "1/(m/s)^2", .description = "vertical velocity", .min = 1e-6, .max = 1e6},
-          w.velocity_z);
-  v.Visit({.name = "roll_pitch", .unit = "1/rad^2", .description = "level posture", .min = 1e-6, .max = 1e6},
-          w.roll_pitch);
-  v.Visit({.name = "yaw", .unit = "1/rad^2", .description = "heading along the yaw-rate command", .min = 1e-6, .max = 1e6},
-          w.yaw);
-  v.Visit({.name = "angular_rate_xy", .unit = "1/(rad/s)^2", .description = "roll and pitch rates", .min = 1e-6,
-           .max = 1e6},
-          w.angular_rate_xy);
-  v.Visit({.name = "yaw_rate", .unit = "1/(rad/s)^2", .description = "yaw-rate tracking", .min = 1e-6, .max = 1e6},
-          w.yaw_rate);
-  v.Visit({.name = "force", .unit = "1", .description = "force coefficients about the static split (body weights)",
-           .min = 1e-6, .max = 1e6},
-          w.force);
-  v.Visit({.name = "terminal_factor", .unit = "1", .description = "state weights at the last node ×", .min = 1.0,
-           .max = 100.0},
-          w.terminal_factor);
-  v.EndGroup();
-
-  v.BeginGroup("foothold", "Raibert + capture-point foothold heuristic");
-  v.Visit({.name = "capture_gain", .unit = "1", .description = "× √(h/g) on the velocity error", .min = 0.0, .max = 3.0},
-          p.foothold.capture_gain);
-  v.Visit({.name = "max_capture_offset_m", .unit = "m", .description = "clip of the capture-point term", .min = 0.0,
-           .max = 0.3},
-          p.foothold.max_capture_offset_m);
-  v.Visit({.name = "max_step_offset_m", .unit = "m", .description = "clip of the offset from the hip", .min = 0.0,
-           .max = 0.5},
-          p.foothold.max_step_offset_m);
-  v.EndGroup();
-
-  v.BeginGroup("swing", "swing-leg task-space control");
-  v.Visit({.name = "kp_Npm", .unit = "N/m", .description = "stiffness", .min = 0.0, .max = 1e5}, p.swing.kp_Npm);
-  v.Visit({.name = "kd_Nspm", .unit = "N·s/m", .description = "damping", .min = 0.0, .max = 1e4}, p.swing.kd_Nspm);
-  v.Visit({.name = "feedforward_mass_kg", .unit = "kg", .description = "acceleration feed-forward mass", .min = 0.0,
-           .max = 5.0},
-          p.swing.feedforward_mass_kg);
-  v.EndGroup();
-
-  v.BeginGroup("solver", "Ipopt and its linear solver");
-  v.Visit({.name = "linear_solver", .unit = "", .description = "KKT solver: this plugin's LDLᵀ or Ipopt's MUMPS"},
-          p.linear_solver, {"ldlt", "mumps"});
-  v.Visit({.name = "swing_leg_forces", .unit = "",
-           .description = "swing legs: zero force map (constant structure) or bounds at zero"},
-          p.swing_leg_forces, {"zero_force_map", "bounded_at_zero"});
-  v.Visit({.name = "max_iterations", .unit = "1", .description = "Ipopt iterations per solve", .min = 1, .max = 500},
-          p.max_iterations);
-  v.Visit({.name = "tolerance", .unit = "1", .description = "Ipopt tol", .min = 1e-10, .max = 1.0}, p.tolerance);
-  v.Visit({.name = "mu_init", .unit = "1", .description = "initial barrier parameter of warm starts", .min = 1e-10,
-           .max = 1.0},
-          p.mu_init);
-  v.Visit({.name = "max_solve_time_ms", .unit = "ms",
-           .description = "wall-clock hang guard per solve (a tight one makes results load-dependent)", .min = 0.1,
-           .max = 1e5},
-          p.max_solve_time_ms);
-  v.Visit({.name = "warm_start", .unit = "", .description = "warm-start from the shifted previous solution"},
-          p.warm_start);
-  v.Visit({.name = "warm_start_rollout", .unit = "",
-           .description = "warm start re-simulates the shifted forces from the new state (dynamics-feasible)"},
-          p.warm_start_rollout);
-  v.Visit({.name = "ldlt_library", .unit = "",
-           .description = "path of libtracer_nmpc_ldlt.so; empty = the build's or next to the plugin"},
-          p.ldlt_library, {});
-  v.Visit({.name = "tune_allocator", .unit = "",
-           .description = "keep glibc from returning heap to the kernel between solves (process-wide)"},
-          p.tune_allocator);
-  v.EndGroup();
+  VisitGaitParams(v, p);
+  VisitHorizonParams(v, p);
+  VisitContactParams(v, p);
+  VisitCostWeights(v, p.weights);
+  VisitFootholdParams(v, p.foothold);
+  VisitSwingGains(v, p.swing);
+  VisitSolverParams(v, p);
 }
 
 void NmpcController::DoConfigure(const LayerConfig& config) {
