@@ -4,6 +4,7 @@
 add_library(tracer_sim STATIC
   bullet_scene.cc
   world.cc
+  world_scene.cc
   terrain_probe.cc
   sim_bench.cc)
 add_library(tracer::sim ALIAS tracer_sim)

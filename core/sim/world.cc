@@ -5,51 +5,25 @@
 #include <sstream>
 
 #include <BulletDynamics/Featherstone/btMultiBody.h>
-#include <BulletDynamics/Featherstone/btMultiBodyJointLimitConstraint.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 
 #include "core/common/check.h"
 #include "core/common/error.h"
-#include "core/model/portable_random.h"
 #include "core/model/rotation.h"
 #include "core/sim/bullet_scene.h"
+#include "core/sim/world_impl.h"
 
 namespace tracer {
 
+using sim_internal::FootContactSum;
 using sim_internal::ToBt;
 using sim_internal::ToEigen;
 
 namespace {
 
-// Box and cylinder margins: Bullet shrinks these shapes by their margin and
-// rounds the edges back out; its default 0.04 m is larger than the hip motor
-// cylinder's half length, so use a thin margin instead.
-constexpr double kThinMargin = 0.001;
 // A manifold point on the calf counts as a foot contact when it lies within
 // this distance of the foot sphere surface (the shin capsule stops ~7 cm away).
 constexpr double kFootPointTolerance_m = 0.005;
-
-std::unique_ptr<btCollisionShape> MakeShape(const CollisionShape& s) {
-  switch (s.type) {
-    case CollisionShape::Type::kBox: {
-      auto b = std::make_unique<btBoxShape>(ToBt(Eigen::Vector3d(0.5 * s.box_size_m)));
-      b->setMargin(kThinMargin);
-      return b;
-    }
-    case CollisionShape::Type::kSphere:
-      return std::make_unique<btSphereShape>(s.radius_m);
-    case CollisionShape::Type::kCylinder: {
-      auto c = std::make_unique<btCylinderShapeZ>(btVector3(s.radius_m, s.radius_m, 0.5 * s.length_m));
-      c->setMargin(kThinMargin);
-      return c;
-    }
-    case CollisionShape::Type::kCapsule:
-      // btCapsuleShapeZ's "height" is the cylindrical part, like our length.
-      return std::make_unique<btCapsuleShapeZ>(s.radius_m, s.length_m);
-  }
-  TRACER_CHECK_MSG(false, "unknown collision shape type");
-  return nullptr;
-}
 
 /// Height of a sphere centre of radius r resting on the terrain over (x, y),
 /// sampled over the disc under it (exact for flat ground, within a small
@@ -103,169 +77,29 @@ void ValidateOptions(const WorldOptions& o) {
   if (o.established_contact_steps < 1) fail("established_contact_steps must be >= 1");
 }
 
-}  // namespace
-
-struct World::Impl {
-  Impl(const RobotModel& m, const TerrainContext& c, const WorldOptions& o)
-      : model(m.WithTrunkPayload(c.payload_kg)),
-        context(c),
-        terrain(TerrainMap::FromContext(c)),
-        options(o),
-        noise_rng(o.state_noise.seed) {}
-  ~Impl() { DestroyScene(); }
-
-  void BuildScene(const Eigen::Isometry3d& T_W_B, const Eigen::VectorXd& q);
-  void DestroyScene();
-  void UpdateTruth();
-  void UpdateSensing();
-  void UpdateEstimate();
-  void CheckFinite();
-  Eigen::Isometry3d LinkPose_W(int link) const;  // Bullet link frame (CoM, principal axes)
-
-  RobotModel model;
-  TerrainContext context;
-  TerrainMap terrain;  // Bullet reads its height buffer in place: never modified
-  WorldOptions options;
-
-  // Per body: the dynamics frame C (CoM, principal axes) in the body frame L.
-  std::vector<Eigen::Isometry3d> T_L_C;
-  std::vector<int> leg_of_link;                  // Bullet link -> leg whose foot it carries, or -1
-  std::array<Eigen::Vector3d, 4> p_C_foot;       // foot centre in its link's C frame
-
-  // Bullet scene, rebuilt by every Reset.
-  std::unique_ptr<sim_internal::BulletCore> core;
-  std::unique_ptr<sim_internal::Ground> ground;
-  std::vector<std::unique_ptr<btCollisionShape>> shapes;
-  std::unique_ptr<btMultiBody> mb;
-  std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
-  std::vector<std::unique_ptr<btMultiBodyJointLimitConstraint>> limit_constraints;
-  btAlignedObjectArray<btQuaternion> scratch_q;
-  btAlignedObjectArray<btVector3> scratch_v;
-  std::vector<btVector3> link_omega, link_vel;
-
-  bool reset_done = false;
-  double t_s = 0.0;
-  std::int64_t steps = 0;
-  RobotState truth;
-  RobotState estimate;
-  std::array<FootSensing, 4> feet;
-  BodyContacts body_contacts;
-  StepMeter meter;
-  SplitMix64 noise_rng;
-  bool finite = true;
-  std::string non_finite_reason;
-  std::function<void(const NonFiniteEvent&)> on_non_finite;
+/// One manifold point as it acts on the robot.
+struct RobotContactPoint {
+  Eigen::Vector3d n;  // contact normal, pushing the robot
+  Eigen::Vector3d f;  // force on the robot (N)
+  Eigen::Vector3d p;  // point on the robot's surface
+  double lambda;      // normal force (N)
 };
 
-void World::Impl::DestroyScene() {
-  if (core) {
-    btMultiBodyDynamicsWorld* w = core->world.get();
-    for (auto& c : limit_constraints) w->removeMultiBodyConstraint(c.get());
-    for (auto& c : colliders) w->removeCollisionObject(c.get());
-    if (mb) w->removeMultiBody(mb.get());
-  }
-  limit_constraints.clear();
-  colliders.clear();
-  mb.reset();
-  shapes.clear();
-  ground.reset();
-  core.reset();
+RobotContactPoint OnRobot(const btManifoldPoint& pt, bool robot_is_a, double inv_dt) {
+  // Bullet pushes body A along +normalWorldOnB; friction impulses act
+  // on A along the lateral directions. Flip both when the robot is B.
+  const double sign = robot_is_a ? 1.0 : -1.0;
+  RobotContactPoint c;
+  c.n = sign * ToEigen(pt.m_normalWorldOnB);
+  c.f = sign * inv_dt *
+        (pt.m_appliedImpulse * ToEigen(pt.m_normalWorldOnB) + pt.m_appliedImpulseLateral1 * ToEigen(pt.m_lateralFrictionDir1) +
+         pt.m_appliedImpulseLateral2 * ToEigen(pt.m_lateralFrictionDir2));
+  c.p = ToEigen(robot_is_a ? pt.getPositionWorldOnA() : pt.getPositionWorldOnB());
+  c.lambda = pt.m_appliedImpulse * inv_dt;
+  return c;
 }
 
-void World::Impl::BuildScene(const Eigen::Isometry3d& T_W_B, const Eigen::VectorXd& q) {
-  core = std::make_unique<sim_internal::BulletCore>(options);
-  ground = std::make_unique<sim_internal::Ground>(terrain, context, core->world.get());
-  btMultiBodyDynamicsWorld* w = core->world.get();
-  const std::vector<BodyData>& B = model.bodies();
-  const int n = static_cast<int>(B.size()) - 1;
-
-  mb = std::make_unique<btMultiBody>(n, B[0].inertial.mass_kg, ToBt(B[0].inertial.principal_moments_kgm2),
-                                     /*fixedBase=*/false, /*canSleep=*/false);
-  mb->setBaseWorldTransform(ToBt(T_W_B * T_L_C[0]));
-  for (int i = 0; i < n; ++i) {
-    const BodyData& b = B[i + 1];
-    const Eigen::Isometry3d& TpC = T_L_C[b.parent];
-    const Eigen::Isometry3d& TC = T_L_C[i + 1];
-    // Bullet wants, in its CoM frames: the rotation parent -> this at q = 0,
-    // the axis in this frame, parent CoM -> pivot in the parent frame, and
-    // pivot -> this CoM in this frame. The pivot is the joint frame origin.
-    const Eigen::Matrix3d R_Cp_C0 = TpC.linear().transpose() * b.T_P_J.linear() * TC.linear();
-    const Eigen::Quaterniond rot_parent_to_this(R_Cp_C0.transpose());
-    const Eigen::Vector3d axis_C = TC.linear().transpose() * b.axis_L;
-    const Eigen::Vector3d e_Cp = TpC.linear().transpose() * (b.T_P_J.translation() - TpC.translation());
-    const Eigen::Vector3d d_C = TC.linear().transpose() * TC.translation();
-    mb->setupRevolute(i, b.inertial.mass_kg, ToBt(b.inertial.principal_moments_kgm2), b.parent - 1,
-                      ToBt(rot_parent_to_this.normalized()), ToBt(axis_C), ToBt(e_Cp), ToBt(d_C),
-                      /*disableParentCollision=*/true);
-  }
-  mb->finalizeMultiDof();
-  // Bullet's default damping (0.04 linear and angular, applied to every link)
-  // dissipates energy the meter would not see; the model may ask for some.
-  mb->setLinearDamping(model.body_linear_damping());
-  mb->setAngularDamping(model.body_angular_damping());
-  mb->setMaxCoordinateVelocity(options.max_coordinate_velocity);
-  mb->setHasSelfCollision(false);
-  mb->setUseGyroTerm(true);
-  for (int i = 0; i < n; ++i) {
-    mb->setJointPos(i, q[i]);
-    mb->setJointVel(i, 0.0);
-  }
-  mb->setBaseVel(btVector3(0, 0, 0));
-  mb->setBaseOmega(btVector3(0, 0, 0));
-  w->addMultiBody(mb.get());
-
-  colliders.clear();
-  colliders.resize(n + 1);
-  for (int bi = 0; bi <= n; ++bi) {
-    if (B[bi].shapes.empty()) continue;
-    // Without a dynamic AABB tree: a body has one to three children.
-    auto compound = std::make_unique<btCompoundShape>(/*enableDynamicAabbTree=*/false);
-    for (const CollisionShape& s : B[bi].shapes) {
-      std::unique_ptr<btCollisionShape> child = MakeShape(s);
-      compound->addChildShape(ToBt(Eigen::Isometry3d(T_L_C[bi].inverse() * s.T_L_S)), child.get());
-      shapes.push_back(std::move(child));
-    }
-    auto col = std::make_unique<btMultiBodyLinkCollider>(mb.get(), bi - 1);
-    col->setCollisionShape(compound.get());
-    shapes.push_back(std::move(compound));
-    col->setFriction(1.0);
-    col->setRestitution(0.0);
-    col->setRollingFriction(0.0);
-    col->setSpinningFriction(0.0);
-    col->setActivationState(DISABLE_DEACTIVATION);
-    col->setContactProcessingThreshold(options.contact_processing_threshold_m);
-    if (context.contact_stiffness_Npm > 0.0) {
-      // Contact stiffness combines in series and damping adds: make the
-      // robot side rigid and undamped so the ground's figures hold exactly.
-      col->setContactStiffnessAndDamping(BT_LARGE_FLOAT, 0.0);
-    }
-    if (bi == 0) {
-      mb->setBaseCollider(col.get());
-    } else {
-      mb->getLink(bi - 1).m_collider = col.get();
-    }
-    colliders[bi] = std::move(col);
-  }
-  // Colliders must be posed before they enter the broadphase.
-  mb->forwardKinematics(scratch_q, scratch_v);
-  mb->updateCollisionObjectWorldTransforms(scratch_q, scratch_v);
-  for (auto& c : colliders) {
-    if (c) w->addCollisionObject(c.get(), sim_internal::kRobotGroup, sim_internal::kGroundGroup);
-  }
-  colliders.erase(std::remove(colliders.begin(), colliders.end(), nullptr), colliders.end());
-
-  // Joint limits are not enforced by btMultiBody itself.
-  for (int j = 0; j < model.num_joints(); ++j) {
-    const JointLimits& l = model.joint(j).limits;
-    if (!l.has_position_limits) continue;
-    auto c = std::make_unique<btMultiBodyJointLimitConstraint>(mb.get(), j, l.lower_rad, l.upper_rad);
-    c->finalizeMultiDof();
-    w->addMultiBodyConstraint(c.get());
-    limit_constraints.push_back(std::move(c));
-  }
-  link_omega.assign(n + 1, btVector3(0, 0, 0));
-  link_vel.assign(n + 1, btVector3(0, 0, 0));
-}
+}  // namespace
 
 Eigen::Isometry3d World::Impl::LinkPose_W(int link) const {
   if (link < 0) return ToEigen(mb->getBaseWorldTransform());
@@ -293,23 +127,34 @@ void World::Impl::UpdateTruth() {
   for (int leg = 0; leg < 4; ++leg) truth.foot_contact[leg] = feet[leg].contact;
 }
 
+// Foot forces, contact points and slip from this step's contact manifolds;
+// contacts of the trunk and of other links go to body_contacts.
 void World::Impl::UpdateSensing() {
-  struct Accum {
-    double lambda = 0.0;  // sum of normal forces (N)
-    Eigen::Vector3d f = Eigen::Vector3d::Zero();
-    Eigen::Vector3d n = Eigen::Vector3d::Zero();
-    Eigen::Vector3d p = Eigen::Vector3d::Zero();
-  };
-  std::array<Accum, 4> acc;
-  body_contacts = BodyContacts{};
-  const double inv_dt = 1.0 / options.dt_s;
+  const std::array<Eigen::Vector3d, 4> p_W_foot = FootCentres_W();
+  std::array<FootContactSum, 4> sums;
+  SumContacts(p_W_foot, &sums);
+  // Link velocities (for the slip) only when some foot carries a force:
+  // computing them is a pass over the whole tree.
+  const bool need_vel =
+      std::any_of(sums.begin(), sums.end(), [](const FootContactSum& a) { return a.lambda > 0.0; });
+  if (need_vel) mb->compTreeLinkVelocities(link_omega.data(), link_vel.data());
+  for (int leg = 0; leg < 4; ++leg) SenseFoot(leg, sums[leg], p_W_foot[leg]);
+}
 
+std::array<Eigen::Vector3d, 4> World::Impl::FootCentres_W() const {
   std::array<Eigen::Vector3d, 4> p_W_foot;
   for (int leg = 0; leg < 4; ++leg) {
     const int link = model.leg(leg).foot_body - 1;
     p_W_foot[leg] = LinkPose_W(link) * p_C_foot[leg];
   }
+  return p_W_foot;
+}
 
+// Every robot-ground point that carried an impulse this step: near a foot
+// sphere it is that foot's, otherwise a trunk or other-link contact.
+void World::Impl::SumContacts(const std::array<Eigen::Vector3d, 4>& p_W_foot, std::array<FootContactSum, 4>* sums) {
+  body_contacts = BodyContacts{};
+  const double inv_dt = 1.0 / options.dt_s;
   btCollisionDispatcher* d = core->dispatcher.get();
   for (int m = 0; m < d->getNumManifolds(); ++m) {
     const btPersistentManifold* man = d->getManifoldByIndexInternal(m);
@@ -322,21 +167,13 @@ void World::Impl::UpdateSensing() {
     for (int k = 0; k < man->getNumContacts(); ++k) {
       const btManifoldPoint& pt = man->getContactPoint(k);
       if (!(pt.m_appliedImpulse > 0.0)) continue;
-      // Bullet pushes body A along +normalWorldOnB; friction impulses act
-      // on A along the lateral directions. Flip both when the robot is B.
-      const double sign = robot_is_a ? 1.0 : -1.0;
-      const Eigen::Vector3d n = sign * ToEigen(pt.m_normalWorldOnB);
-      const Eigen::Vector3d f =
-          sign * inv_dt *
-          (pt.m_appliedImpulse * ToEigen(pt.m_normalWorldOnB) + pt.m_appliedImpulseLateral1 * ToEigen(pt.m_lateralFrictionDir1) +
-           pt.m_appliedImpulseLateral2 * ToEigen(pt.m_lateralFrictionDir2));
-      const Eigen::Vector3d p = ToEigen(robot_is_a ? pt.getPositionWorldOnA() : pt.getPositionWorldOnB());
-      const double lambda = pt.m_appliedImpulse * inv_dt;
-      if (leg >= 0 && (p - p_W_foot[leg]).norm() <= model.leg(leg).foot_radius_m + kFootPointTolerance_m) {
-        acc[leg].lambda += lambda;
-        acc[leg].f += f;
-        acc[leg].n += lambda * n;
-        acc[leg].p += lambda * p;
+      const RobotContactPoint c = OnRobot(pt, robot_is_a, inv_dt);
+      if (leg >= 0 && (c.p - p_W_foot[leg]).norm() <= model.leg(leg).foot_radius_m + kFootPointTolerance_m) {
+        FootContactSum& a = (*sums)[leg];
+        a.lambda += c.lambda;
+        a.f += c.f;
+        a.n += c.lambda * c.n;
+        a.p += c.lambda * c.p;
       } else if (link < 0) {
         body_contacts.trunk = true;
       } else {
@@ -344,37 +181,40 @@ void World::Impl::UpdateSensing() {
       }
     }
   }
+}
 
-  const bool need_vel = std::any_of(acc.begin(), acc.end(), [](const Accum& a) { return a.lambda > 0.0; });
-  if (need_vel) mb->compTreeLinkVelocities(link_omega.data(), link_vel.data());
-  for (int leg = 0; leg < 4; ++leg) {
-    FootSensing& fs = feet[leg];
-    const Accum& a = acc[leg];
-    fs.p_W_foot_m = p_W_foot[leg];
-    fs.normal_force_N = a.lambda;
-    fs.f_W_N = a.f;
-    fs.contact = a.lambda >= options.contact_force_threshold_N && a.lambda > 0.0;
-    fs.contact_steps = fs.contact ? fs.contact_steps + 1 : 0;
-    fs.established = fs.contact && fs.contact_steps >= options.established_contact_steps;
-    fs.v_W_slip_mps.setZero();
-    fs.slip_speed_mps = 0.0;
-    if (a.lambda > 0.0) {
-      fs.n_W = a.n.normalized();
-      fs.p_W_contact_m = a.p / a.lambda;
-    } else {
-      fs.n_W = Eigen::Vector3d::UnitZ();
-      fs.p_W_contact_m = p_W_foot[leg] - model.leg(leg).foot_radius_m * Eigen::Vector3d::UnitZ();
-    }
-    if (fs.contact) {
-      const int link = model.leg(leg).foot_body - 1;
-      const Eigen::Isometry3d T = LinkPose_W(link);
-      // compTreeLinkVelocities: CoM velocity and angular velocity in link axes.
-      const Eigen::Vector3d w_W = T.linear() * ToEigen(link_omega[link + 1]);
-      const Eigen::Vector3d v_W = T.linear() * ToEigen(link_vel[link + 1]) + w_W.cross(fs.p_W_contact_m - T.translation());
-      fs.v_W_slip_mps = v_W - v_W.dot(fs.n_W) * fs.n_W;
-      if (fs.established) fs.slip_speed_mps = fs.v_W_slip_mps.norm();
-    }
+void World::Impl::SenseFoot(int leg, const FootContactSum& sum, const Eigen::Vector3d& p_W_foot) {
+  FootSensing& fs = feet[leg];
+  fs.p_W_foot_m = p_W_foot;
+  fs.normal_force_N = sum.lambda;
+  fs.f_W_N = sum.f;
+  fs.contact = sum.lambda >= options.contact_force_threshold_N && sum.lambda > 0.0;
+  fs.contact_steps = fs.contact ? fs.contact_steps + 1 : 0;
+  fs.established = fs.contact && fs.contact_steps >= options.established_contact_steps;
+  fs.v_W_slip_mps.setZero();
+  fs.slip_speed_mps = 0.0;
+  if (sum.lambda > 0.0) {
+    fs.n_W = sum.n.normalized();
+    fs.p_W_contact_m = sum.p / sum.lambda;
+  } else {
+    fs.n_W = Eigen::Vector3d::UnitZ();
+    fs.p_W_contact_m = p_W_foot - model.leg(leg).foot_radius_m * Eigen::Vector3d::UnitZ();
   }
+  if (fs.contact) {
+    fs.v_W_slip_mps = SlipVelocity_W(leg, fs);
+    if (fs.established) fs.slip_speed_mps = fs.v_W_slip_mps.norm();
+  }
+}
+
+// Tangential velocity of the foot link's material point at the contact point
+// (needs compTreeLinkVelocities of this step).
+Eigen::Vector3d World::Impl::SlipVelocity_W(int leg, const FootSensing& fs) const {
+  const int link = model.leg(leg).foot_body - 1;
+  const Eigen::Isometry3d T = LinkPose_W(link);
+  // compTreeLinkVelocities: CoM velocity and angular velocity in link axes.
+  const Eigen::Vector3d w_W = T.linear() * ToEigen(link_omega[link + 1]);
+  const Eigen::Vector3d v_W = T.linear() * ToEigen(link_vel[link + 1]) + w_W.cross(fs.p_W_contact_m - T.translation());
+  return v_W - v_W.dot(fs.n_W) * fs.n_W;
 }
 
 void World::Impl::UpdateEstimate() {
