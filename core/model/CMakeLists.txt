@@ -5,6 +5,9 @@ pkg_check_modules(TINYXML REQUIRED IMPORTED_TARGET tinyxml)
 add_library(tracer_model SHARED
   robot_model.cc
   urdf_reader.cc
+  urdf_preprocess.cc
+  urdf_body_tree.cc
+  urdf_model_assembly.cc
   perlin_noise.cc
   terrain.cc
   rotation.cc)
