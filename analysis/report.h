@@ -14,6 +14,7 @@
 
 #include <Eigen/Core>
 
+#include "analysis/pca.h"
 #include "analysis/table1.h"
 #include "core/model/terrain.h"
 

@@ -4,6 +4,7 @@
 #include <fstream>
 
 #include "analysis/report.h"
+#include "analysis/pca.h"
 #include "analysis/table1.h"
 #include "core/cli/commands.h"
 #include "core/common/error.h"

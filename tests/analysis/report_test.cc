@@ -257,7 +257,7 @@ TEST_F(ReportTest, WritesThePageAndEveryFileBehindIt) {
 TEST_F(ReportTest, CellsCsvHasOneRowPerSqlCell) {
   auto store = ResultStore::Open(db_, ResultStore::Access::kReadOnly);
   const QueryResult q =
-      store->Query(std::string(sql::kContextConditionMeans), {{":experiment", std::string("walk")}});
+      store->Query(std::string(sql::k_context_condition_means_sql), {{":experiment", std::string("walk")}});
   const ReportData d = LoadReportData(*store, "walk");
   const std::string csv = RenderCellsCsv(d.table1);
   EXPECT_EQ(Count(csv, "\n"), 1 + static_cast<int>(q.rows.size()));

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "analysis/pca.h"
 #include "analysis/sql_sources.h"
 #include "core/store/result_store.h"
 
@@ -121,7 +122,7 @@ TEST_F(Table1Test, CountsMatchTheConstructedDatabase) {
 TEST_F(Table1Test, PlainSqlCountsAgreeWithTheReport) {
   auto store = ResultStore::Open(db_, ResultStore::Access::kReadOnly);
   const Table1 t = ComputeTable1(*store, "synthetic");
-  const QueryResult q = store->Query(std::string(sql::kTable1Counts), {{":experiment", std::string("synthetic")}});
+  const QueryResult q = store->Query(std::string(sql::k_table1_counts_sql), {{":experiment", std::string("synthetic")}});
   ASSERT_EQ(q.rows.size(), 4u);
   int i = 0;
   for (const ObjectiveRow& r : t.rows)

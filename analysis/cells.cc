@@ -1,0 +1,93 @@
+#include "analysis/cells.h"
+
+#include <algorithm>
+
+#include "analysis/rows.h"
+#include "analysis/sql_sources.h"
+#include "core/common/error.h"
+#include "core/store/result_store.h"
+
+namespace tracer::analysis {
+
+const std::vector<Quantity>& Quantities() {
+  static const std::vector<Quantity> kAll = {
+      {"cbar_m", &CellMeans::cbar_m, "C̄", "M"},
+      {"cbar_s", &CellMeans::cbar_s, "C̄", "S"},
+      {"cbar_e", &CellMeans::cbar_e, "C̄", "E"},
+      {"completion_time_s", &CellMeans::completion_time_s, "completion time", "", true},
+      {"roll_rms_rad", &CellMeans::roll_rms_rad, "roll RMS", ""},
+      {"pitch_rms_rad", &CellMeans::pitch_rms_rad, "pitch RMS", ""},
+      {"energy_J", &CellMeans::energy_J, "episode energy", ""},
+  };
+  return kAll;
+}
+
+namespace {
+const Quantity* Lookup(std::string_view name) {
+  const auto& all = Quantities();
+  const auto it = std::find_if(all.begin(), all.end(), [&](const Quantity& q) { return q.name == name; });
+  return it == all.end() ? nullptr : &*it;
+}
+}  // namespace
+
+const Quantity& FindQuantity(std::string_view name) {
+  if (const Quantity* q = Lookup(name)) return *q;
+  std::string known;
+  for (const Quantity& q : Quantities()) known += (known.empty() ? "" : ", ") + std::string(q.name);
+  throw InputError("unknown quantity '" + std::string(name) + "' (known: " + known + ")");
+}
+
+double QuantityValue(const CellMeans& cell, std::string_view quantity) {
+  return cell.*(FindQuantity(quantity).member);
+}
+
+std::string QuantityLabel(const std::string& quantity, const std::string& subscript_open,
+                          const std::string& subscript_close) {
+  const Quantity* q = Lookup(quantity);
+  if (!q) return quantity;
+  std::string label(q->label);
+  if (!q->subscript.empty()) label += subscript_open + std::string(q->subscript) + subscript_close;
+  return label;
+}
+
+CellMap LoadCellMeans(ResultStore& store, const std::string& experiment) {
+  const QueryRows rows = RunQuery(store, sql::k_context_condition_means_sql, {{":experiment", experiment}});
+  CellMap cells;
+  for (const QueryRows::Row r : rows) {
+    CellMeans c;
+    c.n_episodes = static_cast<int>(r.Int("n_episodes"));
+    for (const Quantity& q : Quantities()) c.*(q.member) = r.Double(q.name);
+    c.mean_action = {r.Double("mean_v_x_mps"), r.Double("mean_omega_z_radps"), r.Double("mean_body_height_m")};
+    cells[r.Text("context")][r.Text("condition")] = c;
+  }
+  return cells;
+}
+
+const CellMeans* FindCell(const CellMap& cells, const std::string& context, const std::string& condition) {
+  const auto it = cells.find(context);
+  if (it == cells.end()) return nullptr;
+  const auto jt = it->second.find(condition);
+  return jt == it->second.end() ? nullptr : &jt->second;
+}
+
+Study LoadStudy(ResultStore& store, const std::string& experiment) {
+  Study s;
+  s.experiment = experiment;
+  s.cells = LoadCellMeans(store, experiment);
+  for (const QueryRows::Row r : RunQuery(store, sql::k_contexts_sql, {{":experiment", experiment}}))
+    s.contexts.push_back(r.Text("name"));
+  for (const QueryRows::Row r : RunQuery(store, sql::k_conditions_sql, {{":experiment", experiment}})) {
+    const std::string name = r.Text("name");
+    if (std::find(s.conditions.begin(), s.conditions.end(), name) == s.conditions.end()) s.conditions.push_back(name);
+  }
+  const QueryRows timing =
+      RunQuery(store, sql::k_params_sql, {{":experiment", experiment}, {":scope", std::string("timing")}});
+  for (const QueryRows::Row r : timing)
+    if (r.Text("name") == "dt_decision_s") {
+      s.dt_decision_s = std::stod(r.Text("value_json"));
+      break;
+    }
+  return s;
+}
+
+}  // namespace tracer::analysis

@@ -1,0 +1,77 @@
+#pragma once
+// The per-(context, condition) cells every count of the report compares,
+// read from analysis/sql/context_condition_means.sql, and the quantities a
+// cell holds: one table of names, labels and sides, so every rendering and
+// every comparison reads a quantity the same way.
+
+#include <map>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace tracer {
+class ResultStore;
+}
+
+namespace tracer::analysis {
+
+/// One (context, condition) cell: means over repeats of episode values.
+struct CellMeans {
+  int n_episodes = 0;
+  double cbar_m = 0, cbar_s = 0, cbar_e = 0;
+  double completion_time_s = 0, roll_rms_rad = 0, pitch_rms_rad = 0, energy_J = 0;
+  Eigen::Vector3d mean_action = Eigen::Vector3d::Zero();  ///< [v_x, ω_z, h_body]
+};
+
+/// [context][condition].
+using CellMap = std::map<std::string, std::map<std::string, CellMeans>>;
+
+/// A quantity a cell holds.
+struct Quantity {
+  std::string_view name;       ///< the cell's column, e.g. "cbar_m", "energy_J"
+  double CellMeans::*member;
+  std::string_view label;      ///< reader's name without subscript, e.g. "C̄", "episode energy"
+  std::string_view subscript;  ///< e.g. "M"; empty for none
+  /// Completion times differing by less than one decision step are ties;
+  /// every other quantity ties only when equal.
+  bool ties_within_decision_step = false;
+};
+
+/// Every quantity, in the order cells.csv lists them.
+const std::vector<Quantity>& Quantities();
+
+/// The quantity of that name; throws InputError naming the known ones.
+const Quantity& FindQuantity(std::string_view name);
+
+/// The cell's value of `quantity`; throws InputError for an unknown name.
+double QuantityValue(const CellMeans& cell, std::string_view quantity);
+
+/// The reader's name of a quantity ("completion time", "C̄_M", ...), shared by
+/// every rendering; the letter of C̄_i is written between `subscript_open` and
+/// `subscript_close` (markdown "_" "", SVG "_{" "}", HTML "<sub>" "</sub>").
+/// An unknown quantity is returned as it is.
+std::string QuantityLabel(const std::string& quantity, const std::string& subscript_open = "_",
+                          const std::string& subscript_close = "");
+
+/// Means per cell from SQL.
+CellMap LoadCellMeans(ResultStore& store, const std::string& experiment);
+
+/// The cell of (context, condition), or null when it has none.
+const CellMeans* FindCell(const CellMap& cells, const std::string& context, const std::string& condition);
+
+/// What every comparison of one experiment reads: its contexts and
+/// conditions in spec order, the cells, and the decision interval (the
+/// completion-time tie band).
+struct Study {
+  std::string experiment;
+  std::vector<std::string> contexts, conditions;
+  CellMap cells;
+  double dt_decision_s = 0.2;
+};
+
+/// Loads the study of `experiment` (a name ResolveExperiment returned).
+Study LoadStudy(ResultStore& store, const std::string& experiment);
+
+}  // namespace tracer::analysis

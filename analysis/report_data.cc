@@ -1,0 +1,128 @@
+// LoadReportData: everything the report shows, read once from the database
+// through the SQL in analysis/sql/.
+
+#include <cmath>
+
+#include <nlohmann/json.hpp>
+
+#include "analysis/report.h"
+#include "analysis/rows.h"
+#include "analysis/sql_sources.h"
+#include "core/common/error.h"
+#include "core/common/json_params.h"
+#include "core/store/result_store.h"
+
+namespace tracer::analysis {
+
+namespace {
+
+void LoadMeta(ResultStore& store, ReportData& d) {
+  d.meta.name = d.table1.experiment;
+  for (const ExperimentSummary& e : ListExperiments(store)) {
+    if (e.name != d.meta.name) continue;
+    d.meta.spec_file = e.spec_file;
+    d.meta.spec_hash = e.spec_hash;
+    d.meta.git_commit = e.git_commit;
+    d.meta.tracer_version = e.tracer_version;
+    d.meta.created_utc = e.created_utc;
+    d.meta.seed = e.seed;
+    d.meta.episodes_done += e.episodes_done;
+    d.meta.episodes_not_done += e.episodes - e.episodes_done;
+  }
+}
+
+// The stored JSON is the effective context (defaults merged): the same
+// visitor that parsed the spec rebuilds the same TerrainContext. Returns a
+// note instead when it cannot.
+std::string ParseContext(const std::string& name, const std::string& spec_json, TerrainContext& ctx) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(spec_json);
+  } catch (const nlohmann::json::exception& e) {
+    return std::string("context.spec_json is not JSON: ") + e.what();
+  }
+  std::vector<ValidationIssue> issues;
+  JsonParamReader reader(&j, "context.spec_json", "", &issues);
+  ctx.VisitParams(reader);
+  reader.ReportUnknownKeys();
+  if (!issues.empty()) return issues.front().ToString();
+  if (ctx.name.empty()) ctx.name = name;
+  return "";
+}
+
+void LoadTerrains(ResultStore& store, ReportData& d) {
+  for (const QueryRows::Row r : RunQuery(store, sql::k_contexts_sql, {{":experiment", d.meta.name}})) {
+    const std::string name = r.Text("name");
+    if (d.terrains.count(name) || d.terrain_notes.count(name)) continue;  // same name in an older experiment
+    TerrainContext ctx;
+    if (std::string note = ParseContext(name, r.Text("spec_json"), ctx); !note.empty()) {
+      d.terrain_notes[name] = std::move(note);
+      continue;
+    }
+    try {
+      d.terrains.emplace(name, TerrainMap::FromContext(ctx));
+      d.context_specs.emplace(name, ctx);
+    } catch (const InputError& e) {
+      d.terrain_notes[name] = e.what();
+    }
+  }
+}
+
+void LoadTask(ResultStore& store, ReportData& d) {
+  double distance = 3.0, bearing = 0.0;
+  const QueryRows rows =
+      RunQuery(store, sql::k_params_sql, {{":experiment", d.meta.name}, {":scope", std::string("task")}});
+  for (const QueryRows::Row r : rows) {
+    const std::string n = r.Text("name");
+    double v = 0;
+    try {
+      v = nlohmann::json::parse(r.Text("value_json")).get<double>();
+    } catch (const nlohmann::json::exception&) {
+      continue;
+    }
+    if (n == "goal_distance_m") distance = v;
+    if (n == "goal_bearing_rad") bearing = v;
+    if (n == "success_radius_m") d.task.success_radius_m = v;
+  }
+  d.task.p_W_goal_m = d.task.p_W_start_m + distance * Eigen::Vector2d(std::cos(bearing), std::sin(bearing));
+}
+
+void LoadTrajectories(ResultStore& store, ReportData& d) {
+  Trajectory* cur = nullptr;
+  for (const QueryRows::Row r : RunQuery(store, sql::k_trajectories_sql, {{":experiment", d.meta.name}})) {
+    const std::int64_t id = r.Int("episode_id");
+    if (!cur || cur->episode_id != id) {
+      auto& list = d.trajectories[r.Text("context")];
+      list.push_back({});
+      cur = &list.back();
+      cur->context = r.Text("context");
+      cur->condition = r.Text("condition");
+      cur->episode_id = id;
+      cur->repeat_index = static_cast<int>(r.Int("repeat_index"));
+      cur->outcome = r.Text("outcome");
+    }
+    cur->t_s.push_back(r.Double("t_s"));
+    cur->p_W_base_m.emplace_back(r.Double("base_x_m"), r.Double("base_y_m"));
+  }
+}
+
+}  // namespace
+
+ReportData LoadReportData(ResultStore& store, const std::string& experiment) {
+  const Study study = LoadStudy(store, ResolveExperiment(store, experiment));
+  ReportData d;
+  d.table1 = ComputeTable1(study);
+  d.conditions = study.conditions;
+  LoadMeta(store, d);
+  try {
+    d.pca = ComputePca(d.table1);
+  } catch (const InputError& e) {
+    d.pca_note = e.what();
+  }
+  LoadTrajectories(store, d);
+  LoadTerrains(store, d);
+  LoadTask(store, d);
+  return d;
+}
+
+}  // namespace tracer::analysis
