@@ -1,5 +1,7 @@
 #include "analysis/cells.h"
 
+#include <fmt/core.h>
+
 #include <algorithm>
 
 #include "analysis/rows.h"
@@ -50,8 +52,8 @@ std::string QuantityLabel(const std::string& quantity, const std::string& subscr
   return label;
 }
 
-CellMap LoadCellMeans(ResultStore& store, const std::string& experiment) {
-  const QueryRows rows = RunQuery(store, sql::k_context_condition_means_sql, {{":experiment", experiment}});
+CellMap LoadCellMeans(ResultStore& store, std::int64_t experiment_id) {
+  const QueryRows rows = RunQuery(store, sql::k_context_condition_means_sql, {{":experiment_id", experiment_id}});
   CellMap cells;
   for (const QueryRows::Row r : rows) {
     CellMeans c;
@@ -70,18 +72,20 @@ const CellMeans* FindCell(const CellMap& cells, const std::string& context, cons
   return jt == it->second.end() ? nullptr : &jt->second;
 }
 
-Study LoadStudy(ResultStore& store, const std::string& experiment) {
+Study LoadStudy(ResultStore& store, const ExperimentSummary& experiment) {
+  if (experiment.episodes_done == 0)
+    throw InputError(fmt::format("experiment '{}' (id {}) has no finished episode ({} stored, none with status "
+                                 "'done'): there is nothing to report",
+                                 experiment.name, experiment.id, experiment.episodes));
   Study s;
   s.experiment = experiment;
-  s.cells = LoadCellMeans(store, experiment);
-  for (const QueryRows::Row r : RunQuery(store, sql::k_contexts_sql, {{":experiment", experiment}}))
+  const SqlValue id = experiment.id;
+  s.cells = LoadCellMeans(store, experiment.id);
+  for (const QueryRows::Row r : RunQuery(store, sql::k_contexts_sql, {{":experiment_id", id}}))
     s.contexts.push_back(r.Text("name"));
-  for (const QueryRows::Row r : RunQuery(store, sql::k_conditions_sql, {{":experiment", experiment}})) {
-    const std::string name = r.Text("name");
-    if (std::find(s.conditions.begin(), s.conditions.end(), name) == s.conditions.end()) s.conditions.push_back(name);
-  }
-  const QueryRows timing =
-      RunQuery(store, sql::k_params_sql, {{":experiment", experiment}, {":scope", std::string("timing")}});
+  for (const QueryRows::Row r : RunQuery(store, sql::k_conditions_sql, {{":experiment_id", id}}))
+    s.conditions.push_back(r.Text("name"));
+  const QueryRows timing = RunQuery(store, sql::k_params_sql, {{":experiment_id", id}, {":scope", std::string("timing")}});
   for (const QueryRows::Row r : timing)
     if (r.Text("name") == "dt_decision_s") {
       s.dt_decision_s = std::stod(r.Text("value_json"));

@@ -11,6 +11,8 @@
 
 #include <Eigen/Core>
 
+#include "analysis/experiment.h"
+
 namespace tracer {
 class ResultStore;
 }
@@ -56,7 +58,7 @@ std::string QuantityLabel(const std::string& quantity, const std::string& subscr
                           const std::string& subscript_close = "");
 
 /// Means per cell from SQL.
-CellMap LoadCellMeans(ResultStore& store, const std::string& experiment);
+CellMap LoadCellMeans(ResultStore& store, std::int64_t experiment_id);
 
 /// The cell of (context, condition), or null when it has none.
 const CellMeans* FindCell(const CellMap& cells, const std::string& context, const std::string& condition);
@@ -65,13 +67,14 @@ const CellMeans* FindCell(const CellMap& cells, const std::string& context, cons
 /// conditions in spec order, the cells, and the decision interval (the
 /// completion-time tie band).
 struct Study {
-  std::string experiment;
+  ExperimentSummary experiment;
   std::vector<std::string> contexts, conditions;
   CellMap cells;
   double dt_decision_s = 0.2;
 };
 
-/// Loads the study of `experiment` (a name ResolveExperiment returned).
-Study LoadStudy(ResultStore& store, const std::string& experiment);
+/// Loads the study of `experiment`. Throws InputError when it has no
+/// finished (status 'done') episode: there is nothing to report.
+Study LoadStudy(ResultStore& store, const ExperimentSummary& experiment);
 
 }  // namespace tracer::analysis

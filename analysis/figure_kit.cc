@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "analysis/text.h"
+
 namespace tracer::analysis::fig {
 
 using svg::Attrs;
@@ -129,6 +131,6 @@ std::string Capitalised(std::string s) {
   return s;
 }
 
-std::string PValue(double p) { return p >= 0.0001 ? fmt::format("p = {:.4f}", p) : fmt::format("p = {:.1e}", p); }
+std::string PValue(double p) { return "p = " + FormatP(p); }
 
 }  // namespace tracer::analysis::fig

@@ -8,22 +8,10 @@
 #include <fstream>
 
 #include "analysis/svg.h"
+#include "analysis/text.h"
 #include "core/common/error.h"
 
 namespace tracer::analysis {
-
-namespace {
-
-std::string CsvField(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string q = "\"";
-  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
-}
-
-std::string CsvNumber(double v) { return std::isfinite(v) ? fmt::format("{}", v) : std::string(); }
-
-}  // namespace
 
 std::string RenderCellsCsv(const Table1& t) {
   std::string out = "context,condition,n_episodes";

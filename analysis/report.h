@@ -44,16 +44,9 @@ struct TaskGeometry {
   double success_radius_m = 0.25;
 };
 
-/// Experiment metadata shown at the top of the page.
-struct ExperimentMeta {
-  std::string name, spec_file, spec_hash, git_commit, tracer_version, created_utc;
-  std::int64_t seed = 0;
-  std::int64_t episodes_done = 0, episodes_not_done = 0;
-};
-
 /// Everything the report shows, loaded once from the database.
 struct ReportData {
-  ExperimentMeta meta;
+  ExperimentSummary meta;                ///< the experiment, shown at the top of the page
   Table1 table1;
   std::optional<PcaReport> pca;          ///< absent when it cannot be computed (see pca_note)
   std::string pca_note;
@@ -65,9 +58,10 @@ struct ReportData {
   TaskGeometry task;
 };
 
-/// Loads the report of `experiment` (empty: the most recent). Throws
-/// InputError like ComputeTable1 (unknown experiment, missing condition).
-ReportData LoadReportData(ResultStore& store, const std::string& experiment);
+/// Loads the report of the selected experiment. Throws InputError like
+/// ComputeTable1 (no single experiment selected, no finished episode,
+/// missing condition).
+ReportData LoadReportData(ResultStore& store, const ExperimentSelector& selector);
 
 /// The per-context cells behind every count: one CSV row per
 /// (context, condition) with n, C̄_M, C̄_S, C̄_E, J and the mean action.

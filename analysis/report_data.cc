@@ -16,21 +16,6 @@ namespace tracer::analysis {
 
 namespace {
 
-void LoadMeta(ResultStore& store, ReportData& d) {
-  d.meta.name = d.table1.experiment;
-  for (const ExperimentSummary& e : ListExperiments(store)) {
-    if (e.name != d.meta.name) continue;
-    d.meta.spec_file = e.spec_file;
-    d.meta.spec_hash = e.spec_hash;
-    d.meta.git_commit = e.git_commit;
-    d.meta.tracer_version = e.tracer_version;
-    d.meta.created_utc = e.created_utc;
-    d.meta.seed = e.seed;
-    d.meta.episodes_done += e.episodes_done;
-    d.meta.episodes_not_done += e.episodes - e.episodes_done;
-  }
-}
-
 // The stored JSON is the effective context (defaults merged): the same
 // visitor that parsed the spec rebuilds the same TerrainContext. Returns a
 // note instead when it cannot.
@@ -51,9 +36,8 @@ std::string ParseContext(const std::string& name, const std::string& spec_json, 
 }
 
 void LoadTerrains(ResultStore& store, ReportData& d) {
-  for (const QueryRows::Row r : RunQuery(store, sql::k_contexts_sql, {{":experiment", d.meta.name}})) {
+  for (const QueryRows::Row r : RunQuery(store, sql::k_contexts_sql, {{":experiment_id", d.meta.id}})) {
     const std::string name = r.Text("name");
-    if (d.terrains.count(name) || d.terrain_notes.count(name)) continue;  // same name in an older experiment
     TerrainContext ctx;
     if (std::string note = ParseContext(name, r.Text("spec_json"), ctx); !note.empty()) {
       d.terrain_notes[name] = std::move(note);
@@ -71,7 +55,7 @@ void LoadTerrains(ResultStore& store, ReportData& d) {
 void LoadTask(ResultStore& store, ReportData& d) {
   double distance = 3.0, bearing = 0.0;
   const QueryRows rows =
-      RunQuery(store, sql::k_params_sql, {{":experiment", d.meta.name}, {":scope", std::string("task")}});
+      RunQuery(store, sql::k_params_sql, {{":experiment_id", d.meta.id}, {":scope", std::string("task")}});
   for (const QueryRows::Row r : rows) {
     const std::string n = r.Text("name");
     double v = 0;
@@ -89,7 +73,7 @@ void LoadTask(ResultStore& store, ReportData& d) {
 
 void LoadTrajectories(ResultStore& store, ReportData& d) {
   Trajectory* cur = nullptr;
-  for (const QueryRows::Row r : RunQuery(store, sql::k_trajectories_sql, {{":experiment", d.meta.name}})) {
+  for (const QueryRows::Row r : RunQuery(store, sql::k_trajectories_sql, {{":experiment_id", d.meta.id}})) {
     const std::int64_t id = r.Int("episode_id");
     if (!cur || cur->episode_id != id) {
       auto& list = d.trajectories[r.Text("context")];
@@ -108,12 +92,12 @@ void LoadTrajectories(ResultStore& store, ReportData& d) {
 
 }  // namespace
 
-ReportData LoadReportData(ResultStore& store, const std::string& experiment) {
-  const Study study = LoadStudy(store, ResolveExperiment(store, experiment));
+ReportData LoadReportData(ResultStore& store, const ExperimentSelector& selector) {
+  const Study study = LoadStudy(store, SelectExperiment(store, selector));
   ReportData d;
+  d.meta = study.experiment;
   d.table1 = ComputeTable1(study);
   d.conditions = study.conditions;
-  LoadMeta(store, d);
   try {
     d.pca = ComputePca(d.table1);
   } catch (const InputError& e) {

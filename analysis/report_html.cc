@@ -7,6 +7,7 @@
 
 #include "analysis/report.h"
 #include "analysis/svg.h"
+#include "analysis/text.h"
 
 namespace tracer::analysis {
 
@@ -37,8 +38,6 @@ std::string QuantityHtml(const std::string& q) {
   const std::string label = QuantityLabel(q, "<sub>", "</sub>");
   return label == q ? Escape(q) : label;  // an unknown name is text, not markup
 }
-
-std::string P4(double p) { return p >= 0.0001 ? fmt::format("{:.4f}", p) : fmt::format("{:.1e}", p); }
 
 std::string Swatch(const std::string& k, const std::vector<std::string>& all) {
   return fmt::format("<span class=\"sw\" style=\"background:{}\"></span>{}", ConditionColour(k, all), Escape(k));
@@ -93,6 +92,7 @@ void HeaderSection(std::string& o, const ReportData& d, const std::string& datab
   o += fmt::format("<header>\n<h1>TRACER report: experiment “{}”</h1>\n", Escape(d.meta.name));
   o += "<table class=\"meta\">\n";
   MetaRow(o, "database", "<code>" + Escape(database_label) + "</code>");
+  MetaRow(o, "experiment", fmt::format("id {} (<code>{}</code>)", d.meta.id, Escape(SelectorArguments(d.meta))));
   MetaRow(o, "spec", "<code>" + Escape(d.meta.spec_file) + "</code>, SHA-256 <code>" +
                          Escape(d.meta.spec_hash.substr(0, 16)) + "…</code>, seed " + std::to_string(d.meta.seed));
   MetaRow(o, "tracer", Escape(d.meta.tracer_version) + " (commit <code>" + Escape(d.meta.git_commit) + "</code>), run " +
@@ -104,7 +104,7 @@ void HeaderSection(std::string& o, const ReportData& d, const std::string& datab
   for (const auto& c : t.contexts) ctxs += (ctxs.empty() ? "" : ", ") + Escape(c);
   MetaRow(o, "contexts", fmt::format("{} ({})", t.contexts.size(), ctxs));
   MetaRow(o, "episodes", fmt::format("{} completed, {} failed or timed out (left out of every number)",
-                                     d.meta.episodes_done, d.meta.episodes_not_done));
+                                     d.meta.episodes_done, d.meta.episodes - d.meta.episodes_done));
   o += "</table>\n";
   o += "<p>Everything on this page is computed from the result database with the SQL in <code>analysis/sql/</code> "
        "(see <a href=\"#reproduce\">Reproduce</a>); <code>docs/reproducing.md</code> explains how to read it and "
@@ -176,13 +176,13 @@ void Interface1Section(std::string& o, const ReportData& d) {
     o += fmt::format(
         "<tr><td>{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td>"
         "<td class=\"num\">{}/{}</td><td class=\"paper\">{}</td></tr>\n",
-        Swatch(r.objective, d.conditions), Fraction(r.reward_side), r.reward_side.ties, P4(r.reward_side.p_value),
+        Swatch(r.objective, d.conditions), Fraction(r.reward_side), r.reward_side.ties, FormatP(r.reward_side.p_value),
         r.argmin_count, r.argmin_n, PaperInterface1(Paper(r.objective)));
   o += "</table>\n<h3>Balanced vs Fixed</h3>\n<table>\n<tr><th>cost</th><th>Balanced &lt; Fixed</th><th>ties</th>"
        "<th>sign test p</th></tr>\n";
   for (const Comparison& c : t.balanced_vs_fixed)
     o += fmt::format("<tr><td>{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td></tr>\n",
-                     QuantityHtml(c.quantity), Fraction(c), c.ties, P4(c.p_value));
+                     QuantityHtml(c.quantity), Fraction(c), c.ties, FormatP(c.p_value));
   o += "</table>\n<p class=\"paper\">Paper: “Balanced also does not consistently outperform the Fixed "
        "baseline.”</p>\n</section>\n";
 }
@@ -279,18 +279,32 @@ void TrajectoriesSection(std::string& o, const std::vector<Figure>& figs) {
   o += "</div>\n</section>\n";
 }
 
+// The commands behind the page. The database path and every sqlite3 dot
+// command are POSIX single-quoted shell words, so a command pastes safely
+// whatever the path holds; the page shows them HTML-escaped.
+std::vector<std::string> ReproduceCommands(const ReportData& d, const std::string& database_label) {
+  const std::string db = ShellQuote(database_label);
+  const std::string param = ShellQuote(fmt::format(".param set :experiment_id {}", d.meta.id));
+  auto sql = [&](const char* options, const char* file) {
+    return fmt::format("sqlite3 -readonly {}{} {} {}", options, db, param,
+                       ShellQuote(std::string(".read analysis/sql/") + file));
+  };
+  return {fmt::format("sqlite3 -readonly -column -header {} {}", db, ShellQuote(".read analysis/sql/experiments.sql")),
+          sql("", "table1_counts.sql"),
+          sql("-csv -header ", "context_condition_means.sql"),
+          sql("", "trajectories.sql"),
+          fmt::format("tracer report table1 --db {} {}", db, SelectorArguments(d.meta)),
+          fmt::format("tracer report pca --db {} {}", db, SelectorArguments(d.meta))};
+}
+
 void ReproduceSection(std::string& o, const ReportData& d, const std::string& database_label) {
-  const std::string db = Escape(database_label), name = Escape(d.meta.name);
   o += "<section id=\"reproduce\">\n<h2>Reproduce</h2>\n<p>The numbers above come from these queries, which run "
-       "unchanged in the sqlite3 shell (from the repository root):</p>\n";
-  o += fmt::format(
-      "<pre>sqlite3 -readonly {0} \".param set :experiment '{1}'\" \".read analysis/sql/table1_counts.sql\"\n"
-      "sqlite3 -readonly -csv -header {0} \".param set :experiment '{1}'\" \".read "
-      "analysis/sql/context_condition_means.sql\"\n"
-      "sqlite3 -readonly {0} \".param set :experiment '{1}'\" \".read analysis/sql/trajectories.sql\"\n"
-      "tracer report table1 --db {0} --experiment '{1}'\ntracer report pca --db {0} --experiment '{1}'</pre>\n",
-      db, name);
-  o += "<ul>\n<li><code>episode_means.sql</code>: C̄<sub>M</sub>, C̄<sub>S</sub>, C̄<sub>E</sub> and J per episode "
+       "unchanged in the sqlite3 shell (from the repository root):</p>\n<pre>";
+  const std::vector<std::string> commands = ReproduceCommands(d, database_label);
+  for (std::size_t i = 0; i < commands.size(); ++i) o += (i ? "\n" : "") + Escape(commands[i]);
+  o += "</pre>\n";
+  o += "<ul>\n<li><code>experiments.sql</code>: every experiment in the database with its id and spec hash</li>\n"
+       "<li><code>episode_means.sql</code>: C̄<sub>M</sub>, C̄<sub>S</sub>, C̄<sub>E</sub> and J per episode "
        "</li>\n<li><code>context_condition_means.sql</code>: the per-context cells (means over repeats), "
        "<code>cells.csv</code></li>\n<li><code>table1_counts.sql</code>: the Table I counts</li>\n"
        "<li><code>trajectories.sql</code>: the base paths</li>\n</ul>\n<p>Files next to this page: "

@@ -50,7 +50,7 @@ void CheckConditions(const Study& s, Table1& t) {
   const std::set<std::string> names(s.conditions.begin(), s.conditions.end());
   for (const auto& need : kAnchorConditions)
     if (!names.count(need))
-      throw InputError("experiment '" + s.experiment + "' has no condition named '" + need +
+      throw InputError("experiment '" + s.experiment.name + "' has no condition named '" + need +
                        "' (Table I needs fixed, balanced, motion, stability, energy)");
   for (const auto& ctx : s.contexts)
     for (const auto& k : names)
@@ -80,13 +80,14 @@ void CountArgmin(const Study& s, ObjectiveRow& row) {
 
 }  // namespace
 
-Table1 ComputeTable1(ResultStore& store, const std::string& experiment) {
-  return ComputeTable1(LoadStudy(store, ResolveExperiment(store, experiment)));
+Table1 ComputeTable1(ResultStore& store, const ExperimentSelector& selector) {
+  return ComputeTable1(LoadStudy(store, SelectExperiment(store, selector)));
 }
 
 Table1 ComputeTable1(const Study& s) {
   Table1 t;
-  t.experiment = s.experiment;
+  t.experiment = s.experiment.name;
+  t.experiment_id = s.experiment.id;
   t.contexts = s.contexts;
   t.cells = s.cells;
   CheckConditions(s, t);

@@ -40,7 +40,8 @@ struct ObjectiveRow {
 };
 
 struct Table1 {
-  std::string experiment;
+  std::string experiment;                    ///< its name
+  std::int64_t experiment_id = 0;
   std::vector<std::string> contexts;
   CellMap cells;                             ///< [context][condition]
   std::vector<ObjectiveRow> rows;            ///< motion, stability, energy
@@ -48,8 +49,10 @@ struct Table1 {
   std::vector<std::string> missing;          ///< "context/condition" cells with no completed episode
 };
 
-/// Computes Table I. Throws InputError when a required condition is absent.
-Table1 ComputeTable1(ResultStore& store, const std::string& experiment);
+/// Computes Table I of the selected experiment. Throws InputError when the
+/// selection is not one experiment, it has no finished episode, or a
+/// required condition is absent.
+Table1 ComputeTable1(ResultStore& store, const ExperimentSelector& selector);
 Table1 ComputeTable1(const Study& study);
 
 /// A paired comparison of `quantity` (a CellMeans field name) over

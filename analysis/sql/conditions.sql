@@ -1,7 +1,6 @@
 -- The experiment's conditions in spec order.
--- Parameter :experiment = experiment name.
-SELECT k.name
-FROM condition k
-JOIN experiment x USING (experiment_id)
-WHERE x.name = :experiment
-ORDER BY x.experiment_id, k.condition_id;
+-- Parameter :experiment_id = experiment id (experiments.sql lists them).
+SELECT name
+FROM condition
+WHERE experiment_id = :experiment_id
+ORDER BY condition_id;

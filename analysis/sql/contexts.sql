@@ -1,10 +1,9 @@
 -- The experiment's contexts in spec order, with the effective JSON each was
 -- run with (defaults merged): the report rebuilds terrains from it and
 -- derives each context's terrain family and difficulty.
--- Parameter :experiment = experiment name.
-SELECT c.name,
-       c.spec_json
-FROM context c
-JOIN experiment x USING (experiment_id)
-WHERE x.name = :experiment
-ORDER BY c.context_id;
+-- Parameter :experiment_id = experiment id (experiments.sql lists them).
+SELECT name,
+       spec_json
+FROM context
+WHERE experiment_id = :experiment_id
+ORDER BY context_id;

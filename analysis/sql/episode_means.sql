@@ -1,7 +1,7 @@
 -- Rollout means per episode (paper IV-B): C̄_i = (1/N) Σ_t C_i,t over the
 -- N decisions of the episode, with the episode outcome J and the mean
 -- Strategy action. Only completed episodes (status = 'done') count.
--- Parameter :experiment = experiment name (sqlite3: .param set :experiment 'table1').
+-- Parameter :experiment_id = experiment id (sqlite3: .param set :experiment_id 1).
 SELECT e.episode_id,
        e.condition,
        e.context,
@@ -21,6 +21,6 @@ SELECT e.episode_id,
        avg(d.body_height_m) AS mean_body_height_m
 FROM v_episode e
 JOIN v_decision d USING (episode_id)
-WHERE e.experiment = :experiment AND e.status = 'done'
+WHERE e.experiment_id = :experiment_id AND e.status = 'done'
 GROUP BY e.episode_id
 ORDER BY e.context, e.condition, e.repeat_index;

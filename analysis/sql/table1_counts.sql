@@ -6,7 +6,7 @@
 --   physical_better / physical_ties: the matching physical outcome, lower is
 --   better; completion time ties when the difference is under one decision
 --   step (0.2 s); other outcomes tie only when equal.
--- Parameter :experiment = experiment name.
+-- Parameter :experiment_id = experiment id (experiments.sql lists them).
 WITH m AS (
   SELECT e.condition, e.context,
          avg(d_cm) AS cbar_m, avg(d_cs) AS cbar_s, avg(d_ce) AS cbar_e,
@@ -15,7 +15,7 @@ WITH m AS (
   FROM v_episode e
   JOIN (SELECT episode_id, avg(c_m) AS d_cm, avg(c_s) AS d_cs, avg(c_e) AS d_ce
         FROM v_decision GROUP BY episode_id) USING (episode_id)
-  WHERE e.experiment = :experiment AND e.status = 'done'
+  WHERE e.experiment_id = :experiment_id AND e.status = 'done'
   GROUP BY e.condition, e.context
 ),
 pairs AS (

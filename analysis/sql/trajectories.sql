@@ -1,9 +1,8 @@
 -- Base paths for the trajectory plots: per completed episode, the base
 -- position (world frame, x forward at the start, z up) at the end of every
 -- decision step. The path starts at the world origin, where the episode loop
--- resets the base. v_decision does not carry the pose columns, so this reads
--- the decision table itself, joined to v_episode for the names.
--- Parameter :experiment = experiment name (sqlite3: .param set :experiment smoke).
+-- resets the base.
+-- Parameter :experiment_id = experiment id (sqlite3: .param set :experiment_id 1).
 SELECT e.context,
        e.condition,
        e.episode_id,
@@ -14,6 +13,6 @@ SELECT e.context,
        d.base_x_m,
        d.base_y_m
 FROM v_episode e
-JOIN decision d ON d.episode_id = e.episode_id
-WHERE e.experiment = :experiment AND e.status = 'done'
+JOIN v_decision d ON d.episode_id = e.episode_id
+WHERE e.experiment_id = :experiment_id AND e.status = 'done'
 ORDER BY e.context, e.condition, e.repeat_index, d.step;

@@ -125,7 +125,7 @@ class ReportTest : public ::testing::Test {
 
   ReportData Load() {
     auto store = ResultStore::Open(db_, ResultStore::Access::kReadOnly);
-    return LoadReportData(*store, "");
+    return LoadReportData(*store, {});
   }
 
   fs::path dir_, db_;
@@ -149,7 +149,7 @@ TEST_F(ReportTest, TrajectoriesHoldEveryDecisionOfCompletedEpisodesOnly) {
 TEST_F(ReportTest, TrajectorySqlRunsInTheSqlite3ShellAndAgrees) {
   if (std::system("command -v sqlite3 >/dev/null 2>&1") != 0) GTEST_SKIP() << "sqlite3 shell not installed";
   const fs::path out = dir_ / "traj.txt";
-  const std::string cmd = "sqlite3 -readonly " + db_.string() + " \".param set :experiment walk\" \".read " +
+  const std::string cmd = "sqlite3 -readonly " + db_.string() + " \".param set :experiment_id 1\" \".read " +
                           std::string(TRACER_SOURCE_DIR) + "/analysis/sql/trajectories.sql\" > " + out.string();
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   const std::string text = ReadFile(out);
@@ -257,8 +257,8 @@ TEST_F(ReportTest, WritesThePageAndEveryFileBehindIt) {
 TEST_F(ReportTest, CellsCsvHasOneRowPerSqlCell) {
   auto store = ResultStore::Open(db_, ResultStore::Access::kReadOnly);
   const QueryResult q =
-      store->Query(std::string(sql::k_context_condition_means_sql), {{":experiment", std::string("walk")}});
-  const ReportData d = LoadReportData(*store, "walk");
+      store->Query(std::string(sql::k_context_condition_means_sql), {{":experiment_id", SqlValue(std::int64_t{1})}});
+  const ReportData d = LoadReportData(*store, ExperimentSelector::Named("walk"));
   const std::string csv = RenderCellsCsv(d.table1);
   EXPECT_EQ(Count(csv, "\n"), 1 + static_cast<int>(q.rows.size()));
   EXPECT_EQ(q.rows.size(), 10u);
@@ -311,12 +311,44 @@ TEST_F(ReportTest, NamesAreEscapedEverywhere) {
     }
   }
   auto store = ResultStore::Open(db_, ResultStore::Access::kReadOnly);
-  const ReportData d = LoadReportData(*store, "odd<&>");
+  const ReportData d = LoadReportData(*store, ExperimentSelector::Named("odd<&>"));
   const std::string html = RenderReportHtml(d, BuildFigures(d), "r.sqlite");
   EXPECT_EQ(html.find("a\"<b>"), std::string::npos);
   EXPECT_EQ(html.find("odd<&>"), std::string::npos);
   EXPECT_NE(html.find("odd&lt;&amp;&gt;"), std::string::npos);
   EXPECT_NE(html.find("id=\"fig-trajectory-a__b_\""), std::string::npos);
+}
+
+std::string Unescape(std::string s) {
+  for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
+           {"&lt;", "<"}, {"&gt;", ">"}, {"&quot;", "\""}, {"&#39;", "'"}, {"&amp;", "&"}})
+    for (std::size_t p = s.find(from); p != std::string::npos; p = s.find(from, p + to.size())) s.replace(p, from.size(), to);
+  return s;
+}
+
+TEST_F(ReportTest, ReproduceCommandsRunInTheShellWhateverTheDatabasePathHolds) {
+  if (std::system("command -v sqlite3 >/dev/null 2>&1") != 0) GTEST_SKIP() << "sqlite3 shell not installed";
+  // A path with a space, both quotes, a dollar and a backslash.
+  const fs::path odd = dir_ / "it's a \"db\" $HOME \\x.sqlite";
+  fs::copy_file(db_, odd);
+  const ReportData d = Load();
+  const std::string html = RenderReportHtml(d, BuildFigures(d), odd.string());
+  const std::size_t a = html.find("<pre>", html.find("id=\"reproduce\""));
+  const std::size_t b = html.find("</pre>", a);
+  ASSERT_NE(a, std::string::npos);
+  std::stringstream lines(Unescape(html.substr(a + 5, b - a - 5)));
+  const std::string tracer = (fs::path(TRACER_BINARY_DIR) / "bin/tracer").string();
+  int n = 0;
+  for (std::string line; std::getline(lines, line);) {
+    SCOPED_TRACE(line);
+    if (line.rfind("tracer ", 0) == 0) line = tracer + line.substr(6);
+    const fs::path out = dir_ / ("cmd" + std::to_string(n++) + ".txt");
+    const std::string cmd = "cd " + std::string(TRACER_SOURCE_DIR) + " && " + line + " > " + out.string() + " 2>&1";
+    EXPECT_EQ(std::system(cmd.c_str()), 0) << ReadFile(out);
+    EXPECT_GT(ReadFile(out).size(), 20u);
+    EXPECT_EQ(ReadFile(out).find("Error"), std::string::npos) << ReadFile(out);
+  }
+  EXPECT_GE(n, 5);
 }
 
 // ---- end to end: a real sweep, the CLI, headless Chromium ---------------------
@@ -338,7 +370,7 @@ class ReportSweepTest : public ::testing::Test {
     o.jobs = 1;
     RunSweep(spec, registry, o);
     auto store = ResultStore::Open(o.db, ResultStore::Access::kReadOnly);
-    const ReportData d = LoadReportData(*store, "");
+    const ReportData d = LoadReportData(*store, {});
     WriteReport(d, *dir_ / "report", o.db.string());
   }
   static void TearDownTestSuite() {
@@ -367,7 +399,7 @@ TEST_F(ReportSweepTest, CliWritesIntoTheDefaultFolderAndNamesTheHtml) {
 
 TEST_F(ReportSweepTest, ConditionsWithDifferentCommandsSpreadAlongPc1) {
   auto store = ResultStore::Open(*dir_ / "tiny.sqlite", ResultStore::Access::kReadOnly);
-  const ReportData d = LoadReportData(*store, "");
+  const ReportData d = LoadReportData(*store, {});
   ASSERT_TRUE(d.pca.has_value());
   EXPECT_EQ(d.pca->n_points, 8);
   EXPECT_GT(d.pca->explained_ratio(0), 0.8);

@@ -91,7 +91,7 @@ class Table1Test : public ::testing::Test {
 
 TEST_F(Table1Test, CountsMatchTheConstructedDatabase) {
   auto store = ResultStore::Open(db_, ResultStore::Access::kReadOnly);
-  const Table1 t = ComputeTable1(*store, "");
+  const Table1 t = ComputeTable1(*store, {});
   EXPECT_EQ(t.experiment, "synthetic");
   ASSERT_EQ(t.rows.size(), 3u);
   const ObjectiveRow& m = t.rows[0];
@@ -121,8 +121,8 @@ TEST_F(Table1Test, CountsMatchTheConstructedDatabase) {
 
 TEST_F(Table1Test, PlainSqlCountsAgreeWithTheReport) {
   auto store = ResultStore::Open(db_, ResultStore::Access::kReadOnly);
-  const Table1 t = ComputeTable1(*store, "synthetic");
-  const QueryResult q = store->Query(std::string(sql::k_table1_counts_sql), {{":experiment", std::string("synthetic")}});
+  const Table1 t = ComputeTable1(*store, ExperimentSelector::Named("synthetic"));
+  const QueryResult q = store->Query(std::string(sql::k_table1_counts_sql), {{":experiment_id", SqlValue(std::int64_t{1})}});
   ASSERT_EQ(q.rows.size(), 4u);
   int i = 0;
   for (const ObjectiveRow& r : t.rows)
@@ -142,7 +142,7 @@ TEST_F(Table1Test, PlainSqlCountsAgreeWithTheReport) {
 TEST_F(Table1Test, SqlFilesRunInTheSqlite3Shell) {
   if (std::system("command -v sqlite3 >/dev/null 2>&1") != 0) GTEST_SKIP() << "sqlite3 shell not installed";
   const fs::path out = dir_ / "counts.txt";
-  const std::string cmd = "sqlite3 -readonly " + db_.string() + " \".param set :experiment synthetic\" \".read " +
+  const std::string cmd = "sqlite3 -readonly " + db_.string() + " \".param set :experiment_id 1\" \".read " +
                           std::string(TRACER_SOURCE_DIR) + "/analysis/sql/table1_counts.sql\" > " + out.string();
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   std::ifstream in(out);
@@ -157,7 +157,7 @@ TEST_F(Table1Test, SqlFilesRunInTheSqlite3Shell) {
 
 TEST_F(Table1Test, PcaDirectionsFollowTheConstructedActions) {
   auto store = ResultStore::Open(db_, ResultStore::Access::kReadOnly);
-  const PcaReport p = ComputePca(ComputeTable1(*store, ""));
+  const PcaReport p = ComputePca(ComputeTable1(*store, {}));
   EXPECT_EQ(p.n_points, 12);
   EXPECT_NEAR(p.explained_ratio.sum(), 1.0, 1e-12);
   EXPECT_GT(p.pc1(0), 0.0);

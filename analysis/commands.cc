@@ -1,0 +1,37 @@
+#include "analysis/commands.h"
+
+#include "analysis/pca.h"
+#include "analysis/report.h"
+#include "analysis/table1.h"
+
+namespace tracer::analysis {
+
+ReportText Table1Report(ResultStore& store, const ExperimentSelector& selector, const std::string& format,
+                        const std::string& database_label) {
+  if (format == "html") {
+    // The self-contained page of `report all` (Table I with its figures).
+    const ReportData data = LoadReportData(store, selector);
+    return {"table1.html", RenderReportHtml(data, BuildFigures(data), database_label)};
+  }
+  const Table1 t = ComputeTable1(store, selector);
+  if (format == "csv") return {"table1.csv", RenderTable1Csv(t)};
+  if (format == "json") return {"table1.json", RenderTable1Json(t) + "\n"};
+  return {"table1.md", RenderTable1Markdown(t)};
+}
+
+ReportText PcaReportText(ResultStore& store, const ExperimentSelector& selector, const std::string& format) {
+  const PcaReport p = ComputePca(ComputeTable1(store, selector));
+  if (format == "json") return {"pca.json", RenderPcaJson(p) + "\n"};
+  return {"pca.md", RenderPcaMarkdown(p)};
+}
+
+WrittenReport WriteFullReport(ResultStore& store, const ExperimentSelector& selector,
+                              const std::filesystem::path& out_dir, const std::string& database_label) {
+  const ReportData data = LoadReportData(store, selector);
+  WrittenReport w;
+  w.dir = out_dir.empty() ? DefaultReportDir(data.meta.name) : out_dir;
+  w.files = WriteReport(data, w.dir, database_label);
+  return w;
+}
+
+}  // namespace tracer::analysis

@@ -1,0 +1,40 @@
+#pragma once
+// The `tracer report` subcommands as library calls: each takes the open
+// database, the experiment selector and its options, and returns what the
+// command prints (or writes with --out), so the CLI only parses and prints.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "analysis/experiment.h"
+
+namespace tracer {
+class ResultStore;
+}
+
+namespace tracer::analysis {
+
+/// A command's output: the file it is written to with --out, and its text.
+struct ReportText {
+  std::string file_name, text;
+};
+
+/// `tracer report table1`: format md | csv | json | html (html: the page of
+/// `report all`, labelled with `database_label`).
+ReportText Table1Report(ResultStore& store, const ExperimentSelector& selector, const std::string& format,
+                        const std::string& database_label);
+
+/// `tracer report pca`: format md | json.
+ReportText PcaReportText(ResultStore& store, const ExperimentSelector& selector, const std::string& format);
+
+/// `tracer report all`: writes the page and every file behind it into
+/// `out_dir` (empty: DefaultReportDir of the experiment's name).
+struct WrittenReport {
+  std::filesystem::path dir;
+  std::vector<std::filesystem::path> files;  ///< report.html first
+};
+WrittenReport WriteFullReport(ResultStore& store, const ExperimentSelector& selector,
+                              const std::filesystem::path& out_dir, const std::string& database_label);
+
+}  // namespace tracer::analysis
