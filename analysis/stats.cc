@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include <Eigen/SVD>
 
@@ -13,8 +14,19 @@ double BinomialHalfCdf(int k, int n) {
   TRACER_CHECK(n >= 0);
   if (k < 0) return 0.0;
   if (k >= n) return 1.0;
-  // Σ_{i<=k} C(n,i) 2^-n with each term from lgamma: relative error ~1e-15,
-  // far below what a p-value needs, and no overflow for large n.
+  if (n <= 62) {
+    // Σ_{i<=k} C(n,i) in integers (C(62,31) < 2^59, so neither a term, its
+    // next product nor the sum overflows), then one division by 2^n: the
+    // correctly rounded p, so 9/9 prints as 0.00390625.
+    std::uint64_t c = 1, sum = 1;
+    for (int i = 1; i <= k; ++i) {
+      c = c * static_cast<std::uint64_t>(n - i + 1) / static_cast<std::uint64_t>(i);
+      sum += c;
+    }
+    return std::ldexp(static_cast<double>(sum), -n);
+  }
+  // Larger n: each term C(n,i) 2^-n from lgamma, relative error ~1e-15, far
+  // below what a p-value needs, and no overflow.
   double sum = 0.0;
   for (int i = 0; i <= k; ++i)
     sum += std::exp(std::lgamma(n + 1.0) - std::lgamma(i + 1.0) - std::lgamma(n - i + 1.0) - n * std::log(2.0));

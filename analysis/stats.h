@@ -9,7 +9,8 @@
 
 namespace tracer::analysis {
 
-/// P(X <= k) for X ~ Binomial(n, 1/2), exact to double rounding.
+/// P(X <= k) for X ~ Binomial(n, 1/2): summed in integers up to n = 62
+/// (one rounding), from lgamma beyond (relative error ~1e-15).
 double BinomialHalfCdf(int k, int n);
 
 /// Exact two-sided sign test with ties already dropped: `better` of `n`

@@ -23,6 +23,16 @@ TEST(SignTestTest, MatchesExactBinomialSumsForNUpTo20) {
     for (int k = 0; k <= n; ++k) EXPECT_NEAR(SignTestTwoSided(k, n), ExactSignTest(k, n), 1e-13) << k << "/" << n;
 }
 
+TEST(SignTestTest, IsCorrectlyRoundedForSmallN) {
+  // Up to n = 20 the integer sums are exact in double: p must equal them, so
+  // reports print 0.375, not 0.3749999999999999.
+  for (int n = 1; n <= 20; ++n)
+    for (int k = 0; k <= n; ++k) EXPECT_EQ(SignTestTwoSided(k, n), ExactSignTest(k, n)) << k << "/" << n;
+  EXPECT_EQ(SignTestTwoSided(1, 5), 0.375);
+  EXPECT_NEAR(SignTestTwoSided(31, 62), 1.0, 1e-15);
+  EXPECT_NEAR(BinomialHalfCdf(31, 63), 0.5, 1e-13);  // the lgamma branch: odd n, symmetric
+}
+
 TEST(SignTestTest, ReproducesThePapersValues) {
   EXPECT_NEAR(SignTestTwoSided(9, 9), 0.00390625, 1e-15);
   EXPECT_NEAR(SignTestTwoSided(8, 9), 0.0390625, 1e-15);
