@@ -11,11 +11,11 @@ tracer_embed_text(HEADER ${CMAKE_BINARY_DIR}/generated/analysis/sql_sources.h
 # for the trajectory plots needs the spec visitor (core/experiment/
 # json_params.h) and the terrain model, hence the extra private links.
 add_library(tracer_analysis STATIC
-  rows.cc text.cc experiment.cc cells.cc stats.cc table1.cc pca.cc svg.cc
-  figure_kit.cc fig_table1.cc fig_pca.cc fig_costs.cc fig_trajectory.cc figures.cc
-  report_data.cc report_html.cc report.cc commands.cc)
+  rows.cc text.cc experiment.cc cells.cc compare.cc stats.cc table1.cc pca.cc context_spec.cc capability.cc svg.cc
+  figure_kit.cc fig_table1.cc fig_pca.cc fig_costs.cc fig_trajectory.cc fig_capability.cc figures.cc
+  html_kit.cc report_data.cc report_html.cc report_sections.cc report.cc commands.cc)
 add_library(tracer::analysis ALIAS tracer_analysis)
 target_include_directories(tracer_analysis PUBLIC ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(tracer_analysis PUBLIC tracer_core tracer_store tracer_model
-  PRIVATE tracer_experiment fmt::fmt nlohmann_json::nlohmann_json)
+  nlohmann_json::nlohmann_json PRIVATE tracer_experiment fmt::fmt)
 add_subdirectory(replay)

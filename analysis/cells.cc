@@ -12,14 +12,19 @@
 namespace tracer::analysis {
 
 const std::vector<Quantity>& Quantities() {
+  using S = Quantity::Side;
   static const std::vector<Quantity> kAll = {
-      {"cbar_m", &CellMeans::cbar_m, "C̄", "M"},
-      {"cbar_s", &CellMeans::cbar_s, "C̄", "S"},
-      {"cbar_e", &CellMeans::cbar_e, "C̄", "E"},
-      {"completion_time_s", &CellMeans::completion_time_s, "completion time", "", true},
-      {"roll_rms_rad", &CellMeans::roll_rms_rad, "roll RMS", ""},
-      {"pitch_rms_rad", &CellMeans::pitch_rms_rad, "pitch RMS", ""},
-      {"energy_J", &CellMeans::energy_J, "episode energy", ""},
+      {"cbar_m", S::kReward, &CellMeans::cbar_m, "C̄", "M"},
+      {"cbar_s", S::kReward, &CellMeans::cbar_s, "C̄", "S"},
+      {"cbar_e", S::kReward, &CellMeans::cbar_e, "C̄", "E"},
+      {"cbar_posture", S::kReward, &CellMeans::cbar_posture, "C̄", "posture"},
+      {"cbar_traction", S::kReward, &CellMeans::cbar_traction, "C̄", "traction"},
+      {"completion_time_s", S::kPhysical, &CellMeans::completion_time_s, "completion time", "", true, 2},
+      {"roll_rms_rad", S::kPhysical, &CellMeans::roll_rms_rad, "roll RMS", ""},
+      {"pitch_rms_rad", S::kPhysical, &CellMeans::pitch_rms_rad, "pitch RMS", ""},
+      {"attitude_rms_rad", S::kPhysical, &CellMeans::attitude_rms_rad, "attitude RMS", ""},
+      {"slip_m", S::kPhysical, &CellMeans::slip_m, "slip", "", false, 3},
+      {"energy_J", S::kPhysical, &CellMeans::energy_J, "episode energy", "", false, 1},
   };
   return kAll;
 }
@@ -31,6 +36,14 @@ const Quantity* Lookup(std::string_view name) {
   return it == all.end() ? nullptr : &*it;
 }
 }  // namespace
+
+std::string OutcomeSummary(const CellMeans& cell) {
+  std::string out;
+  for (const auto& [n, what] : {std::pair{cell.n_goal, "goal"}, std::pair{cell.n_fall, "fall"},
+                                std::pair{cell.n_timeout, "timeout"}, std::pair{cell.n_failed, "failed"}})
+    if (n > 0) out += (out.empty() ? "" : ", ") + std::to_string(n) + " " + what;
+  return out.empty() ? "none" : out;
+}
 
 const Quantity& FindQuantity(std::string_view name) {
   if (const Quantity* q = Lookup(name)) return *q;
@@ -58,6 +71,10 @@ CellMap LoadCellMeans(ResultStore& store, std::int64_t experiment_id) {
   for (const QueryRows::Row r : rows) {
     CellMeans c;
     c.n_episodes = static_cast<int>(r.Int("n_episodes"));
+    c.n_goal = static_cast<int>(r.Int("n_goal"));
+    c.n_fall = static_cast<int>(r.Int("n_fall"));
+    c.n_timeout = static_cast<int>(r.Int("n_timeout"));
+    c.n_failed = static_cast<int>(r.Int("n_failed"));
     for (const Quantity& q : Quantities()) c.*(q.member) = r.Double(q.name);
     c.mean_action = {r.Double("mean_v_x_mps"), r.Double("mean_omega_z_radps"), r.Double("mean_body_height_m")};
     cells[r.Text("context")][r.Text("condition")] = c;
@@ -65,11 +82,16 @@ CellMap LoadCellMeans(ResultStore& store, std::int64_t experiment_id) {
   return cells;
 }
 
-const CellMeans* FindCell(const CellMap& cells, const std::string& context, const std::string& condition) {
+const CellMeans* FindStoredCell(const CellMap& cells, const std::string& context, const std::string& condition) {
   const auto it = cells.find(context);
   if (it == cells.end()) return nullptr;
   const auto jt = it->second.find(condition);
   return jt == it->second.end() ? nullptr : &jt->second;
+}
+
+const CellMeans* FindCell(const CellMap& cells, const std::string& context, const std::string& condition) {
+  const CellMeans* c = FindStoredCell(cells, context, condition);
+  return c && c->n_episodes > 0 ? c : nullptr;
 }
 
 Study LoadStudy(ResultStore& store, const ExperimentSummary& experiment) {
@@ -81,8 +103,10 @@ Study LoadStudy(ResultStore& store, const ExperimentSummary& experiment) {
   s.experiment = experiment;
   const SqlValue id = experiment.id;
   s.cells = LoadCellMeans(store, experiment.id);
-  for (const QueryRows::Row r : RunQuery(store, sql::k_contexts_sql, {{":experiment_id", id}}))
+  for (const QueryRows::Row r : RunQuery(store, sql::k_contexts_sql, {{":experiment_id", id}})) {
     s.contexts.push_back(r.Text("name"));
+    s.context_json[s.contexts.back()] = r.Text("spec_json");
+  }
   for (const QueryRows::Row r : RunQuery(store, sql::k_conditions_sql, {{":experiment_id", id}}))
     s.conditions.push_back(r.Text("name"));
   const QueryRows timing = RunQuery(store, sql::k_params_sql, {{":experiment_id", id}, {":scope", std::string("timing")}});

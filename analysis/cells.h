@@ -19,12 +19,25 @@ class ResultStore;
 
 namespace tracer::analysis {
 
-/// One (context, condition) cell: means over repeats of episode values.
+/// One (context, condition) cell: means over repeats of episode values
+/// (analysis/sql/context_condition_means.sql). NaN where no episode
+/// contributes.
 struct CellMeans {
-  int n_episodes = 0;
-  double cbar_m = 0, cbar_s = 0, cbar_e = 0;
-  double completion_time_s = 0, roll_rms_rad = 0, pitch_rms_rad = 0, energy_J = 0;
-  Eigen::Vector3d mean_action = Eigen::Vector3d::Zero();  ///< [v_x, ω_z, h_body]
+  int n_episodes = 0;  ///< completed episodes (status 'done'): the reward side's
+  int n_goal = 0, n_fall = 0, n_timeout = 0;  ///< completed episodes by outcome
+  int n_failed = 0;    ///< every other stored episode (a layer failed, wall-clock budget)
+  /// Reward side: means over the completed episodes of their rollout means
+  /// C̄_i; posture and traction are the two parts of C_S.
+  double cbar_m = 0, cbar_s = 0, cbar_e = 0, cbar_posture = 0, cbar_traction = 0;
+  /// Physical outcomes: means over the episodes that reached the goal.
+  double completion_time_s = 0, roll_rms_rad = 0, pitch_rms_rad = 0, attitude_rms_rad = 0, slip_m = 0,
+         energy_J = 0;
+  Eigen::Vector3d mean_action = Eigen::Vector3d::Zero();  ///< [v_x, ω_z, h_body] over completed episodes
+
+  int n_stored() const { return n_goal + n_fall + n_timeout + n_failed; }
+  /// Every stored episode reached the goal: the cell's physical outcomes
+  /// can be compared.
+  bool AllReachedGoal() const { return n_goal > 0 && n_goal == n_stored(); }
 };
 
 /// [context][condition].
@@ -32,17 +45,26 @@ using CellMap = std::map<std::string, std::map<std::string, CellMeans>>;
 
 /// A quantity a cell holds.
 struct Quantity {
+  /// Reward side: over every completed episode. Physical: over episodes that
+  /// reached the goal, compared only where both sides always did.
+  enum class Side { kReward, kPhysical };
   std::string_view name;       ///< the cell's column, e.g. "cbar_m", "energy_J"
+  Side side;
   double CellMeans::*member;
   std::string_view label;      ///< reader's name without subscript, e.g. "C̄", "episode energy"
   std::string_view subscript;  ///< e.g. "M"; empty for none
   /// Completion times differing by less than one decision step are ties;
   /// every other quantity ties only when equal.
   bool ties_within_decision_step = false;
+  int decimals = 4;  ///< in tables
 };
 
 /// Every quantity, in the order cells.csv lists them.
 const std::vector<Quantity>& Quantities();
+
+/// "2 goal, 1 fall": the cell's stored episodes by outcome ("failed": not
+/// completed).
+std::string OutcomeSummary(const CellMeans& cell);
 
 /// The quantity of that name; throws InputError naming the known ones.
 const Quantity& FindQuantity(std::string_view name);
@@ -60,8 +82,11 @@ std::string QuantityLabel(const std::string& quantity, const std::string& subscr
 /// Means per cell from SQL.
 CellMap LoadCellMeans(ResultStore& store, std::int64_t experiment_id);
 
-/// The cell of (context, condition), or null when it has none.
+/// The cell of (context, condition) when it has a completed episode, else
+/// null: what every reward-side number, the PCA and the figures read.
 const CellMeans* FindCell(const CellMap& cells, const std::string& context, const std::string& condition);
+/// The cell of (context, condition) when any episode of it is stored.
+const CellMeans* FindStoredCell(const CellMap& cells, const std::string& context, const std::string& condition);
 
 /// What every comparison of one experiment reads: its contexts and
 /// conditions in spec order, the cells, and the decision interval (the
@@ -69,6 +94,7 @@ const CellMeans* FindCell(const CellMap& cells, const std::string& context, cons
 struct Study {
   ExperimentSummary experiment;
   std::vector<std::string> contexts, conditions;
+  std::map<std::string, std::string> context_json;  ///< context.spec_json by context
   CellMap cells;
   double dt_decision_s = 0.2;
 };

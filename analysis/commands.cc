@@ -1,5 +1,6 @@
 #include "analysis/commands.h"
 
+#include "analysis/capability.h"
 #include "analysis/pca.h"
 #include "analysis/report.h"
 #include "analysis/table1.h"
@@ -20,9 +21,27 @@ ReportText Table1Report(ResultStore& store, const ExperimentSelector& selector, 
 }
 
 ReportText PcaReportText(ResultStore& store, const ExperimentSelector& selector, const std::string& format) {
-  const PcaReport p = ComputePca(ComputeTable1(store, selector));
+  const PcaAnalysis p = ComputePcaAnalysis(ComputeTable1(store, selector));
   if (format == "json") return {"pca.json", RenderPcaJson(p) + "\n"};
   return {"pca.md", RenderPcaMarkdown(p)};
+}
+
+ReportText CompareReportText(ResultStore& store, const ExperimentSelector& selector, const CompareRequest& request,
+                             const std::string& format) {
+  const CompareReport r = ComputeComparisons(LoadStudy(store, SelectExperiment(store, selector)), request);
+  if (format == "csv") return {"compare.csv", RenderCompareCsv(r)};
+  if (format == "json") return {"compare.json", RenderCompareJson(r) + "\n"};
+  return {"compare.md", RenderCompareMarkdown(r)};
+}
+
+ReportText CapabilityReportText(ResultStore& store, const ExperimentSelector& selector, const std::string& format,
+                                const std::string& database_label) {
+  const CapabilityReport r = ComputeCapability(LoadStudy(store, SelectExperiment(store, selector)));
+  if (format == "json") return {"capability.json", RenderCapabilityJson(r) + "\n"};
+  if (format == "html") return {"capability.html", RenderCapabilityHtml(r, database_label)};
+  if (format == "svg")
+    return {"fig_capability.svg", "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n" + BuildCapabilityFigure(r).svg};
+  return {"capability.md", RenderCapabilityMarkdown(r)};
 }
 
 WrittenReport WriteFullReport(ResultStore& store, const ExperimentSelector& selector,

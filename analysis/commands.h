@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/compare.h"
 #include "analysis/experiment.h"
 
 namespace tracer {
@@ -27,6 +28,15 @@ ReportText Table1Report(ResultStore& store, const ExperimentSelector& selector, 
 
 /// `tracer report pca`: format md | json.
 ReportText PcaReportText(ResultStore& store, const ExperimentSelector& selector, const std::string& format);
+
+/// `tracer report compare`: every candidate against the reference on each
+/// quantity; format md | csv | json.
+ReportText CompareReportText(ResultStore& store, const ExperimentSelector& selector, const CompareRequest& request,
+                             const std::string& format);
+
+/// `tracer report capability`: format md | json | html | svg.
+ReportText CapabilityReportText(ResultStore& store, const ExperimentSelector& selector, const std::string& format,
+                                const std::string& database_label);
 
 /// `tracer report all`: writes the page and every file behind it into
 /// `out_dir` (empty: DefaultReportDir of the experiment's name).

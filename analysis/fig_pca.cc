@@ -153,13 +153,19 @@ std::string BoundsNote() {
 }
 
 std::string PcaCaption(const PcaReport& p) {
-  return fmt::format(
+  std::string caption = fmt::format(
       "Each marker is one (context, condition): the mean Strategy action over the episode's decisions, each "
       "component normalised to [−1, 1] over the policy bounds, projected on the first two principal components of "
       "the {} points of the four conditioned anchors (Balanced, Motion, Stability, Energy). Arrows run from the "
       "Balanced centroid to each objective's centroid: the objective-induced directions whose cosines are listed "
       "right. Hollow markers: Fixed, projected on the same components but not part of the fit.",
       p.n_points);
+  if (p.centring == PcaCentring::kPerContext)
+    caption += fmt::format(
+        " Centred per context: each of the {} contexts' mean over the four anchors is subtracted before the fit (and "
+        "from Fixed before projecting), so what remains is the variation within a context.",
+        p.contexts.size());
+  return caption;
 }
 
 Figure NoPcaFigure(Figure f, const std::string& note) {
@@ -173,13 +179,16 @@ Figure NoPcaFigure(Figure f, const std::string& note) {
 
 }  // namespace
 
-Figure PcaFigure(const ReportData& d) {
+Figure PcaFigure(const ReportData& d, PcaCentring centring) {
+  const bool centred = centring == PcaCentring::kPerContext;
   Figure f;
-  f.id = "fig-pca";
-  f.file = "fig_pca.svg";
-  f.title = "Strategy authority: PCA of per-context mean actions [v̂_{x}, ω̂_{z}, ĥ_{body}]";
+  f.id = centred ? "fig-pca-centred" : "fig-pca";
+  f.file = centred ? "fig_pca_centred.svg" : "fig_pca.svg";
+  f.title = centred ? "Strategy authority, centred per context: PCA of mean actions [v̂_{x}, ω̂_{z}, ĥ_{body}]"
+                    : "Strategy authority: PCA of per-context mean actions [v̂_{x}, ω̂_{z}, ĥ_{body}]";
   if (!d.pca) return NoPcaFigure(f, d.pca_note);
-  const PcaReport& p = *d.pca;
+  if (centred && !d.pca->centred) return NoPcaFigure(f, d.pca->centred_note);
+  const PcaReport& p = centred ? *d.pca->centred : d.pca->pooled;
   const double W = 800, H = 460;
   const double left = 70, top = 74, pw = 440, ph = 300;
   f.caption = PcaCaption(p);

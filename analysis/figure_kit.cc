@@ -48,11 +48,10 @@ void Axis(Writer& w, bool vertical, const LinearScale& s, const std::vector<doub
   }
   line(s.r0, s.r1, at, at, kInk);
   const double mid = 0.5 * (s.r0 + s.r1);
-  if (vertical)
+  if (!label.empty() && vertical)
     w.Text(at - 44, mid, label,
            {{"text-anchor", "middle"}, {"transform", fmt::format("rotate(-90 {} {})", Num(at - 44, 1), Num(mid, 1))}});
-  else
-    w.Text(mid, at + 34, label, {{"text-anchor", "middle"}});
+  if (!label.empty() && !vertical) w.Text(mid, at + 34, label, {{"text-anchor", "middle"}});
   w.Close();
 }
 

@@ -22,7 +22,8 @@ inline bool Finite(double v) { return std::isfinite(v); }
 /// Decimals that print every tick of an evenly spaced list exactly.
 int TickDecimals(const std::vector<double>& ticks);
 
-/// An axis with ticks, tick labels, gridlines across the plot and a label.
+/// An axis with ticks, tick labels, gridlines across the plot and a label
+/// (none when empty).
 /// Vertical: at the plot's left edge x = `at`, gridlines to x = `far`.
 /// Horizontal: at the plot's bottom edge y = `at`, gridlines to y = `far`.
 void Axis(svg::Writer& w, bool vertical, const svg::LinearScale& scale, const std::vector<double>& ticks, double at,
@@ -48,10 +49,11 @@ std::string Capitalised(std::string s);
 /// "p = 0.0039", or "p = 1.2e-05" below 0.0001.
 std::string PValue(double p);
 
-/// (a) Table I as grouped bars; (b) the PCA scatter; (c) per-context C̄
-/// bars; (d) the trajectories of one context.
+/// (a) Table I as grouped bars; (b)
+/// the PCA scatter, pooled or centred per context; (c) per-context C̄ bars;
+/// (d) the trajectories of one context.
 Figure Table1Figure(const ReportData& d);
-Figure PcaFigure(const ReportData& d);
+Figure PcaFigure(const ReportData& d, PcaCentring centring);
 Figure CostBarsFigure(const ReportData& d);
 Figure TrajectoryFigure(const ReportData& d, const std::string& context);
 

@@ -31,7 +31,14 @@ std::string ConditionColour(const std::string& condition, const std::vector<std:
 }
 
 std::vector<Figure> BuildFigures(const ReportData& data) {
-  std::vector<Figure> figs = {fig::Table1Figure(data), fig::PcaFigure(data), fig::CostBarsFigure(data)};
+  std::vector<Figure> figs;
+  if (data.table1_note.empty()) {  // without the Table I conditions there is no Table I and no PCA to draw
+    figs.push_back(fig::Table1Figure(data));
+    figs.push_back(fig::PcaFigure(data, PcaCentring::kPooled));
+  }
+  if (data.pca && data.pca->centred) figs.push_back(fig::PcaFigure(data, PcaCentring::kPerContext));
+  figs.push_back(fig::CostBarsFigure(data));
+  if (data.capability.IsSweep()) figs.push_back(BuildCapabilityFigure(data.capability));
   std::set<std::string> used;
   for (const std::string& ctx : data.table1.contexts) {
     Figure f = fig::TrajectoryFigure(data, ctx);

@@ -14,14 +14,15 @@
 namespace tracer::analysis {
 
 std::string RenderCellsCsv(const Table1& t) {
-  std::string out = "context,condition,n_episodes";
+  std::string out = "context,condition,n_episodes,n_goal,n_fall,n_timeout,n_failed";
   for (const Quantity& q : Quantities()) out += "," + std::string(q.name);
   out += ",mean_v_x_mps,mean_omega_z_radps,mean_body_height_m\n";
   for (const std::string& ctx : t.contexts) {
     const auto it = t.cells.find(ctx);
     if (it == t.cells.end()) continue;
     for (const auto& [k, c] : it->second) {
-      out += CsvField(ctx) + "," + CsvField(k) + "," + std::to_string(c.n_episodes);
+      out += fmt::format("{},{},{},{},{},{},{}", CsvField(ctx), CsvField(k), c.n_episodes, c.n_goal, c.n_fall,
+                         c.n_timeout, c.n_failed);
       for (const Quantity& q : Quantities()) out += "," + CsvNumber(c.*(q.member));
       for (int i = 0; i < 3; ++i) out += "," + CsvNumber(c.mean_action(i));
       out += "\n";
@@ -44,14 +45,19 @@ std::vector<std::filesystem::path> WriteReport(const ReportData& data, const std
   };
   const std::vector<Figure> figs = BuildFigures(data);
   put("report.html", RenderReportHtml(data, figs, database_label));
-  put("table1.md", RenderTable1Markdown(data.table1));
-  put("table1.csv", RenderTable1Csv(data.table1));
-  put("table1.json", RenderTable1Json(data.table1) + "\n");
+  if (data.table1_note.empty()) {
+    put("table1.md", RenderTable1Markdown(data.table1));
+    put("table1.csv", RenderTable1Csv(data.table1));
+    put("table1.json", RenderTable1Json(data.table1) + "\n");
+  }
   put("cells.csv", RenderCellsCsv(data.table1));
+  if (data.outcomes) put("compare.md", RenderCompareMarkdown(*data.outcomes));
   if (data.pca) {
     put("pca.md", RenderPcaMarkdown(*data.pca));
     put("pca.json", RenderPcaJson(*data.pca) + "\n");
   }
+  put("capability.md", RenderCapabilityMarkdown(data.capability));
+  put("capability.json", RenderCapabilityJson(data.capability) + "\n");
   for (const Figure& f : figs) put(f.file, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n" + f.svg);
   return written;
 }

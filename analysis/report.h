@@ -3,8 +3,9 @@
 // SVG, no scripts, fonts or styles from anywhere else) plus the Markdown,
 // CSV, JSON and SVG files behind it. Everything is read from the database
 // through ResultStore::Query, with the SQL in analysis/sql/, and the numbers
-// come from ComputeTable1 / ComputePca, so the page, `tracer report table1`
-// and sqlite3 agree.
+// come from ComputeTable1 / ComputePcaAnalysis / ComputeComparisons /
+// ComputeCapability, so the page, the other `tracer report` commands and
+// sqlite3 agree.
 
 #include <filesystem>
 #include <map>
@@ -14,6 +15,8 @@
 
 #include <Eigen/Core>
 
+#include "analysis/capability.h"
+#include "analysis/compare.h"
 #include "analysis/pca.h"
 #include "analysis/table1.h"
 #include "core/model/terrain.h"
@@ -47,9 +50,16 @@ struct TaskGeometry {
 /// Everything the report shows, loaded once from the database.
 struct ReportData {
   ExperimentSummary meta;                ///< the experiment, shown at the top of the page
+  /// Without the Table I conditions, only its cells, contexts and missing
+  /// list, and table1_note says why.
   Table1 table1;
-  std::optional<PcaReport> pca;          ///< absent when it cannot be computed (see pca_note)
+  std::string table1_note;
+  /// Every objective against Balanced on kDefaultCompareQuantities (absent
+  /// without the Table I conditions).
+  std::optional<CompareReport> outcomes;
+  std::optional<PcaAnalysis> pca;        ///< absent when it cannot be computed (see pca_note)
   std::string pca_note;
+  CapabilityReport capability;
   std::vector<std::string> conditions;   ///< every condition, in spec order
   std::map<std::string, std::vector<Trajectory>> trajectories;  ///< by context
   std::map<std::string, TerrainContext> context_specs;          ///< by context, parsed from context.spec_json
@@ -64,7 +74,8 @@ struct ReportData {
 ReportData LoadReportData(ResultStore& store, const ExperimentSelector& selector);
 
 /// The per-context cells behind every count: one CSV row per
-/// (context, condition) with n, C̄_M, C̄_S, C̄_E, J and the mean action.
+/// (context, condition) with the episode counts by outcome, every quantity
+/// of Quantities() and the mean action.
 std::string RenderCellsCsv(const Table1& t);
 
 /// One figure: its id (also the SVG root id), file name, heading, caption
@@ -78,17 +89,28 @@ struct Figure {
 /// further names take the remaining ones in `all_conditions` order.
 std::string ConditionColour(const std::string& condition, const std::vector<std::string>& all_conditions);
 
-/// (a) Table I as grouped bars; (b) the PCA scatter; (c) per-context C̄ bars;
+/// (a) Table I as grouped bars; (b) the PCA scatter, pooled and (when it
+/// exists) centred per context (a and b only with the Table I conditions); (c) per-context C̄ bars; the capability
+/// figure when the experiment is a sweep (CapabilityReport::IsSweep);
 /// (d) one trajectory plot per context, in context order.
 std::vector<Figure> BuildFigures(const ReportData& data);
+
+/// Success rate and C̄_M, C̄_S, C̄_E against difficulty: one row of panels per
+/// family, one line per condition.
+Figure BuildCapabilityFigure(const CapabilityReport& report);
 
 /// The HTML page; `database_label` names the database in the header.
 std::string RenderReportHtml(const ReportData& data, const std::vector<Figure>& figures,
                              const std::string& database_label);
 
-/// Writes report.html, table1.md, table1.csv, table1.json, cells.csv,
-/// pca.md, pca.json (when the PCA exists) and every figure's SVG into
-/// `out_dir` (created). Returns the files written, report.html first.
+/// A self-contained page with the capability section alone.
+std::string RenderCapabilityHtml(const CapabilityReport& report, const std::string& database_label);
+
+/// Writes report.html, table1.md, table1.csv, table1.json and compare.md
+/// (every objective vs Balanced; these four with the Table I conditions),
+/// cells.csv, pca.md, pca.json (when the PCA exists), capability.md,
+/// capability.json and every figure's SVG into `out_dir` (created). Returns
+/// the files written, report.html first.
 std::vector<std::filesystem::path> WriteReport(const ReportData& data, const std::filesystem::path& out_dir,
                                                const std::string& database_label);
 

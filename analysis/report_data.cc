@@ -5,11 +5,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include "analysis/context_spec.h"
 #include "analysis/report.h"
 #include "analysis/rows.h"
 #include "analysis/sql_sources.h"
 #include "core/common/error.h"
-#include "core/common/json_params.h"
 #include "core/store/result_store.h"
 
 namespace tracer::analysis {
@@ -17,29 +17,11 @@ namespace tracer::analysis {
 namespace {
 
 // The stored JSON is the effective context (defaults merged): the same
-// visitor that parsed the spec rebuilds the same TerrainContext. Returns a
-// note instead when it cannot.
-std::string ParseContext(const std::string& name, const std::string& spec_json, TerrainContext& ctx) {
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(spec_json);
-  } catch (const nlohmann::json::exception& e) {
-    return std::string("context.spec_json is not JSON: ") + e.what();
-  }
-  std::vector<ValidationIssue> issues;
-  JsonParamReader reader(&j, "context.spec_json", "", &issues);
-  ctx.VisitParams(reader);
-  reader.ReportUnknownKeys();
-  if (!issues.empty()) return issues.front().ToString();
-  if (ctx.name.empty()) ctx.name = name;
-  return "";
-}
-
-void LoadTerrains(ResultStore& store, ReportData& d) {
-  for (const QueryRows::Row r : RunQuery(store, sql::k_contexts_sql, {{":experiment_id", d.meta.id}})) {
-    const std::string name = r.Text("name");
+// visitor that parsed the spec rebuilds the same TerrainContext.
+void LoadTerrains(const Study& study, ReportData& d) {
+  for (const auto& [name, json] : study.context_json) {
     TerrainContext ctx;
-    if (std::string note = ParseContext(name, r.Text("spec_json"), ctx); !note.empty()) {
+    if (std::string note = ParseStoredContext(name, json, ctx); !note.empty()) {
       d.terrain_notes[name] = std::move(note);
       continue;
     }
@@ -90,21 +72,36 @@ void LoadTrajectories(ResultStore& store, ReportData& d) {
   }
 }
 
+// Table I, every objective against Balanced, and the PCA: when the
+// experiment has the Table I conditions; else the reason, on the page.
+void LoadTable1(const Study& study, ReportData& d) {
+  try {
+    d.table1 = ComputeTable1(study);
+  } catch (const InputError& e) {
+    d.table1 = Table1Cells(study);
+    d.table1_note = e.what();
+    d.pca_note = e.what();
+    return;
+  }
+  d.outcomes = ComputeComparisons(study, {{"motion", "stability", "energy"}, "balanced", {}});
+  try {
+    d.pca = ComputePcaAnalysis(d.table1);
+  } catch (const InputError& e) {
+    d.pca_note = e.what();
+  }
+}
+
 }  // namespace
 
 ReportData LoadReportData(ResultStore& store, const ExperimentSelector& selector) {
   const Study study = LoadStudy(store, SelectExperiment(store, selector));
   ReportData d;
   d.meta = study.experiment;
-  d.table1 = ComputeTable1(study);
   d.conditions = study.conditions;
-  try {
-    d.pca = ComputePca(d.table1);
-  } catch (const InputError& e) {
-    d.pca_note = e.what();
-  }
+  LoadTable1(study, d);
+  d.capability = ComputeCapability(study);
   LoadTrajectories(store, d);
-  LoadTerrains(store, d);
+  LoadTerrains(study, d);
   LoadTask(store, d);
   return d;
 }

@@ -10,51 +10,22 @@
 #include <nlohmann/json.hpp>
 
 #include "analysis/stats.h"
+#include "analysis/text.h"
 #include "core/common/error.h"
 
 namespace tracer::analysis {
 
-std::string Fraction(const Comparison& c) { return fmt::format("{}/{}", c.better, c.n_contexts); }
-
-Comparison Compare(const Study& study, const std::string& candidate, const std::string& reference,
-                   const std::string& quantity) {
-  Comparison c;
-  c.candidate = candidate;
-  c.reference = reference;
-  c.quantity = quantity;
-  c.tie_band = FindQuantity(quantity).ties_within_decision_step ? study.dt_decision_s : 0.0;
-  for (const std::string& ctx : study.contexts) {
-    const CellMeans* a = FindCell(study.cells, ctx, candidate);
-    const CellMeans* b = FindCell(study.cells, ctx, reference);
-    if (!a || !b) continue;
-    const double d = QuantityValue(*a, quantity) - QuantityValue(*b, quantity);
-    ++c.n_contexts;
-    if (d == 0.0 || std::abs(d) < c.tie_band) {
-      ++c.ties;
-    } else if (d < 0.0) {
-      ++c.better;
-      c.better_contexts.push_back(ctx);
-    } else {
-      ++c.worse;
-    }
-  }
-  c.p_value = SignTestTwoSided(c.better, c.better + c.worse);
-  return c;
-}
-
 namespace {
 
-// The Table I conditions must all be there; every (context, condition)
-// without a completed episode is listed (conditions in name order).
-void CheckConditions(const Study& s, Table1& t) {
+// The Table I conditions must all be there.
+void CheckConditions(const Study& s) {
   const std::set<std::string> names(s.conditions.begin(), s.conditions.end());
-  for (const auto& need : kAnchorConditions)
-    if (!names.count(need))
-      throw InputError("experiment '" + s.experiment.name + "' has no condition named '" + need +
+  std::vector<std::string> need = kAnchorConditions;
+  need.insert(need.begin(), kFixedCondition);
+  for (const auto& k : need)
+    if (!names.count(k))
+      throw InputError("experiment '" + s.experiment.name + "' has no condition named '" + k +
                        "' (Table I needs fixed, balanced, motion, stability, energy)");
-  for (const auto& ctx : s.contexts)
-    for (const auto& k : names)
-      if (!FindCell(s.cells, ctx, k)) t.missing.push_back(ctx + "/" + k);
 }
 
 // Contexts where β^(i) gives the lowest C̄_i of the four anchors, over the
@@ -84,13 +55,22 @@ Table1 ComputeTable1(ResultStore& store, const ExperimentSelector& selector) {
   return ComputeTable1(LoadStudy(store, SelectExperiment(store, selector)));
 }
 
-Table1 ComputeTable1(const Study& s) {
+Table1 Table1Cells(const Study& s) {
   Table1 t;
   t.experiment = s.experiment.name;
   t.experiment_id = s.experiment.id;
   t.contexts = s.contexts;
   t.cells = s.cells;
-  CheckConditions(s, t);
+  const std::set<std::string> names(s.conditions.begin(), s.conditions.end());
+  for (const auto& ctx : s.contexts)
+    for (const auto& k : names)
+      if (!FindCell(s.cells, ctx, k)) t.missing.push_back(ctx + "/" + k);
+  return t;
+}
+
+Table1 ComputeTable1(const Study& s) {
+  CheckConditions(s);
+  Table1 t = Table1Cells(s);
   struct Spec { const char* objective; const char* cost; std::vector<const char*> physical; };
   const std::vector<Spec> specs = {{"motion", "cbar_m", {"completion_time_s"}},
                                    {"stability", "cbar_s", {"pitch_rms_rad", "roll_rms_rad"}},
@@ -109,8 +89,53 @@ Table1 ComputeTable1(const Study& s) {
   return t;
 }
 
+namespace {
+
+std::string PhysicalSummary(const ObjectiveRow& r) {
+  std::string phys;
+  for (const auto& c : r.physical) {
+    if (!phys.empty()) phys += "; ";
+    phys += fmt::format("{} {}", Fraction(c), QuantityLabel(c.quantity));
+    if (c.ties > 0) phys += fmt::format(" ({} ties)", c.ties);
+    if (c.excluded > 0) phys += " [" + ExclusionNote(c) + "]";
+  }
+  return phys;
+}
+
+void PerContextMarkdown(const Table1& t, std::string& out) {
+  out += "\n## Per context\n\nReward side (C̄) over completed episodes; physical outcomes over the episodes that "
+         "reached the goal (— when none did).\n\n| context | condition | n | outcomes |";
+  std::string rule = "|---|---|---|---|";
+  for (const Quantity& q : Quantities()) {
+    out += " " + QuantityLabel(std::string(q.name)) + " |";
+    rule += "---|";
+  }
+  out += " v_x | ω_z | h_body |\n" + rule + "---|---|---|\n";
+  for (const auto& ctx : t.contexts) {
+    if (!t.cells.count(ctx)) continue;
+    for (const auto& [k, c] : t.cells.at(ctx)) {
+      out += fmt::format("| {} | {} | {} | {} |", ctx, k, c.n_episodes, OutcomeSummary(c));
+      for (const Quantity& q : Quantities()) out += " " + FixedOrDash(c.*(q.member), q.decimals) + " |";
+      out += fmt::format(" {} | {} | {} |\n", FixedOrDash(c.mean_action(0), 3), FixedOrDash(c.mean_action(1), 3),
+                         FixedOrDash(c.mean_action(2), 3));
+    }
+  }
+}
+
+nlohmann::json CellJson(const std::string& ctx, const std::string& k, const CellMeans& c) {
+  nlohmann::json j = {{"context", ctx},        {"condition", k},          {"n_episodes", c.n_episodes},
+                      {"n_goal", c.n_goal},    {"n_fall", c.n_fall},      {"n_timeout", c.n_timeout},
+                      {"n_failed", c.n_failed}};
+  for (const Quantity& q : Quantities()) j[std::string(q.name)] = c.*(q.member);
+  j["mean_action"] = {c.mean_action(0), c.mean_action(1), c.mean_action(2)};
+  return j;
+}
+
+}  // namespace
+
 std::string RenderTable1Markdown(const Table1& t) {
-  std::string out = fmt::format("# Table I — experiment '{}', {} contexts\n\n", t.experiment, t.contexts.size());
+  std::string out = fmt::format("# Table I — experiment '{}' (id {}), {} contexts\n\n", t.experiment,
+                                t.experiment_id, t.contexts.size());
   out += "## Interface I (β → Θ): objective conditioning vs Balanced\n\n";
   out += "| objective | C̄_i(β^(i)) < C̄_i(β_bal) | ties | sign test p | β^(i) is argmin of the four anchors |\n";
   out += "|---|---|---|---|---|\n";
@@ -122,28 +147,14 @@ std::string RenderTable1Markdown(const Table1& t) {
     out += fmt::format("| {} | {} | {} | {:.4f} |\n", QuantityLabel(c.quantity), Fraction(c), c.ties, c.p_value);
   out += "\n## Interface II (Θ → J): reward-side vs physical-outcome improvement relative to Balanced\n\n";
   out += "| objective | reward-side improvement | physical-outcome improvement |\n|---|---|---|\n";
-  for (const auto& r : t.rows) {
-    std::string phys;
-    for (const auto& c : r.physical) {
-      if (!phys.empty()) phys += "; ";
-      phys += fmt::format("{} {}", Fraction(c), QuantityLabel(c.quantity));
-      if (c.ties > 0) phys += fmt::format(" ({} ties)", c.ties);
-    }
-    out += fmt::format("| {} | {} | {} |\n", r.objective, Fraction(r.reward_side), phys);
-  }
+  for (const auto& r : t.rows)
+    out += fmt::format("| {} | {} | {} |\n", r.objective, Fraction(r.reward_side), PhysicalSummary(r));
   out += fmt::format("\nCompletion-time ties: |difference| < {} s (one decision step). Other outcomes tie only when "
-                     "equal.\n",
+                     "equal. The reward side counts every context where both have completed episodes; physical "
+                     "outcomes count only contexts where every episode of both reached the goal (a fall, timeout or "
+                     "failed episode on either side excludes the context).\n",
                      t.rows.empty() || t.rows[0].physical.empty() ? 0.2 : t.rows[0].physical[0].tie_band);
-  out += "\n## Per context\n\n| context | condition | n | C̄_M | C̄_S | C̄_E | time s | roll RMS rad | pitch RMS rad | "
-         "energy J | v_x | ω_z | h_body |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-  for (const auto& ctx : t.contexts) {
-    if (!t.cells.count(ctx)) continue;
-    for (const auto& [k, c] : t.cells.at(ctx))
-      out += fmt::format("| {} | {} | {} | {:.4f} | {:.4f} | {:.4f} | {:.2f} | {:.4f} | {:.4f} | {:.1f} | {:.3f} | "
-                         "{:.3f} | {:.3f} |\n",
-                         ctx, k, c.n_episodes, c.cbar_m, c.cbar_s, c.cbar_e, c.completion_time_s, c.roll_rms_rad,
-                         c.pitch_rms_rad, c.energy_J, c.mean_action(0), c.mean_action(1), c.mean_action(2));
-  }
+  PerContextMarkdown(t, out);
   if (!t.missing.empty()) {
     out += "\nCells without a completed episode (left out of every count):";
     for (const auto& m : t.missing) out += " " + m;
@@ -153,48 +164,36 @@ std::string RenderTable1Markdown(const Table1& t) {
 }
 
 std::string RenderTable1Csv(const Table1& t) {
-  std::string out = "section,objective,quantity,better,worse,ties,n_contexts,p_value,argmin_count,argmin_n\n";
+  std::string out =
+      "section,objective,quantity,better,worse,ties,n_contexts,p_value,argmin_count,argmin_n,excluded\n";
   for (const auto& r : t.rows) {
-    out += fmt::format("reward,{},{},{},{},{},{},{},{},{}\n", r.objective, r.cost, r.reward_side.better,
+    out += fmt::format("reward,{},{},{},{},{},{},{},{},{},0\n", r.objective, r.cost, r.reward_side.better,
                        r.reward_side.worse, r.reward_side.ties, r.reward_side.n_contexts, r.reward_side.p_value,
                        r.argmin_count, r.argmin_n);
     for (const auto& c : r.physical)
-      out += fmt::format("physical,{},{},{},{},{},{},{},,\n", r.objective, c.quantity, c.better, c.worse, c.ties,
-                         c.n_contexts, c.p_value);
+      out += fmt::format("physical,{},{},{},{},{},{},{},,,{}\n", r.objective, c.quantity, c.better, c.worse, c.ties,
+                         c.n_contexts, c.p_value, c.excluded);
   }
   for (const auto& c : t.balanced_vs_fixed)
-    out += fmt::format("balanced_vs_fixed,,{},{},{},{},{},{},,\n", c.quantity, c.better, c.worse, c.ties,
+    out += fmt::format("balanced_vs_fixed,,{},{},{},{},{},{},,,0\n", c.quantity, c.better, c.worse, c.ties,
                        c.n_contexts, c.p_value);
   return out;
 }
 
-namespace {
-nlohmann::json ToJson(const Comparison& c) {
-  return {{"candidate", c.candidate}, {"reference", c.reference}, {"quantity", c.quantity},
-          {"tie_band", c.tie_band},   {"better", c.better},       {"worse", c.worse},
-          {"ties", c.ties},           {"n_contexts", c.n_contexts}, {"p_value", c.p_value},
-          {"better_contexts", c.better_contexts}};
-}
-}  // namespace
-
 std::string RenderTable1Json(const Table1& t) {
   nlohmann::json j;
   j["experiment"] = t.experiment;
+  j["experiment_id"] = t.experiment_id;
   j["contexts"] = t.contexts;
   for (const auto& r : t.rows) {
-    nlohmann::json row = {{"objective", r.objective}, {"cost", r.cost}, {"reward_side", ToJson(r.reward_side)},
+    nlohmann::json row = {{"objective", r.objective}, {"cost", r.cost}, {"reward_side", ComparisonJson(r.reward_side)},
                           {"argmin_count", r.argmin_count}, {"argmin_n", r.argmin_n}};
-    for (const auto& c : r.physical) row["physical"].push_back(ToJson(c));
+    for (const auto& c : r.physical) row["physical"].push_back(ComparisonJson(c));
     j["rows"].push_back(row);
   }
-  for (const auto& c : t.balanced_vs_fixed) j["balanced_vs_fixed"].push_back(ToJson(c));
+  for (const auto& c : t.balanced_vs_fixed) j["balanced_vs_fixed"].push_back(ComparisonJson(c));
   for (const auto& [ctx, row] : t.cells)
-    for (const auto& [k, c] : row)
-      j["cells"].push_back({{"context", ctx}, {"condition", k}, {"n_episodes", c.n_episodes}, {"cbar_m", c.cbar_m},
-                            {"cbar_s", c.cbar_s}, {"cbar_e", c.cbar_e}, {"completion_time_s", c.completion_time_s},
-                            {"roll_rms_rad", c.roll_rms_rad}, {"pitch_rms_rad", c.pitch_rms_rad},
-                            {"energy_J", c.energy_J},
-                            {"mean_action", {c.mean_action(0), c.mean_action(1), c.mean_action(2)}}});
+    for (const auto& [k, c] : row) j["cells"].push_back(CellJson(ctx, k, c));
   j["missing"] = t.missing;
   return j.dump(2);
 }

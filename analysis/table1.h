@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "analysis/cells.h"
+#include "analysis/compare.h"
 #include "analysis/experiment.h"
 
 namespace tracer {
@@ -20,23 +21,15 @@ namespace tracer::analysis {
 inline const std::vector<std::string> kAnchorConditions = {"balanced", "motion", "stability", "energy"};
 inline const char* kFixedCondition = "fixed";
 
-/// A paired comparison over contexts: how often `candidate` is lower than
-/// `reference`, ties dropped, with the exact two-sided sign test.
-struct Comparison {
-  std::string candidate, reference, quantity;
-  double tie_band = 0.0;  ///< |difference| below this is a tie (0: only exact equality)
-  int better = 0, worse = 0, ties = 0, n_contexts = 0;
-  double p_value = 1.0;   ///< over the better + worse non-tied contexts
-  std::vector<std::string> better_contexts;
-};
-
 struct ObjectiveRow {
   std::string objective;      ///< motion | stability | energy
   std::string cost;           ///< cbar_m | cbar_s | cbar_e
   Comparison reward_side;     ///< C̄_i(β^(i)) < C̄_i(β_bal)
   int argmin_count = 0;       ///< contexts where β^(i) gives the lowest C̄_i of the four anchors
   int argmin_n = 0;
-  std::vector<Comparison> physical;  ///< Table I physical outcomes for this objective
+  /// Table I physical outcomes for this objective: only contexts where every
+  /// episode of both sides reached the goal (see compare.h).
+  std::vector<Comparison> physical;
 };
 
 struct Table1 {
@@ -54,15 +47,9 @@ struct Table1 {
 /// required condition is absent.
 Table1 ComputeTable1(ResultStore& store, const ExperimentSelector& selector);
 Table1 ComputeTable1(const Study& study);
-
-/// A paired comparison of `quantity` (a CellMeans field name) over
-/// `contexts`; the tie band is one decision step for completion time, 0
-/// otherwise.
-Comparison Compare(const Study& study, const std::string& candidate, const std::string& reference,
-                   const std::string& quantity);
-
-/// "better/n_contexts" of a comparison.
-std::string Fraction(const Comparison& c);
+/// The experiment, contexts, cells and missing list of a Table1, without the
+/// counts: for an experiment without the Table I conditions.
+Table1 Table1Cells(const Study& study);
 
 /// Renderings. Markdown is also what the terminal shows.
 std::string RenderTable1Markdown(const Table1& t);

@@ -21,6 +21,10 @@ std::string CsvField(std::string_view s) {
 
 std::string CsvNumber(double v) { return std::isfinite(v) ? fmt::format("{}", v) : std::string(); }
 
+std::string FixedOrDash(double v, int decimals) {
+  return std::isfinite(v) ? fmt::format("{:.{}f}", v, decimals) : "—";
+}
+
 std::string FormatP(double p) { return p >= 0.0001 ? fmt::format("{:.4f}", p) : fmt::format("{:.1e}", p); }
 
 }  // namespace tracer::analysis

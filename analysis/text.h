@@ -18,6 +18,9 @@ std::string CsvField(std::string_view s);
 /// A number for CSV: the shortest round-trip form; empty for NaN/infinity.
 std::string CsvNumber(double v);
 
+/// Fixed-point with `decimals` decimals; "—" for NaN or infinity.
+std::string FixedOrDash(double v, int decimals);
+
 /// "0.0039", or "1.2e-05" below 0.0001.
 std::string FormatP(double p);
 

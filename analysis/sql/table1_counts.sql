@@ -1,44 +1,72 @@
 -- Table I counts in plain SQL (the report computes the same numbers and a
--- test checks that they agree). For each objective i and its anchor
--- condition, over the contexts where both the anchor and 'balanced' have
--- completed episodes:
---   reward_better: C̄_i(anchor) < C̄_i(balanced); reward_ties: equal;
---   physical_better / physical_ties: the matching physical outcome, lower is
---   better; completion time ties when the difference is under one decision
---   step (0.2 s); other outcomes tie only when equal.
+-- test checks that they agree). For each objective i, its anchor condition
+-- against 'balanced', per context:
+--   reward side (C̄_i): over the contexts where both have completed episodes
+--     (status 'done', whatever their outcome); reward_better: C̄_i(anchor) <
+--     C̄_i(balanced); reward_ties: equal.
+--   physical side (the matching outcome, lower is better): only over the
+--     contexts where every stored episode of both reached the goal; a context
+--     with a fall, timeout or failed episode on either side is excluded and
+--     counted in physical_excluded. Completion time ties when the difference
+--     is under one decision step (timing/dt_decision_s); other outcomes tie
+--     only when equal.
 -- Parameter :experiment_id = experiment id (experiments.sql lists them).
-WITH m AS (
-  SELECT e.condition, e.context,
-         avg(d_cm) AS cbar_m, avg(d_cs) AS cbar_s, avg(d_ce) AS cbar_e,
-         avg(e.completion_time_s) AS t, avg(e.roll_rms_rad) AS roll, avg(e.pitch_rms_rad) AS pitch,
-         avg(e.energy_J) AS energy
+WITH ep AS (
+  SELECT e.episode_id, e.condition, e.context,
+         e.status = 'done' AS done,
+         e.status = 'done' AND e.outcome = 'goal' AS goal,
+         e.completion_time_s, e.roll_rms_rad, e.pitch_rms_rad, e.energy_J,
+         avg(d.c_m) AS cm, avg(d.c_s) AS cs, avg(d.c_e) AS ce
   FROM v_episode e
-  JOIN (SELECT episode_id, avg(c_m) AS d_cm, avg(c_s) AS d_cs, avg(c_e) AS d_ce
-        FROM v_decision GROUP BY episode_id) USING (episode_id)
-  WHERE e.experiment_id = :experiment_id AND e.status = 'done'
-  GROUP BY e.condition, e.context
+  LEFT JOIN v_decision d USING (episode_id)
+  WHERE e.experiment_id = :experiment_id
+  GROUP BY e.episode_id
+),
+m AS (
+  SELECT condition, context,
+         sum(done) AS n_done,
+         sum(goal) = count(*) AS all_goal,
+         avg(CASE WHEN done THEN cm END) AS cbar_m,
+         avg(CASE WHEN done THEN cs END) AS cbar_s,
+         avg(CASE WHEN done THEN ce END) AS cbar_e,
+         avg(CASE WHEN goal THEN completion_time_s END) AS t,
+         avg(CASE WHEN goal THEN roll_rms_rad END) AS roll,
+         avg(CASE WHEN goal THEN pitch_rms_rad END) AS pitch,
+         avg(CASE WHEN goal THEN energy_J END) AS energy
+  FROM ep
+  GROUP BY condition, context
+),
+band AS (
+  SELECT coalesce((SELECT CAST(value_json AS REAL) FROM param
+                   WHERE experiment_id = :experiment_id AND scope = 'timing' AND name = 'dt_decision_s'), 0.2) AS dt
 ),
 pairs AS (
   SELECT 'motion' AS objective, 'completion_time_s' AS outcome, a.context,
-         a.cbar_m - b.cbar_m AS dr, a.t - b.t AS dp, 0.2 AS tie_band
+         a.n_done > 0 AND b.n_done > 0 AS reward_compared, a.cbar_m - b.cbar_m AS dr,
+         a.all_goal AND b.all_goal AS physical_compared, a.t - b.t AS dp, (SELECT dt FROM band) AS tie_band
   FROM m a JOIN m b ON a.context = b.context AND a.condition = 'motion' AND b.condition = 'balanced'
   UNION ALL
-  SELECT 'stability', 'pitch_rms_rad', a.context, a.cbar_s - b.cbar_s, a.pitch - b.pitch, 0.0
+  SELECT 'stability', 'pitch_rms_rad', a.context, a.n_done > 0 AND b.n_done > 0, a.cbar_s - b.cbar_s,
+         a.all_goal AND b.all_goal, a.pitch - b.pitch, 0.0
   FROM m a JOIN m b ON a.context = b.context AND a.condition = 'stability' AND b.condition = 'balanced'
   UNION ALL
-  SELECT 'stability', 'roll_rms_rad', a.context, a.cbar_s - b.cbar_s, a.roll - b.roll, 0.0
+  SELECT 'stability', 'roll_rms_rad', a.context, a.n_done > 0 AND b.n_done > 0, a.cbar_s - b.cbar_s,
+         a.all_goal AND b.all_goal, a.roll - b.roll, 0.0
   FROM m a JOIN m b ON a.context = b.context AND a.condition = 'stability' AND b.condition = 'balanced'
   UNION ALL
-  SELECT 'energy', 'energy_J', a.context, a.cbar_e - b.cbar_e, a.energy - b.energy, 0.0
+  SELECT 'energy', 'energy_J', a.context, a.n_done > 0 AND b.n_done > 0, a.cbar_e - b.cbar_e,
+         a.all_goal AND b.all_goal, a.energy - b.energy, 0.0
   FROM m a JOIN m b ON a.context = b.context AND a.condition = 'energy' AND b.condition = 'balanced'
 )
 SELECT objective,
        outcome,
-       count(*)                                             AS n_contexts,
-       sum(dr < 0)                                          AS reward_better,
-       sum(dr = 0)                                          AS reward_ties,
-       sum(dp < 0 AND abs(dp) >= tie_band)                  AS physical_better,
-       sum(abs(dp) < tie_band OR dp = 0)                    AS physical_ties
+       sum(reward_compared)                                                  AS reward_n,
+       sum(reward_compared AND dr < 0)                                       AS reward_better,
+       sum(reward_compared AND dr = 0)                                       AS reward_ties,
+       sum(physical_compared)                                                AS physical_n,
+       sum(physical_compared AND dp < 0 AND abs(dp) >= tie_band)             AS physical_better,
+       sum(physical_compared AND (abs(dp) < tie_band OR dp = 0))             AS physical_ties,
+       sum(NOT physical_compared)                                            AS physical_excluded
 FROM pairs
 GROUP BY objective, outcome
 ORDER BY CASE outcome WHEN 'completion_time_s' THEN 1 WHEN 'pitch_rms_rad' THEN 2 WHEN 'roll_rms_rad' THEN 3 ELSE 4 END;

@@ -78,6 +78,39 @@ void AddReportCommand(CLI::App& app, Action& action) {
     };
   });
 
+  auto* cmp = report->add_subcommand(
+      "compare", "Any conditions against a reference: better/worse/ties, excluded contexts, exact sign test");
+  auto e = std::make_shared<ReportArgs>();
+  auto request = std::make_shared<analysis::CompareRequest>();
+  AddSelector(cmp, e);
+  cmp->add_option("--candidates", request->candidates, "Candidate conditions, comma-separated")
+      ->required()
+      ->delimiter(',');
+  cmp->add_option("--reference", request->reference, "Reference condition")->required();
+  cmp->add_option("--quantities", request->quantities,
+                  "Quantities, comma-separated (default: cbar_m,cbar_s,cbar_e,completion_time_s,attitude_rms_rad,"
+                  "slip_m,energy_J)")
+      ->delimiter(',');
+  AddFormat(cmp, e, {"md", "csv", "json"});
+  cmp->callback([&action, e, request] {
+    action = [e, request]() -> int {
+      Emit(*e, analysis::CompareReportText(*Open(*e), e->selector, *request, e->format));
+      return 0;
+    };
+  });
+
+  auto* cap = report->add_subcommand(
+      "capability", "Success rate and C̄ against each terrain family's difficulty, per condition");
+  auto f = std::make_shared<ReportArgs>();
+  AddSelector(cap, f);
+  AddFormat(cap, f, {"md", "json", "html", "svg"});
+  cap->callback([&action, f] {
+    action = [f]() -> int {
+      Emit(*f, analysis::CapabilityReportText(*Open(*f), f->selector, f->format, f->db));
+      return 0;
+    };
+  });
+
   auto* all = report->add_subcommand(
       "all", "Everything: one self-contained offline HTML page with SVG figures, plus Markdown, CSV, JSON and SVG files");
   auto c = std::make_shared<ReportArgs>();

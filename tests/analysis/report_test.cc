@@ -19,6 +19,7 @@
 #include "core/experiment/runner.h"
 #include "core/plugin/registry.h"
 #include "core/store/result_store.h"
+#include "chromium_probe.h"
 
 namespace tracer::analysis {
 namespace {
@@ -36,16 +37,6 @@ int Count(const std::string& text, const std::string& needle) {
   int n = 0;
   for (std::size_t pos = text.find(needle); pos != std::string::npos; pos = text.find(needle, pos + needle.size())) ++n;
   return n;
-}
-
-// The <svg ...>...</svg> element whose root has id `id` (figures are not nested).
-std::string SvgById(const std::string& doc, const std::string& id) {
-  const std::size_t at = doc.find("id=\"" + id + "\"");
-  if (at == std::string::npos) return "";
-  const std::size_t open = doc.rfind("<svg", at);
-  const std::size_t close = doc.find("</svg>", at);
-  if (open == std::string::npos || close == std::string::npos) return "";
-  return doc.substr(open, close + 6 - open);
 }
 
 const char* kContextJson = R"({"name":"%s","terrain":{"type":"perlin","seed":%d,"size_x_m":4.0,"size_y_m":3.0},)"
@@ -186,15 +177,19 @@ TEST_F(ReportTest, GoalComesFromTheTaskParams) {
 TEST_F(ReportTest, EveryFigureIsBuiltWithOneMarkPerDatum) {
   const ReportData d = Load();
   const std::vector<Figure> figs = BuildFigures(d);
-  ASSERT_EQ(figs.size(), 3u + 2u);
+  ASSERT_EQ(figs.size(), 4u + 2u);
   EXPECT_EQ(figs[0].id, "fig-table1");
   EXPECT_EQ(Count(figs[0].svg, "class=\"bar\""), 7);  // C̄_M, time; C̄_S, pitch, roll; C̄_E, energy
+  for (int i : {1, 2}) {
+    SCOPED_TRACE(figs[i].id);
+    EXPECT_EQ(Count(figs[i].svg, "class=\"pt\""), 8);            // 4 anchors × 2 contexts
+    EXPECT_EQ(Count(figs[i].svg, "class=\"pt projected\""), 2);  // fixed
+  }
   EXPECT_EQ(figs[1].id, "fig-pca");
-  EXPECT_EQ(Count(figs[1].svg, "class=\"pt\""), 8);            // 4 anchors × 2 contexts
-  EXPECT_EQ(Count(figs[1].svg, "class=\"pt projected\""), 2);  // fixed
-  EXPECT_EQ(figs[2].id, "fig-costs");
-  EXPECT_EQ(Count(figs[2].svg, "class=\"bar\""), 3 * 2 * 5);
-  for (int i = 3; i < 5; ++i) {
+  EXPECT_EQ(figs[2].id, "fig-pca-centred");
+  EXPECT_EQ(figs[3].id, "fig-costs");
+  EXPECT_EQ(Count(figs[3].svg, "class=\"bar\""), 3 * 2 * 5);
+  for (int i = 4; i < 6; ++i) {
     SCOPED_TRACE(figs[i].id);
     EXPECT_EQ(Count(figs[i].svg, "class=\"path\""), 5);
     // The start, then every decision.
@@ -202,13 +197,13 @@ TEST_F(ReportTest, EveryFigureIsBuiltWithOneMarkPerDatum) {
     EXPECT_GT(Count(figs[i].svg, "<rect"), 50);  // the shaded height map
     EXPECT_EQ(Count(figs[i].svg, "class=\"goal\""), 1);
   }
-  EXPECT_EQ(figs[3].id, "fig-trajectory-c0");
-  EXPECT_EQ(figs[3].file, "fig_trajectory_c0.svg");
+  EXPECT_EQ(figs[4].id, "fig-trajectory-c0");
+  EXPECT_EQ(figs[4].file, "fig_trajectory_c0.svg");
 }
 
 TEST_F(ReportTest, PathPointsAreTheStoredPositionsOnEqualAxes) {
   const ReportData d = Load();
-  const Figure f = BuildFigures(d)[3];
+  const Figure f = BuildFigures(d)[4];
   // The motion path: its polyline's points, in pixels, must be collinear
   // (straight stored path) and advance equally per decision.
   const std::regex re("points=\"([^\"]*)\"[^>]*data-condition=\"motion\"");
@@ -239,14 +234,15 @@ TEST_F(ReportTest, WritesThePageAndEveryFileBehindIt) {
   const auto files = WriteReport(d, dir_ / "out", db_.string());
   ASSERT_FALSE(files.empty());
   EXPECT_EQ(files.front().filename(), "report.html");
-  for (const char* name : {"report.html", "table1.md", "table1.csv", "table1.json", "cells.csv", "pca.md", "pca.json",
-                           "fig_table1.svg", "fig_pca.svg", "fig_costs.svg", "fig_trajectory_c0.svg",
-                           "fig_trajectory_c1.svg"}) {
+  for (const char* name :
+       {"report.html", "table1.md", "table1.csv", "table1.json", "cells.csv", "compare.md", "pca.md", "pca.json",
+        "capability.md", "capability.json", "fig_table1.svg", "fig_pca.svg", "fig_pca_centred.svg", "fig_costs.svg",
+        "fig_trajectory_c0.svg", "fig_trajectory_c1.svg"}) {
     SCOPED_TRACE(name);
     EXPECT_TRUE(fs::exists(dir_ / "out" / name));
     EXPECT_GT(fs::file_size(dir_ / "out" / name), 0u);
   }
-  EXPECT_EQ(files.size(), 12u);
+  EXPECT_EQ(files.size(), 16u);
   const std::string svg = ReadFile(dir_ / "out" / "fig_pca.svg");
   EXPECT_EQ(svg.rfind("<?xml", 0), 0u);
   EXPECT_NE(svg.find("xmlns=\"http://www.w3.org/2000/svg\""), std::string::npos);
@@ -279,7 +275,7 @@ TEST_F(ReportTest, PageIsSelfContained) {
   EXPECT_EQ(Count(html, "href=\""), Count(html, "href=\"#"));
   // The only "http" is the SVG namespace name, which is never fetched.
   EXPECT_EQ(Count(html, "http"), Count(html, "xmlns=\"http://www.w3.org/2000/svg\""));
-  EXPECT_EQ(Count(html, "<svg"), 5);
+  EXPECT_EQ(Count(html, "<svg"), 6);
 }
 
 TEST_F(ReportTest, NamesAreEscapedEverywhere) {
@@ -401,68 +397,25 @@ TEST_F(ReportSweepTest, ConditionsWithDifferentCommandsSpreadAlongPc1) {
   auto store = ResultStore::Open(*dir_ / "tiny.sqlite", ResultStore::Access::kReadOnly);
   const ReportData d = LoadReportData(*store, {});
   ASSERT_TRUE(d.pca.has_value());
-  EXPECT_EQ(d.pca->n_points, 8);
-  EXPECT_GT(d.pca->explained_ratio(0), 0.8);
-  EXPECT_LT(d.pca->cos_m_e, 0.0);  // motion speeds up, energy slows down
+  EXPECT_EQ(d.pca->pooled.n_points, 8);
+  EXPECT_GT(d.pca->pooled.explained_ratio(0), 0.8);
+  EXPECT_LT(d.pca->pooled.cos_m_e, 0.0);  // motion speeds up, energy slows down
   EXPECT_EQ(d.conditions, (std::vector<std::string>{"fixed", "balanced", "motion", "stability", "energy"}));
 }
 
-// Headless Chromium, as root: sandbox off, no GPU, a fresh profile, and every
-// background service and the network off (a proxy nobody listens on), so the
-// page must render from the file alone.
-std::string ChromiumCommand(const fs::path& profile) {
-  return "timeout 90 chromium --headless --no-sandbox --disable-gpu --disable-quic --no-first-run "
-         "--disable-background-networking --disable-component-update --disable-sync --disable-extensions "
-         "--proxy-server=http://127.0.0.1:9 --hide-scrollbars "
-         "--user-data-dir=" +
-         profile.string();
-}
-
-bool HaveChromium() { return std::system("command -v chromium >/dev/null 2>&1") == 0; }
-
-// Measures every figure's layout from inside the page: figure size, marks
-// with a non-empty box, and the rendered width of its text (fonts loaded).
-constexpr const char* kProbe = R"JS(
-<script>
-(function () {
-  const drawn = (list) => Array.from(list).filter((e) => {
-    const b = e.getBBox();
-    return b.width > 0 || b.height > 0;
-  }).length;
-  const out = [];
-  for (const svg of document.querySelectorAll('svg.figure')) {
-    const r = svg.getBoundingClientRect();
-    let text = 0;
-    for (const t of svg.querySelectorAll('text')) text += t.getComputedTextLength();
-    out.push({id: svg.id, width: r.width, height: r.height, is_svg: svg instanceof SVGSVGElement,
-              marks: svg.querySelectorAll('rect,path,polyline,circle,line').length,
-              drawn: drawn(svg.querySelectorAll('rect,path,polyline,circle,line')),
-              bars: drawn(svg.querySelectorAll('.bar')), points: drawn(svg.querySelectorAll('.pt')),
-              paths: svg.querySelectorAll('.path').length, terrain: drawn(svg.querySelectorAll('.terrain rect')),
-              text_px: text});
-  }
-  const pre = document.createElement('pre');
-  pre.id = 'probe';
-  pre.hidden = true;
-  pre.textContent = JSON.stringify(out);
-  document.body.appendChild(pre);
-})();
-</script>
-)JS";
-
 TEST_F(ReportSweepTest, EveryFigureRendersInHeadlessChromium) {
-  if (!HaveChromium()) GTEST_SKIP() << "chromium not installed (install_deps.sh installs it)";
+  if (!testing::HaveChromium()) GTEST_SKIP() << "chromium not installed (install_deps.sh installs it)";
   const fs::path html = *dir_ / "report/report.html";
   const std::string page = ReadFile(html);
-  const std::vector<std::string> ids = {"fig-table1", "fig-pca", "fig-costs", "fig-trajectory-c1",
-                                        "fig-trajectory-c2"};
+  const std::vector<std::string> ids = {"fig-table1", "fig-pca", "fig-pca-centred", "fig-costs",
+                                        "fig-trajectory-c1", "fig-trajectory-c2"};
 
   // 1. The page as written (it has no script: PageIsSelfContained): a
   // screenshot of it is a PNG and not blank. Headless Chromium needs scripts
   // enabled for --screenshot and --dump-dom alike, and one run does not
   // reliably produce both, hence two runs.
   const fs::path png = *dir_ / "page.png";
-  std::string cmd = ChromiumCommand(*dir_ / "profile1") +
+  std::string cmd = testing::ChromiumCommand(*dir_ / "profile1") +
                     " --run-all-compositor-stages-before-draw --window-size=1280,3000 --screenshot=" + png.string() +
                     " file://" + html.string() + " > /dev/null 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
@@ -475,35 +428,23 @@ TEST_F(ReportSweepTest, EveryFigureRendersInHeadlessChromium) {
   // 2. The same page plus a measuring script, dumped after load: the DOM
   // Chromium built holds every figure with its marks; every figure has a
   // layout box, every mark a non-empty geometry, every text a rendered width.
-  std::string probe_page = page;
-  probe_page.insert(probe_page.rfind("</body>"), kProbe);
-  const fs::path probe = *dir_ / "report/probe.html", probe_dom = *dir_ / "probe_dom.html";
-  std::ofstream(probe) << probe_page;
-  cmd = ChromiumCommand(*dir_ / "profile2") + " --window-size=1280,3000 --dump-dom file://" + probe.string() + " > " +
-        probe_dom.string() + " 2>/dev/null";
-  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
-  const std::string d = ReadFile(probe_dom);
+  const testing::ProbeResult probe = testing::ProbeInChromium(html, *dir_ / "probe");
+  ASSERT_TRUE(probe.error.empty()) << probe.error;
+  const std::string& d = probe.dom;
   ASSERT_GT(d.size(), page.size() / 2) << "Chromium's DOM is much smaller than the page";
   for (const std::string& id : ids) {
     SCOPED_TRACE(id);
-    const std::string svg = SvgById(d, id);
+    const std::string svg = testing::SvgById(d, id);
     ASSERT_FALSE(svg.empty()) << "figure missing from the DOM";
     EXPECT_GT(Count(svg, "<text"), 5);
     EXPECT_GT(Count(svg, "<rect") + Count(svg, "<path") + Count(svg, "<polyline"), 10);
   }
-  EXPECT_EQ(Count(SvgById(d, "fig-table1"), "class=\"bar\""), 7);
-  EXPECT_EQ(Count(SvgById(d, "fig-pca"), "class=\"pt"), 10);
-  EXPECT_EQ(Count(SvgById(d, "fig-costs"), "class=\"bar\""), 30);
-  EXPECT_EQ(Count(SvgById(d, "fig-trajectory-c1"), "class=\"path\""), 5);
-  const std::size_t a = d.find("<pre id=\"probe\" hidden=\"\">");
-  ASSERT_NE(a, std::string::npos) << "the probe did not run";
-  const std::size_t b = d.find("</pre>", a);
-  std::string json = d.substr(a + 26, b - a - 26);
-  for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{{"&lt;", "<"}, {"&gt;", ">"},
-                                                                                {"&amp;", "&"}})
-    for (std::size_t p = json.find(from); p != std::string::npos; p = json.find(from, p + to.size()))
-      json.replace(p, from.size(), to);
-  const nlohmann::json figs = nlohmann::json::parse(json);
+  EXPECT_EQ(Count(testing::SvgById(d, "fig-table1"), "class=\"bar\""), 7);
+  EXPECT_EQ(Count(testing::SvgById(d, "fig-pca"), "class=\"pt"), 10);
+  EXPECT_EQ(Count(testing::SvgById(d, "fig-pca-centred"), "class=\"pt"), 10);
+  EXPECT_EQ(Count(testing::SvgById(d, "fig-costs"), "class=\"bar\""), 30);
+  EXPECT_EQ(Count(testing::SvgById(d, "fig-trajectory-c1"), "class=\"path\""), 5);
+  const nlohmann::json& figs = probe.figures;
   ASSERT_EQ(figs.size(), ids.size());
   for (std::size_t i = 0; i < ids.size(); ++i) {
     const auto& f = figs[i];
@@ -518,8 +459,9 @@ TEST_F(ReportSweepTest, EveryFigureRendersInHeadlessChromium) {
   }
   EXPECT_EQ(figs[0]["bars"], 7);
   EXPECT_EQ(figs[1]["points"], 10);
-  EXPECT_EQ(figs[2]["bars"], 30);
-  for (int i = 3; i < 5; ++i) {
+  EXPECT_EQ(figs[2]["points"], 10);
+  EXPECT_EQ(figs[3]["bars"], 30);
+  for (int i = 4; i < 6; ++i) {
     EXPECT_EQ(figs[i]["paths"], 5);
     EXPECT_GT(figs[i]["terrain"].get<int>(), 50);
   }

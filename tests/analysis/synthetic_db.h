@@ -15,6 +15,9 @@
 #include <utility>
 #include <vector>
 
+#include "analysis/rows.h"
+#include "analysis/sql_sources.h"
+#include "analysis/table1.h"
 #include "core/store/result_store.h"
 
 namespace tracer::analysis::testing {
@@ -107,14 +110,50 @@ inline std::filesystem::path TestDir(const std::string& prefix) {
   return dir;
 }
 
+/// The whole file as text.
+inline std::string ReadText(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// How often `needle` occurs in `text`.
+inline int Count(const std::string& text, const std::string& needle) {
+  int n = 0;
+  for (std::size_t pos = text.find(needle); pos != std::string::npos; pos = text.find(needle, pos + needle.size())) ++n;
+  return n;
+}
+
 /// Runs `command` in a shell; returns its exit status and its output
 /// (stdout and stderr together).
 inline std::pair<int, std::string> Shell(const std::string& command, const std::filesystem::path& log) {
   const int rc = std::system((command + " > " + log.string() + " 2>&1").c_str());
-  std::ifstream in(log);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, ss.str()};
+  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, ReadText(log)};
+}
+
+/// analysis/sql/table1_counts.sql gives the very counts ComputeTable1 does:
+/// the reward side, the physical side and the excluded contexts.
+inline void ExpectSqlCountsEqualTable1(ResultStore& store, const ExperimentSelector& selector) {
+  const Table1 t = ComputeTable1(store, selector);
+  const QueryRows q =
+      RunQuery(store, sql::k_table1_counts_sql, {{":experiment_id", SqlValue(std::int64_t{t.experiment_id})}});
+  ASSERT_EQ(q.size(), 4u);
+  std::size_t i = 0;
+  for (const ObjectiveRow& r : t.rows)
+    for (const Comparison& c : r.physical) {
+      const QueryRows::Row row = q[i++];
+      SCOPED_TRACE(r.objective + " " + c.quantity);
+      EXPECT_EQ(row.Text("objective"), r.objective);
+      EXPECT_EQ(row.Text("outcome"), c.quantity);
+      EXPECT_EQ(row.Int("reward_n"), r.reward_side.n_contexts);
+      EXPECT_EQ(row.Int("reward_better"), r.reward_side.better);
+      EXPECT_EQ(row.Int("reward_ties"), r.reward_side.ties);
+      EXPECT_EQ(row.Int("physical_n"), c.n_contexts);
+      EXPECT_EQ(row.Int("physical_better"), c.better);
+      EXPECT_EQ(row.Int("physical_ties"), c.ties);
+      EXPECT_EQ(row.Int("physical_excluded"), c.excluded);
+    }
 }
 
 }  // namespace tracer::analysis::testing

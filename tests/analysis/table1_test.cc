@@ -13,6 +13,7 @@
 #include "analysis/pca.h"
 #include "analysis/sql_sources.h"
 #include "core/store/result_store.h"
+#include "synthetic_db.h"
 
 namespace tracer::analysis {
 namespace {
@@ -121,22 +122,7 @@ TEST_F(Table1Test, CountsMatchTheConstructedDatabase) {
 
 TEST_F(Table1Test, PlainSqlCountsAgreeWithTheReport) {
   auto store = ResultStore::Open(db_, ResultStore::Access::kReadOnly);
-  const Table1 t = ComputeTable1(*store, ExperimentSelector::Named("synthetic"));
-  const QueryResult q = store->Query(std::string(sql::k_table1_counts_sql), {{":experiment_id", SqlValue(std::int64_t{1})}});
-  ASSERT_EQ(q.rows.size(), 4u);
-  int i = 0;
-  for (const ObjectiveRow& r : t.rows)
-    for (const Comparison& c : r.physical) {
-      const auto& row = q.rows[i++];
-      SCOPED_TRACE(c.quantity);
-      EXPECT_EQ(std::get<std::string>(row[0]), r.objective);
-      EXPECT_EQ(std::get<std::string>(row[1]), c.quantity);
-      EXPECT_EQ(std::get<std::int64_t>(row[2]), c.n_contexts);
-      EXPECT_EQ(std::get<std::int64_t>(row[3]), r.reward_side.better);
-      EXPECT_EQ(std::get<std::int64_t>(row[4]), r.reward_side.ties);
-      EXPECT_EQ(std::get<std::int64_t>(row[5]), c.better);
-      EXPECT_EQ(std::get<std::int64_t>(row[6]), c.ties);
-    }
+  testing::ExpectSqlCountsEqualTable1(*store, ExperimentSelector::Named("synthetic"));
 }
 
 TEST_F(Table1Test, SqlFilesRunInTheSqlite3Shell) {
@@ -149,10 +135,10 @@ TEST_F(Table1Test, SqlFilesRunInTheSqlite3Shell) {
   std::stringstream ss;
   ss << in.rdbuf();
   EXPECT_EQ(ss.str(),
-            "motion|completion_time_s|3|3|0|1|1\n"
-            "stability|pitch_rms_rad|3|1|1|1|0\n"
-            "stability|roll_rms_rad|3|1|1|3|0\n"
-            "energy|energy_J|3|2|0|2|0\n");
+            "motion|completion_time_s|3|3|0|3|1|1|0\n"
+            "stability|pitch_rms_rad|3|1|1|3|1|0|0\n"
+            "stability|roll_rms_rad|3|1|1|3|3|0|0\n"
+            "energy|energy_J|3|2|0|3|2|0|0\n");
 }
 
 TEST_F(Table1Test, PcaDirectionsFollowTheConstructedActions) {

@@ -1,0 +1,37 @@
+#pragma once
+// Internal to the report's HTML pages (report_html.cc, capability_html.cc):
+// the inline style sheet, the page frame, and the pieces every section uses.
+
+#include <string>
+#include <vector>
+
+#include "analysis/report.h"
+
+namespace tracer::analysis::html {
+
+/// <!DOCTYPE html> … <body>: the head with the inline style sheet.
+std::string PageStart(const std::string& title);
+/// The footer and the closing tags.
+std::string PageEnd(const std::string& tracer_version, const std::string& database_label);
+
+/// A quantity's name as HTML (<sub> for the letter of C̄_i); an unknown name
+/// is escaped text.
+std::string QuantityHtml(const std::string& quantity);
+
+/// The condition's colour swatch and its escaped name.
+std::string Swatch(const std::string& condition, const std::vector<std::string>& all);
+
+/// <figure> with the inline SVG and its caption.
+void FigureHtml(std::string& out, const Figure& f);
+
+/// The figure of that id, or null.
+const Figure* FindFigure(const std::vector<Figure>& figs, const std::string& id);
+
+/// Sections (report_sections.cc): PCA, per-context cells, trajectories,
+/// capability (with its figure when there is one).
+void PcaSection(std::string& out, const ReportData& d, const std::vector<Figure>& figs);
+void CostsSection(std::string& out, const ReportData& d, const std::vector<Figure>& figs);
+void TrajectoriesSection(std::string& out, const std::vector<Figure>& figs);
+void CapabilitySection(std::string& out, const CapabilityReport& r, const Figure* fig);
+
+}  // namespace tracer::analysis::html

@@ -1,0 +1,177 @@
+// The value sections of the report page: PCA, per-context cells,
+// trajectories and capability.
+
+#include <fmt/core.h>
+
+#include <cmath>
+#include <map>
+#include <set>
+#include <tuple>
+
+#include "analysis/html_kit.h"
+#include "analysis/svg.h"
+#include "analysis/text.h"
+
+namespace tracer::analysis::html {
+
+namespace {
+
+using svg::Escape;
+
+std::string PcaColumn(const PcaReport& p) {
+  return fmt::format("{:.2f} % / {:.2f} % / {:.2f} %", 100 * p.explained_ratio(0), 100 * p.explained_ratio(1),
+                     100 * p.explained_ratio(2));
+}
+std::string LoadingColumn(const PcaReport& p) { return fmt::format("[{:.3f}, {:.3f}, {:.3f}]", p.pc1(0), p.pc1(1), p.pc1(2)); }
+
+void PcaTable(std::string& o, const PcaAnalysis& a) {
+  const PcaReport& p = a.pooled;
+  const std::string centred_head =
+      a.centred ? fmt::format("centred per context ({} contexts)", a.centred->contexts.size()) : "centred per context";
+  const std::string centred_var = a.centred ? PcaColumn(*a.centred) : "—";
+  const std::string centred_pc1 = a.centred ? LoadingColumn(*a.centred) : "—";
+  o += fmt::format("<table>\n<tr><th></th><th>this run, pooled (the paper's)</th><th>this run, {}</th>"
+                   "<th class=\"paper\">paper</th></tr>\n",
+                   centred_head);
+  o += fmt::format("<tr><td>explained variance PC1 / PC2 / PC3</td><td class=\"num\">{}</td><td class=\"num\">{}</td>"
+                   "<td class=\"paper\">96.09 % / 3.68 % / 0.23 %</td></tr>\n",
+                   PcaColumn(p), centred_var);
+  o += fmt::format("<tr><td>PC1 loading on [v̂<sub>x</sub>, ω̂<sub>z</sub>, ĥ<sub>body</sub>]</td><td class=\"num\">"
+                   "{}</td><td class=\"num\">{}</td><td class=\"paper\">[0.688, −0.336, −0.643]</td></tr>\n",
+                   LoadingColumn(p), centred_pc1);
+  o += fmt::format("<tr><td>cos(M, S), cos(M, E), cos(S, E)</td><td class=\"num\" colspan=\"2\">{:.3f}, {:.3f}, "
+                   "{:.3f} (differences within a context: the same in both)</td>"
+                   "<td class=\"paper\">0.790, −0.950, −0.940</td></tr>\n</table>\n",
+                   p.cos_m_s, p.cos_m_e, p.cos_s_e);
+}
+
+}  // namespace
+
+void PcaSection(std::string& o, const ReportData& d, const std::vector<Figure>& figs) {
+  o += "<section id=\"pca\">\n<h2>Strategy authority: PCA of mean normalised actions (paper IV-E)</h2>\n";
+  if (d.pca) {
+    PcaTable(o, *d.pca);
+    o += fmt::format("<p>{} (context, condition) points over {}. Sign rule: each component is flipped so that its "
+                     "v̂<sub>x</sub> entry is positive (PC1 points towards faster walking). Pooled is the paper's "
+                     "PCA, about the grand mean. Centred per context subtracts each context's mean over the four "
+                     "anchors first (contexts where all four completed), so a context that slows every condition "
+                     "alike does not count as variation the objectives induce.</p>\n",
+                     d.pca->pooled.n_points, "Balanced, Motion, Stability and Energy");
+    if (!d.pca->centred)
+      o += "<p class=\"note\">Centred per context: not computed: " + Escape(d.pca->centred_note) + "</p>\n";
+  } else {
+    o += "<p class=\"note\">The PCA could not be computed: " + Escape(d.pca_note) + "</p>\n";
+  }
+  if (const Figure* f = FindFigure(figs, "fig-pca")) FigureHtml(o, *f);
+  if (const Figure* f = FindFigure(figs, "fig-pca-centred")) FigureHtml(o, *f);
+  o += "</section>\n";
+}
+
+namespace {
+
+// (context, condition, quantity) of every cell a Table I count added up.
+std::set<std::tuple<std::string, std::string, std::string>> Marked(const Table1& t) {
+  std::set<std::tuple<std::string, std::string, std::string>> out;
+  for (const ObjectiveRow& r : t.rows) {
+    for (const std::string& ctx : r.reward_side.better_contexts) out.emplace(ctx, r.objective, r.cost);
+    for (const Comparison& c : r.physical)
+      for (const std::string& ctx : c.better_contexts) out.emplace(ctx, r.objective, c.quantity);
+  }
+  return out;
+}
+
+std::string CellRow(const std::string& ctx, const std::string& k, const CellMeans& c,
+                    const std::set<std::tuple<std::string, std::string, std::string>>& marked,
+                    const std::vector<std::string>& all) {
+  std::string row = fmt::format("<tr><td>{}</td><td>{}</td><td class=\"num\">{}</td><td>{}</td>", Escape(ctx),
+                                Swatch(k, all), c.n_episodes, Escape(OutcomeSummary(c)));
+  for (const Quantity& q : Quantities()) {
+    const double v = c.*(q.member);
+    const bool better = marked.count({ctx, k, std::string(q.name)}) > 0;
+    row += fmt::format("<td class=\"num{}\">{}</td>", better ? " better" : "", FixedOrDash(v, q.decimals));
+  }
+  for (int i = 0; i < 3; ++i) row += "<td class=\"num\">" + FixedOrDash(c.mean_action(i), 3) + "</td>";
+  return row + "</tr>\n";
+}
+
+}  // namespace
+
+void CostsSection(std::string& o, const ReportData& d, const std::vector<Figure>& figs) {
+  const Table1& t = d.table1;
+  o += "<section id=\"costs\">\n<h2>Per-context values</h2>\n";
+  if (const Figure* f = FindFigure(figs, "fig-costs")) FigureHtml(o, *f);
+  o += "<p>Every value behind every count. C̄ (reward side) are means over completed episodes; the physical "
+       "outcomes (completion time, RMS attitude, slip, energy) means over the episodes that reached the goal (— when none did). "
+       "▼ marks an objective-conditioned cell that a Table I count adds up: its own cost, or its Table I outcome, "
+       "lower than Balanced's in a compared context.</p>\n";
+  o += "<div class=\"wide\"><table>\n<tr><th>context</th><th>condition</th><th>n</th><th>outcomes</th>";
+  static const std::map<std::string, std::string> kUnits = {{"completion_time_s", " [s]"}, {"roll_rms_rad", " [rad]"},
+                                                            {"pitch_rms_rad", " [rad]"}, {"attitude_rms_rad", " [rad]"},
+                                                            {"slip_m", " [m]"},         {"energy_J", " [J]"}};
+  for (const Quantity& q : Quantities()) {
+    const auto u = kUnits.find(std::string(q.name));
+    o += "<th>" + QuantityHtml(std::string(q.name)) + (u == kUnits.end() ? "" : u->second) + "</th>";
+  }
+  o += "<th>v̄<sub>x</sub> [m/s]</th><th>ω̄<sub>z</sub> [rad/s]</th><th>h̄<sub>body</sub> [m]</th></tr>\n";
+  const auto marked = Marked(t);
+  for (const std::string& ctx : t.contexts)
+    for (const std::string& k : d.conditions)
+      if (const CellMeans* c = FindStoredCell(t.cells, ctx, k)) o += CellRow(ctx, k, *c, marked, d.conditions);
+  o += "</table></div>\n</section>\n";
+}
+
+void TrajectoriesSection(std::string& o, const std::vector<Figure>& figs) {
+  o += "<section id=\"trajectories\">\n<h2>Trajectories</h2>\n<p>One plot per context: the base path of every "
+       "condition over the context's terrain height map (x forward at the start, metres, equal scale on both "
+       "axes).</p>\n<div class=\"grid\">\n";
+  for (const Figure& f : figs)
+    if (f.id.rfind("fig-trajectory-", 0) == 0) FigureHtml(o, f);
+  o += "</div>\n</section>\n";
+}
+
+namespace {
+
+void DifficultyTable(std::string& o, const CapabilityReport& r) {
+  o += "<table>\n<tr><th>context</th><th>family</th><th>parameter</th><th>difficulty</th><th>note</th></tr>\n";
+  for (const std::string& ctx : r.contexts) {
+    const ContextDifficulty& d = r.difficulty.at(ctx);
+    o += fmt::format("<tr><td>{}</td><td>{}</td><td><code>{}</code></td><td class=\"num\">{}</td><td>{}</td></tr>\n",
+                     Escape(ctx), Escape(d.family), Escape(d.parameter),
+                     std::isfinite(d.difficulty) ? fmt::format("{}", d.difficulty) : "—", Escape(d.note));
+  }
+  o += "</table>\n";
+}
+
+void FamilyTable(std::string& o, const CapabilityFamily& f, const std::vector<std::string>& all) {
+  o += fmt::format("<h3>{} (<code>{}</code> [{}])</h3>\n<table>\n<tr><th>difficulty</th><th>condition</th>"
+                   "<th>contexts</th><th>reached the goal</th><th>success rate</th><th>C̄<sub>M</sub></th>"
+                   "<th>C̄<sub>S</sub></th><th>C̄<sub>E</sub></th></tr>\n",
+                   Escape(f.family), Escape(f.parameter), Escape(f.unit));
+  for (const CapabilityCurve& c : f.curves)
+    for (const CapabilityPoint& p : c.points)
+      o += fmt::format("<tr><td class=\"num\">{}</td><td>{}</td><td class=\"num\">{}</td><td class=\"num\">{}/{}</td>"
+                       "<td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td>"
+                       "<td class=\"num\">{}</td></tr>\n",
+                       p.difficulty, Swatch(c.condition, all), p.contexts.size(), p.n_goal, p.n_stored,
+                       FixedOrDash(p.success_rate, 3), FixedOrDash(p.cbar_m, 4), FixedOrDash(p.cbar_s, 4),
+                       FixedOrDash(p.cbar_e, 4));
+  o += "</table>\n";
+}
+
+}  // namespace
+
+void CapabilitySection(std::string& o, const CapabilityReport& r, const Figure* fig) {
+  o += "<section id=\"capability\">\n<h2>Capability: outcomes against difficulty, per terrain family</h2>\n";
+  o += "<p>Each context's terrain family and difficulty, read from its stored spec (the rule: "
+       "<code>docs/analysis.md</code>). Success rate: the share of stored episodes that reached the goal; C̄: "
+       "means over completed episodes; contexts at one difficulty are pooled.</p>\n";
+  DifficultyTable(o, r);
+  if (!r.IsSweep())
+    o += "<p class=\"note\">No terrain family has two or more difficulty values: this experiment is not a "
+         "capability sweep.</p>\n";
+  if (fig) FigureHtml(o, *fig);
+  for (const CapabilityFamily& f : r.families) FamilyTable(o, f, r.conditions);
+  o += "</section>\n";
+}
+
+}  // namespace tracer::analysis::html
