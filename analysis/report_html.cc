@@ -68,10 +68,11 @@ void HeaderSection(std::string& o, const ReportData& d, const std::string& datab
        "(see <a href=\"#reproduce\">Reproduce</a>); <code>docs/reproducing.md</code> explains how to read it and "
        "compares it with the paper, <code>docs/analysis.md</code> defines every number. Lower is better for every "
        "cost and outcome. The page is self-contained: it loads nothing from the network.</p>\n";
-  o += "<nav><a href=\"#table1\">Table I</a><a href=\"#outcomes\">Every outcome</a>"
-       "<a href=\"#interface1\">Interface I</a><a href=\"#pca\">PCA</a><a href=\"#costs\">Per-context values</a>"
-       "<a href=\"#capability\">Capability</a><a href=\"#trajectories\">Trajectories</a>"
-       "<a href=\"#reproduce\">Reproduce</a></nav>\n</header>\n";
+  const bool table1 = d.table1_note.empty();  // the outcome and Interface I sections need it
+  o += std::string("<nav><a href=\"#table1\">Table I</a>") +
+       (table1 ? "<a href=\"#outcomes\">Every outcome</a><a href=\"#interface1\">Interface I</a>" : "") +
+       "<a href=\"#pca\">PCA</a><a href=\"#costs\">Per-context values</a><a href=\"#capability\">Capability</a>"
+       "<a href=\"#trajectories\">Trajectories</a><a href=\"#reproduce\">Reproduce</a></nav>\n</header>\n";
   if (!d.table1.missing.empty()) {
     o += "<p class=\"note\">Cells without a completed episode (left out of every count):";
     for (const auto& m : d.table1.missing) o += " <code>" + Escape(m) + "</code>";
@@ -195,14 +196,19 @@ std::vector<std::string> ReproduceCommands(const ReportData& d, const std::strin
   auto tracer = [&](const char* command) {
     return fmt::format("tracer report {} --db {} {}", command, db, SelectorArguments(d.meta));
   };
-  return {fmt::format("sqlite3 -readonly -column -header {} {}", db, ShellQuote(".read analysis/sql/experiments.sql")),
-          sql("", "table1_counts.sql"),
-          sql("-csv -header ", "context_condition_means.sql"),
-          sql("", "trajectories.sql"),
-          tracer("table1"),
-          tracer("pca"),
-          tracer("compare") + " --candidates " + ShellQuote("motion,stability,energy") + " --reference balanced",
-          tracer("capability")};
+  const bool table1 = d.table1_note.empty();
+  std::vector<std::string> out = {
+      fmt::format("sqlite3 -readonly -column -header {} {}", db, ShellQuote(".read analysis/sql/experiments.sql"))};
+  if (table1) out.push_back(sql("", "table1_counts.sql"));
+  out.push_back(sql("-csv -header ", "context_condition_means.sql"));
+  out.push_back(sql("", "trajectories.sql"));
+  if (table1) {
+    out.push_back(tracer("table1"));
+    out.push_back(tracer("pca"));
+    out.push_back(tracer("compare") + " --candidates " + ShellQuote("motion,stability,energy") + " --reference balanced");
+  }
+  out.push_back(tracer("capability"));
+  return out;
 }
 
 void ReproduceSection(std::string& o, const ReportData& d, const std::string& database_label) {
