@@ -4,6 +4,7 @@
 #include "analysis/pca.h"
 #include "analysis/report.h"
 #include "analysis/table1.h"
+#include "core/common/error.h"
 
 namespace tracer::analysis {
 
@@ -12,6 +13,7 @@ ReportText Table1Report(ResultStore& store, const ExperimentSelector& selector, 
   if (format == "html") {
     // The self-contained page of `report all` (Table I with its figures).
     const ReportData data = LoadReportData(store, selector);
+    if (!data.table1_note.empty()) throw InputError(data.table1_note);
     return {"table1.html", RenderReportHtml(data, BuildFigures(data), database_label)};
   }
   const Table1 t = ComputeTable1(store, selector);

@@ -188,6 +188,13 @@ TEST_F(CapabilityTest, CliWritesEveryFormatAndReportAllWorksWithoutTableIConditi
   EXPECT_TRUE(fs::exists(dir_ / "out/fig_capability.svg"));
   EXPECT_TRUE(fs::exists(dir_ / "out/capability.md"));
   EXPECT_FALSE(fs::exists(dir_ / "out/table1.md"));
+  // `report table1` itself refuses, in every format.
+  for (const char* format : {"md", "html"}) {
+    const auto [rc, out] = testing::Shell(tracer + " report table1 --format " + format + " --db " + db_.string(),
+                                          dir_ / "t1.log");
+    EXPECT_EQ(rc, 1) << out;
+    EXPECT_NE(out.find("has no condition named"), std::string::npos) << out;
+  }
 }
 
 // A real sweep of the fixture spec (two conditions that are not Table I's,
