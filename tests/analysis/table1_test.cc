@@ -10,8 +10,10 @@
 #include <fstream>
 #include <sstream>
 
+#include "analysis/pca.h"
 #include "analysis/sql_sources.h"
 #include "core/store/result_store.h"
+#include "synthetic_db.h"
 
 namespace tracer::analysis {
 namespace {
@@ -90,7 +92,7 @@ class Table1Test : public ::testing::Test {
 
 TEST_F(Table1Test, CountsMatchTheConstructedDatabase) {
   auto store = ResultStore::Open(db_, ResultStore::Access::kReadOnly);
-  const Table1 t = ComputeTable1(*store, "");
+  const Table1 t = ComputeTable1(*store, {});
   EXPECT_EQ(t.experiment, "synthetic");
   ASSERT_EQ(t.rows.size(), 3u);
   const ObjectiveRow& m = t.rows[0];
@@ -120,43 +122,28 @@ TEST_F(Table1Test, CountsMatchTheConstructedDatabase) {
 
 TEST_F(Table1Test, PlainSqlCountsAgreeWithTheReport) {
   auto store = ResultStore::Open(db_, ResultStore::Access::kReadOnly);
-  const Table1 t = ComputeTable1(*store, "synthetic");
-  const QueryResult q = store->Query(std::string(sql::kTable1Counts), {{":experiment", std::string("synthetic")}});
-  ASSERT_EQ(q.rows.size(), 4u);
-  int i = 0;
-  for (const ObjectiveRow& r : t.rows)
-    for (const Comparison& c : r.physical) {
-      const auto& row = q.rows[i++];
-      SCOPED_TRACE(c.quantity);
-      EXPECT_EQ(std::get<std::string>(row[0]), r.objective);
-      EXPECT_EQ(std::get<std::string>(row[1]), c.quantity);
-      EXPECT_EQ(std::get<std::int64_t>(row[2]), c.n_contexts);
-      EXPECT_EQ(std::get<std::int64_t>(row[3]), r.reward_side.better);
-      EXPECT_EQ(std::get<std::int64_t>(row[4]), r.reward_side.ties);
-      EXPECT_EQ(std::get<std::int64_t>(row[5]), c.better);
-      EXPECT_EQ(std::get<std::int64_t>(row[6]), c.ties);
-    }
+  testing::ExpectSqlCountsEqualTable1(*store, ExperimentSelector::Named("synthetic"));
 }
 
 TEST_F(Table1Test, SqlFilesRunInTheSqlite3Shell) {
   if (std::system("command -v sqlite3 >/dev/null 2>&1") != 0) GTEST_SKIP() << "sqlite3 shell not installed";
   const fs::path out = dir_ / "counts.txt";
-  const std::string cmd = "sqlite3 -readonly " + db_.string() + " \".param set :experiment synthetic\" \".read " +
+  const std::string cmd = "sqlite3 -readonly " + db_.string() + " \".param set :experiment_id 1\" \".read " +
                           std::string(TRACER_SOURCE_DIR) + "/analysis/sql/table1_counts.sql\" > " + out.string();
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   std::ifstream in(out);
   std::stringstream ss;
   ss << in.rdbuf();
   EXPECT_EQ(ss.str(),
-            "motion|completion_time_s|3|3|0|1|1\n"
-            "stability|pitch_rms_rad|3|1|1|1|0\n"
-            "stability|roll_rms_rad|3|1|1|3|0\n"
-            "energy|energy_J|3|2|0|2|0\n");
+            "motion|completion_time_s|3|3|0|3|1|1|0\n"
+            "stability|pitch_rms_rad|3|1|1|3|1|0|0\n"
+            "stability|roll_rms_rad|3|1|1|3|3|0|0\n"
+            "energy|energy_J|3|2|0|3|2|0|0\n");
 }
 
 TEST_F(Table1Test, PcaDirectionsFollowTheConstructedActions) {
   auto store = ResultStore::Open(db_, ResultStore::Access::kReadOnly);
-  const PcaReport p = ComputePca(ComputeTable1(*store, ""));
+  const PcaReport p = ComputePca(ComputeTable1(*store, {}));
   EXPECT_EQ(p.n_points, 12);
   EXPECT_NEAR(p.explained_ratio.sum(), 1.0, 1e-12);
   EXPECT_GT(p.pc1(0), 0.0);

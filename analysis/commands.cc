@@ -1,0 +1,58 @@
+#include "analysis/commands.h"
+
+#include "analysis/capability.h"
+#include "analysis/pca.h"
+#include "analysis/report.h"
+#include "analysis/table1.h"
+#include "core/common/error.h"
+
+namespace tracer::analysis {
+
+ReportText Table1Report(ResultStore& store, const ExperimentSelector& selector, const std::string& format,
+                        const std::string& database_label) {
+  if (format == "html") {
+    // The self-contained page of `report all` (Table I with its figures).
+    const ReportData data = LoadReportData(store, selector);
+    if (!data.table1_note.empty()) throw InputError(data.table1_note);
+    return {"table1.html", RenderReportHtml(data, BuildFigures(data), database_label)};
+  }
+  const Table1 t = ComputeTable1(store, selector);
+  if (format == "csv") return {"table1.csv", RenderTable1Csv(t)};
+  if (format == "json") return {"table1.json", RenderTable1Json(t) + "\n"};
+  return {"table1.md", RenderTable1Markdown(t)};
+}
+
+ReportText PcaReportText(ResultStore& store, const ExperimentSelector& selector, const std::string& format) {
+  const PcaAnalysis p = ComputePcaAnalysis(ComputeTable1(store, selector));
+  if (format == "json") return {"pca.json", RenderPcaJson(p) + "\n"};
+  return {"pca.md", RenderPcaMarkdown(p)};
+}
+
+ReportText CompareReportText(ResultStore& store, const ExperimentSelector& selector, const CompareRequest& request,
+                             const std::string& format) {
+  const CompareReport r = ComputeComparisons(LoadStudy(store, SelectExperiment(store, selector)), request);
+  if (format == "csv") return {"compare.csv", RenderCompareCsv(r)};
+  if (format == "json") return {"compare.json", RenderCompareJson(r) + "\n"};
+  return {"compare.md", RenderCompareMarkdown(r)};
+}
+
+ReportText CapabilityReportText(ResultStore& store, const ExperimentSelector& selector, const std::string& format,
+                                const std::string& database_label) {
+  const CapabilityReport r = ComputeCapability(LoadStudy(store, SelectExperiment(store, selector)));
+  if (format == "json") return {"capability.json", RenderCapabilityJson(r) + "\n"};
+  if (format == "html") return {"capability.html", RenderCapabilityHtml(r, database_label)};
+  if (format == "svg")
+    return {"fig_capability.svg", "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n" + BuildCapabilityFigure(r).svg};
+  return {"capability.md", RenderCapabilityMarkdown(r)};
+}
+
+WrittenReport WriteFullReport(ResultStore& store, const ExperimentSelector& selector,
+                              const std::filesystem::path& out_dir, const std::string& database_label) {
+  const ReportData data = LoadReportData(store, selector);
+  WrittenReport w;
+  w.dir = out_dir.empty() ? DefaultReportDir(data.meta.name) : out_dir;
+  w.files = WriteReport(data, w.dir, database_label);
+  return w;
+}
+
+}  // namespace tracer::analysis
