@@ -22,7 +22,15 @@ function(tracer_add_plugin)
     set_target_properties(${target} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${TRACER_PLUGIN_OUTPUT_DIR})
     install(TARGETS ${target} LIBRARY DESTINATION ${TRACER_INSTALL_PLUGIN_DIR})
   endif()
-  # A per-build identifier recorded with every run that loads the plugin.
-  string(TIMESTAMP _build_time "%Y%m%dT%H%M%SZ" UTC)
-  target_compile_definitions(${target} PRIVATE TRACER_PLUGIN_BUILD_ID="${P_NAME}-${_build_time}")
+  # An identifier recorded with every run that loads the plugin: in tree the
+  # commit it was built from (stable across reconfigures, so configuring
+  # again rebuilds nothing), out of tree the configure time. The file's
+  # SHA-256, also recorded, tells builds apart exactly.
+  if(DEFINED TRACER_GIT_COMMIT)
+    set(_build_id "${P_NAME}-${TRACER_GIT_COMMIT}")
+  else()
+    string(TIMESTAMP _build_time "%Y%m%dT%H%M%SZ" UTC)
+    set(_build_id "${P_NAME}-${_build_time}")
+  endif()
+  target_compile_definitions(${target} PRIVATE TRACER_PLUGIN_BUILD_ID="${_build_id}")
 endfunction()
