@@ -16,7 +16,15 @@ cmake --build "$BUILD_DIR" -j "$JOBS"
 case "${1:-main}" in
   build) ;;
   test)
-    ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$JOBS" ;;
+    rc=0
+    ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$JOBS" || rc=$?
+    # Tests that need what this machine may not give (capabilities, a Slurm
+    # cluster) skip themselves; say loudly which, and why.
+    awk '/^[0-9]+\/[0-9]+ Test: / { test = $3 }
+         /: Skipped$/ { getline why; print "SKIPPED: " test ": " why }
+         /^skipped: / { sub(/^skipped: /, ""); print "SKIPPED: " test ": " $0 }' \
+      "$BUILD_DIR/Testing/Temporary/LastTest.log" | sort -u
+    exit "$rc" ;;
   main)
     # The main job: the paper's Table I study on the shipped defaults —
     # experiments/table1.json (nine held-out rough contexts, five conditions,

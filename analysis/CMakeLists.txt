@@ -10,12 +10,17 @@ tracer_embed_text(HEADER ${CMAKE_BINARY_DIR}/generated/analysis/sql_sources.h
 # figures (our own small writer, svg.h). Rebuilding each context's terrain
 # for the trajectory plots needs the spec visitor (core/experiment/
 # json_params.h) and the terrain model, hence the extra private links.
+# svg.cc on its own: the replay page (analysis/replay) escapes with it too.
+add_library(tracer_svg STATIC svg.cc)
+target_include_directories(tracer_svg PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(tracer_svg PRIVATE tracer_core fmt::fmt)
+
 add_library(tracer_analysis STATIC
-  rows.cc text.cc experiment.cc cells.cc compare.cc stats.cc table1.cc pca.cc context_spec.cc capability.cc svg.cc
+  rows.cc text.cc experiment.cc cells.cc compare.cc stats.cc table1.cc pca.cc context_spec.cc capability.cc
   figure_kit.cc fig_table1.cc fig_pca.cc fig_costs.cc fig_trajectory.cc fig_capability.cc figures.cc
   html_kit.cc report_data.cc report_html.cc report_sections.cc report.cc commands.cc)
 add_library(tracer::analysis ALIAS tracer_analysis)
 target_include_directories(tracer_analysis PUBLIC ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(tracer_analysis PUBLIC tracer_core tracer_store tracer_model
-  nlohmann_json::nlohmann_json PRIVATE tracer_experiment fmt::fmt)
+  nlohmann_json::nlohmann_json tracer_svg PRIVATE tracer_experiment fmt::fmt)
 add_subdirectory(replay)

@@ -41,7 +41,7 @@ struct Trajectory {
 /// Start and goal of the point-goal task (the `param` rows with scope `task`).
 struct TaskGeometry {
   /// The episode loop resets the base to the world origin
-  /// (core/experiment/episode.cc), so every path starts here.
+  /// (core/trial/episode.cc), so every path starts here.
   Eigen::Vector2d p_W_start_m = Eigen::Vector2d::Zero();
   Eigen::Vector2d p_W_goal_m = Eigen::Vector2d(3.0, 0.0);
   double success_radius_m = 0.25;

@@ -55,4 +55,4 @@ add_custom_command(
 
 add_library(tracer_replay STATIC replay_page.cc ${_bundle_cc})
 add_library(tracer::replay ALIAS tracer_replay)
-target_link_libraries(tracer_replay PUBLIC tracer_core PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(tracer_replay PUBLIC tracer_core PRIVATE tracer_svg nlohmann_json::nlohmann_json)

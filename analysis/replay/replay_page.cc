@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "analysis/replay/replay_bundle.h"
+#include "analysis/svg.h"
 #include "core/common/error.h"
 
 namespace tracer::analysis {
@@ -78,21 +79,6 @@ bool IsColour(const std::string& c) {
 constexpr const char* kMaterialPalette[] = {"#a7b8a1", "#c9a46c", "#8fb3c9", "#c98f8f", "#b7a6cf", "#d6c97a",
                                             "#8fc9b4", "#a89f94"};
 
-std::string EscapeHtml(std::string_view s) {
-  std::string out;
-  out.reserve(s.size());
-  for (char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&#39;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
 
 std::string Title(const ReplayData& d) {
   if (!d.title.empty()) return d.title;
@@ -270,7 +256,7 @@ std::string RenderReplayPage(const ReplayData& data) {
     else
       embedded += c;
   }
-  const std::string title = EscapeHtml(Title(data));
+  const std::string title = svg::Escape(Title(data));
 
   const std::string_view tpl = replay_bundle::Template();
   const std::string_view css = replay_bundle::Css(), js = replay_bundle::Js();

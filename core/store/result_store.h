@@ -175,8 +175,10 @@ class ResultStore {
 
  private:
   ResultStore(std::unique_ptr<store::Connection> c, int version);
+  void WideCommitWindowForTests();
   std::unique_ptr<store::Connection> c_;
   int schema_version_;
+  std::filesystem::path commit_marker_;
 };
 
 /// "2026-12-14T19:53:00Z".

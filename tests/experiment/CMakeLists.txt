@@ -10,11 +10,15 @@ tracer_add_test(faults_test SOURCES faults_test.cc LIBS tracer_experiment ENV "A
 target_compile_definitions(faults_test PRIVATE FIXTURE_PLUGIN_DIR="${CMAKE_BINARY_DIR}/tests/fixture_plugins")
 add_dependencies(faults_test fixture_faulty_strategy tracer_plugin_anchor tracer_plugin_none tracer_plugin_joint_pd)
 tracer_add_test(kill_resume_test SOURCES kill_resume_test.cc LIBS tracer_store tracer_model)
-add_dependencies(kill_resume_test tracer tracer_plugin_anchor tracer_plugin_none tracer_plugin_constant tracer_plugin_joint_pd)
+target_compile_definitions(kill_resume_test PRIVATE FIXTURE_PLUGIN_DIR="${CMAKE_BINARY_DIR}/tests/fixture_plugins")
+add_dependencies(kill_resume_test tracer tracer_plugin_anchor tracer_plugin_none tracer_plugin_constant
+  tracer_plugin_nmpc fixture_faulty_strategy)
 tracer_add_test(baseline_test SOURCES baseline_test.cc LIBS tracer_experiment)
 add_dependencies(baseline_test tracer tracer_plugin_anchor tracer_plugin_none tracer_plugin_constant tracer_plugin_joint_pd tracer_plugin_policy tracer_plugin_identity)
 tracer_add_test(shard_merge_test SOURCES shard_merge_test.cc LIBS tracer_experiment)
-add_dependencies(shard_merge_test tracer_plugin_anchor tracer_plugin_none tracer_plugin_constant tracer_plugin_joint_pd)
+target_compile_definitions(shard_merge_test PRIVATE FIXTURE_PLUGIN_DIR="${CMAKE_BINARY_DIR}/tests/fixture_plugins")
+add_dependencies(shard_merge_test tracer_plugin_anchor tracer_plugin_none tracer_plugin_constant tracer_plugin_nmpc
+  fixture_faulty_strategy)
 
 # Simulation faults. The world clips torques to the URDF effort limits, so the
 # exploding-velocity case needs a robot whose limits are absurd: the Go2 with

@@ -59,5 +59,35 @@ TEST(FixedBaselineTest, AveragesBalancedCommandAndConstantReplaysIt) {
   fs::remove_all(dir);
 }
 
+// The Balanced rollouts are cached in the baseline's database: a retrained
+// policy at the same path must get its own rollouts, not resume (or average
+// in) the old policy's.
+TEST(FixedBaselineTest, CacheIsKeyedOnThePolicysContents) {
+  const fs::path dir = fs::temp_directory_path() / ("tracer_baseline_cache_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string src = TRACER_SOURCE_DIR;
+  fs::copy_file(src + "/tests/fixtures/policies/tiny_policy.json", dir / "policy.json");
+  const std::string cmd = std::string(TRACER_BINARY_DIR) + "/bin/tracer baseline fixed --spec " + src +
+                          "/tests/fixtures/specs/train_tiny.json --policy " + (dir / "policy.json").string() +
+                          " --out " + (dir / "fixed.json").string() + " --db " + (dir / "b.sqlite").string() +
+                          " -j 2 > /dev/null";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  const nlohmann::json first = nlohmann::json::parse(std::ifstream(dir / "fixed.json"));
+  // "Retrain": the same path, other contents.
+  nlohmann::json policy = nlohmann::json::parse(std::ifstream(dir / "policy.json"));
+  policy["metadata"]["iterations_done"] = 99;
+  std::ofstream(dir / "policy.json", std::ios::trunc) << policy.dump(1);
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  const nlohmann::json second = nlohmann::json::parse(std::ifstream(dir / "fixed.json"));
+  EXPECT_NE(first["provenance"]["policy_sha256"], second["provenance"]["policy_sha256"]);
+  EXPECT_NE(first["provenance"]["rollout_spec_hash"], second["provenance"]["rollout_spec_hash"]);
+  EXPECT_EQ(second["provenance"]["n_episodes"], 2) << "only the new policy's rollouts are averaged";
+  auto store = ResultStore::Open(dir / "b.sqlite", ResultStore::Access::kReadOnly);
+  EXPECT_EQ(std::get<std::int64_t>(store->Query("SELECT count(*) FROM experiment").rows[0][0]), 2);
+  EXPECT_EQ(std::get<std::int64_t>(store->Query("SELECT count(*) FROM episode").rows[0][0]), 4);
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace tracer

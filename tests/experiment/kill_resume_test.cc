@@ -1,13 +1,19 @@
-// SIGKILL at random points of a sweep (including during commits), then
-// --resume: the database always ends equal to an uninterrupted run's (same
-// v_decision and v_episode rows) and passes PRAGMA integrity_check.
+// SIGKILL at random points of a sweep, and inside episodes' commits (the
+// store's test hook widens the commit window and marks it with a file),
+// then --resume: the database always ends equal to an uninterrupted run's in
+// every table and column but the wall-clock ones, and passes PRAGMA
+// integrity_check. The sweep runs the nmpc Execution and has a condition that
+// fails on purpose, so solver rows, metrics and stored failures are compared
+// too (a resume reruns the failed episodes; they fail again, identically).
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
+#include <map>
 #include <thread>
 
 #include "core/model/portable_random.h"
@@ -20,14 +26,18 @@ namespace {
 namespace fs = std::filesystem;
 
 const std::string kTracer = std::string(TRACER_BINARY_DIR) + "/bin/tracer";
-const std::string kSpec = std::string(TRACER_SOURCE_DIR) + "/tests/fixtures/specs/valid_minimal.json";
+const std::string kSpec = std::string(TRACER_SOURCE_DIR) + "/tests/fixtures/specs/equality_nmpc.json";
+const std::string kFaulty =
+    "conditions.1.strategy.path=\"" + std::string(FIXTURE_PLUGIN_DIR) + "/tracer_faulty_strategy.so\"";
 
-// Runs `tracer run` on the spec (12 episodes) and returns the child's pid.
-pid_t StartRun(const fs::path& db, bool resume) {
+// Runs `tracer run` on the spec (8 episodes) and returns the child's pid.
+pid_t StartRun(const fs::path& db, bool resume, const fs::path& marker) {
   const pid_t pid = ::fork();
   if (pid == 0) {
+    ::setenv("TRACER_TEST_COMMIT_DELAY_MS", "60", 1);
+    ::setenv("TRACER_TEST_COMMIT_MARKER", marker.c_str(), 1);
     std::vector<const char*> argv = {kTracer.c_str(), "run", kSpec.c_str(), "--db", db.c_str(), "-j", "2", "-q",
-                                     "--set", "repeats=3"};
+                                     "--set", "repeats=2", "--set", kFaulty.c_str()};
     if (resume) argv.push_back("--resume");
     argv.push_back(nullptr);
     ::execv(kTracer.c_str(), const_cast<char* const*>(argv.data()));
@@ -42,45 +52,69 @@ int Wait(pid_t pid) {
   return status;
 }
 
-using tracer::testing::DumpRows;
-const char* kEpisodes = tracer::testing::kEpisodeRowsSql;
-const char* kDecisions = tracer::testing::kDecisionRowsSql;
+// Every result table of `db` as comparable text.
+std::map<std::string, std::string> Tables(const fs::path& db) {
+  std::map<std::string, std::string> out;
+  for (const std::string& t : testing::ResultTables()) out[t] = testing::DumpTable(db, t);
+  return out;
+}
 
-TEST(KillResumeTest, TwentyRandomKillsThenResumeEqualAnUninterruptedRun) {
+// Sleeps until `marker` exists (an episode is between its inserts and its
+// commit) or `limit_s` passes; true when it appeared.
+bool WaitForCommitWindow(const fs::path& marker, double limit_s) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(limit_s);
+  while (std::chrono::steady_clock::now() < until) {
+    if (fs::exists(marker)) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  return false;
+}
+
+TEST(KillResumeTest, TwentyKillsSomeInsideCommitsThenResumeEqualAnUninterruptedRun) {
   const fs::path dir = fs::temp_directory_path() / ("tracer_kill_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
+  const fs::path marker = dir / "committing";
   const fs::path reference = dir / "reference.sqlite";
   const auto t0 = std::chrono::steady_clock::now();
-  ASSERT_EQ(Wait(StartRun(reference, false)), 0);
+  // Exit 1: the crash condition's episodes are stored as failed.
+  ASSERT_EQ(WEXITSTATUS(Wait(StartRun(reference, false, marker))), 1);
   const double full_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const std::string want_episodes = DumpRows(reference, kEpisodes);
-  const std::string want_decisions = DumpRows(reference, kDecisions);
-  ASSERT_FALSE(want_decisions.empty());
+  const auto want = Tables(reference);
+  ASSERT_FALSE(want.at("solver_stat").empty());
+  ASSERT_NE(want.at("episode").find("failed"), std::string::npos) << "the sweep must include failed episodes";
 
   SplitMix64 rng(2026);
-  int killed_mid_run = 0;
+  int killed_mid_run = 0, killed_in_commit = 0;
   for (int trial = 0; trial < 20; ++trial) {
     SCOPED_TRACE(trial);
     const fs::path db = dir / ("t" + std::to_string(trial) + ".sqlite");
-    // Kill once or twice at random times within the run's duration.
+    // Kill once or twice: in the first ten trials at random times within the
+    // run's duration, in the others as soon as a commit window opens.
     const int kills = 1 + static_cast<int>(rng.UniformBelow(2));
     for (int k = 0; k < kills; ++k) {
-      const pid_t pid = StartRun(db, k > 0);
-      std::this_thread::sleep_for(std::chrono::duration<double>(rng.Uniform01() * full_s));
+      fs::remove(marker);
+      const pid_t pid = StartRun(db, k > 0, marker);
+      if (trial < 10) std::this_thread::sleep_for(std::chrono::duration<double>(rng.Uniform01() * full_s));
+      else WaitForCommitWindow(marker, full_s);
+      const bool in_commit = fs::exists(marker);
       ::kill(pid, SIGKILL);  // the writer; its workers see their pipe close and exit
       const int status = Wait(pid);
-      if (WIFSIGNALED(status)) ++killed_mid_run;
+      if (WIFSIGNALED(status)) {
+        ++killed_mid_run;
+        killed_in_commit += in_commit;
+      }
     }
     // Orphaned workers notice their closed pipe and exit; give them a moment.
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    ASSERT_EQ(Wait(StartRun(db, true)), 0);
+    EXPECT_EQ(WEXITSTATUS(Wait(StartRun(db, true, marker))), 1) << "the failed episodes are still failed";
     auto s = ResultStore::Open(db, ResultStore::Access::kReadOnly);
     EXPECT_EQ(std::get<std::string>(s->Query("PRAGMA integrity_check").rows[0][0]), "ok");
-    EXPECT_EQ(DumpRows(db, kEpisodes), want_episodes);
-    EXPECT_EQ(DumpRows(db, kDecisions), want_decisions);
+    EXPECT_EQ(Tables(db), want);
   }
   EXPECT_GE(killed_mid_run, 10) << "most kills should land while the run is still going";
+  EXPECT_GE(killed_in_commit, 5) << "at least five kills must land inside an episode's commit";
+  std::printf("kills: %d while running, %d of them inside a commit\n", killed_mid_run, killed_in_commit);
   fs::remove_all(dir);
 }
 

@@ -1,6 +1,7 @@
 // Shards (--task-index/--task-count) merged with `tracer merge` equal a
-// single-process run row for row; merging twice adds nothing; shards of
-// another spec are refused.
+// single-process run in every table and column but the wall-clock ones (an
+// nmpc sweep with a condition that fails on purpose); merging twice adds
+// nothing; shards of another spec, or of other inputs, are refused.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -16,14 +17,14 @@ namespace {
 
 namespace fs = std::filesystem;
 
-using tracer::testing::DumpRows;
-
 TEST(ShardMergeTest, MergedShardsEqualASingleRun) {
   const fs::path dir = fs::temp_directory_path() / ("tracer_shards_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   PluginRegistry registry{{fs::path(TRACER_PLUGIN_DIR)}};
-  const fs::path file = fs::path(TRACER_SOURCE_DIR) / "tests/fixtures/specs/valid_minimal.json";
-  const ExperimentSpec spec = LoadSpec(file, {"repeats=2"}, registry);
+  const fs::path file = fs::path(TRACER_SOURCE_DIR) / "tests/fixtures/specs/equality_nmpc.json";
+  const std::string faulty =
+      "conditions.1.strategy.path=\"" + std::string(FIXTURE_PLUGIN_DIR) + "/tracer_faulty_strategy.so\"";
+  const ExperimentSpec spec = LoadSpec(file, {"repeats=2", faulty}, registry);
   auto run = [&](const fs::path& db, int index, int count) {
     RunOptions o;
     o.db = db;
@@ -44,12 +45,11 @@ TEST(ShardMergeTest, MergedShardsEqualASingleRun) {
   EXPECT_EQ(merged->MergeShard(dir / "shard1.sqlite", spec.hash).second, 0);  // idempotent
   merged.reset();
 
-  using tracer::testing::kDecisionRowsSql;
-  using tracer::testing::kEpisodeRowsSql;
-  EXPECT_EQ(DumpRows(dir / "merged.sqlite", kEpisodeRowsSql), DumpRows(dir / "single.sqlite", kEpisodeRowsSql));
-  EXPECT_EQ(DumpRows(dir / "merged.sqlite", kDecisionRowsSql), DumpRows(dir / "single.sqlite", kDecisionRowsSql));
+  for (const std::string& t : testing::ResultTables())
+    EXPECT_EQ(testing::DumpTable(dir / "merged.sqlite", t), testing::DumpTable(dir / "single.sqlite", t)) << t;
+  EXPECT_NE(testing::DumpTable(dir / "single.sqlite", "episode").find("failed"), std::string::npos);
 
-  const ExperimentSpec other = LoadSpec(file, {"seed=99"}, registry);
+  const ExperimentSpec other = LoadSpec(file, {"repeats=2", faulty, "seed=99"}, registry);
   RunOptions o;
   o.db = dir / "other.sqlite";
   o.jobs = 1;

@@ -1,5 +1,5 @@
 // Simulation faults: exploding velocities and interpenetration are detected
-// after every physics step (PhysicsViolation, core/experiment/episode.cc)
+// after every physics step (PhysicsViolation, core/trial/episode.cc)
 // and end the episode as `failed` with the reason; non-finite state is
 // covered by tests/sim and faults_test.
 #include <gtest/gtest.h>

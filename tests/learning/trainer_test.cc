@@ -181,7 +181,7 @@ TEST(TrainerTest, EpisodeScoresMatchTheirDefinitions) {
 // Training is reproducible from its spec: the same spec and seed give the
 // same policy (weights, normalisation, bounds) whatever the number of worker
 // processes, and whether the population is evaluated in one process or as
-// shards gathered afterwards (issue 9). Runs the real nmpc Execution so that
+// shards gathered afterwards (docs/scaling.md). Runs the real nmpc Execution so that
 // Θ moves the robot and ARS actually changes the weights (checked, so the
 // comparison cannot pass by the policy never moving).
 class TrainerReproTest : public ::testing::Test {

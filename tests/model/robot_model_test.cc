@@ -8,38 +8,17 @@
 #include <gtest/gtest.h>
 
 #include "core/common/error.h"
+#include "tests/model/model_test_util.h"
 #include "core/model/portable_random.h"
 
 namespace tracer {
 namespace {
 
-const std::string kGo2 = std::string(TRACER_SOURCE_DIR) + "/experiments/robots/go2.urdf";
-const std::string kAliengo = std::string(TRACER_SOURCE_DIR) + "/experiments/robots/aliengo.urdf";
-
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-std::string Replace(std::string s, const std::string& from, const std::string& to) {
-  const auto pos = s.find(from);
-  EXPECT_NE(pos, std::string::npos) << "fixture edit failed: " << from;
-  if (pos != std::string::npos) s.replace(pos, from.size(), to);
-  return s;
-}
-
-/// Message of the InputError thrown by `f`, or "" if none.
-template <typename F>
-std::string InputErrorOf(F f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing::InputErrorOf;
+using testing::kAliengo;
+using testing::kGo2;
+using testing::ReadText;
+using testing::Replace;
 
 const RobotModel& Go2() {
   static const RobotModel m = RobotModel::FromUrdfFile(kGo2);

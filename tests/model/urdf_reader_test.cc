@@ -12,39 +12,18 @@
 #include <gtest/gtest.h>
 
 #include "core/common/error.h"
+#include "tests/model/model_test_util.h"
 #include "core/model/robot_model.h"
 
 namespace tracer {
 namespace {
 
-const std::string kGo2 = std::string(TRACER_SOURCE_DIR) + "/experiments/robots/go2.urdf";
-const std::string kAliengo = std::string(TRACER_SOURCE_DIR) + "/experiments/robots/aliengo.urdf";
+using testing::InputErrorOf;
+using testing::kAliengo;
+using testing::kGo2;
+using testing::ReadText;
+using testing::Replace;
 const std::string kFixtures = std::string(TRACER_SOURCE_DIR) + "/tests/fixtures/robots/";
-
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-std::string Replace(std::string s, const std::string& from, const std::string& to) {
-  const auto pos = s.find(from);
-  EXPECT_NE(pos, std::string::npos) << "fixture edit failed: " << from;
-  if (pos != std::string::npos) s.replace(pos, from.size(), to);
-  return s;
-}
-
-/// Message of the InputError thrown by `f`, or "" if none.
-template <typename F>
-std::string InputErrorOf(F f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
 
 std::string LoadError(const std::string& fixture) {
   return InputErrorOf([&] { (void)RobotModel::FromUrdfFile(kFixtures + fixture); });

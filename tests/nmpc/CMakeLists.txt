@@ -17,7 +17,7 @@ target_link_libraries(nmpc_solver_test PRIVATE dmumps_seq mumps_common_seq mpise
 tracer_add_test(nmpc_closed_loop_test SOURCES nmpc_closed_loop_test.cc LIBS tracer_nmpc_bench)
 target_include_directories(nmpc_closed_loop_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
-# ... and issue 4's full grids, built but not registered (run by hand).
+# ... and the full closed-loop grids, built but not registered (run by hand).
 add_executable(nmpc_closed_loop_grid nmpc_closed_loop_grid.cc)
 target_link_libraries(nmpc_closed_loop_grid PRIVATE tracer_nmpc_bench GTest::gtest GTest::gtest_main)
 target_include_directories(nmpc_closed_loop_grid PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -46,7 +46,7 @@ inline TerrainContext Flat() {
   return c;
 }
 
-/// Issue 3's default rough Perlin context with its own seed.
+/// The spec's default rough Perlin context with its own seed.
 inline TerrainContext Rough(std::int64_t seed, double friction = 1.0, double payload_kg = 0.0) {
   TerrainContext c;
   c.name = "rough_" + std::to_string(seed);
@@ -57,7 +57,7 @@ inline TerrainContext Rough(std::int64_t seed, double friction = 1.0, double pay
   return c;
 }
 
-/// Issue 4's flat-ground criterion: after 1 s settling, over 10 s, mean
+/// The flat-ground criterion (plugin README): after 1 s settling, over 10 s, mean
 /// |v_x − cmd| ≤ 0.05 m/s, |ω_z − cmd| ≤ 0.1 rad/s, |h − cmd| ≤ 0.02 m, no fall.
 /// `duration_s` < 11 gives a shorter (ctest) version of the same check.
 inline void ExpectTracksOnFlatGround(const std::string& robot, double v_x, double omega_z, double height,
@@ -81,7 +81,7 @@ inline void ExpectTracksOnFlatGround(const std::string& robot, double v_x, doubl
   EXPECT_GE(converged, 0.99 * r.solves.size());
 }
 
-/// Issue 4's rough-terrain criterion: walks `distance_m` (3 m in the issue)
+/// The rough-terrain criterion (plugin README): walks `distance_m` (3 m by default)
 /// at 0.3 m/s with no fall.
 inline void ExpectWalksOnRoughTerrain(const std::string& robot, const TerrainContext& context,
                                       double distance_m = 3.0, const NmpcParams& params = {}) {

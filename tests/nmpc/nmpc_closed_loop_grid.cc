@@ -1,4 +1,4 @@
-// Issue 4's full closed-loop grids (not registered with ctest: about a
+// The full closed-loop grids (not registered with ctest: about a
 // minute of wall clock). Run:
 //   build/tests/nmpc_closed_loop_grid            all grids
 //   build/tests/nmpc_closed_loop_grid --gtest_filter='*Flat*'

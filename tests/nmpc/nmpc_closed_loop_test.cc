@@ -1,4 +1,4 @@
-// A representative subset of issue 4's closed-loop checks, short enough for
+// A representative subset of the closed-loop grid's checks, short enough for
 // every ctest run. The full grids are in nmpc_closed_loop_grid.cc.
 
 #include <gtest/gtest.h>

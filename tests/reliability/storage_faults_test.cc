@@ -134,7 +134,12 @@ class StorageFaultsTest : public ::testing::Test {
 };
 
 std::string Rows(const fs::path& db, const std::string& sql) { return testing::DumpRows(db, sql); }
-const char* kEpisodes = testing::kEpisodeRowsSql;
+// Every result table, every column but the wall-clock ones.
+std::map<std::string, std::string> AllTables(const fs::path& db) {
+  std::map<std::string, std::string> out;
+  for (const std::string& t : testing::ResultTables()) out[t] = testing::DumpTable(db, t);
+  return out;
+}
 const char* kDecisions = testing::kDecisionRowsSql;
 std::string IntegrityCheck(const fs::path& db) {
   auto s = ResultStore::Open(db, ResultStore::Access::kReadOnly);
@@ -306,8 +311,7 @@ TEST_F(StorageFaultsTest, DiskFullIsAClearErrorKeepsStoredEpisodesAndResumeCompl
   const TracerRun resume = Tracer(RunArgs(db, {"-q", "--resume"}));
   EXPECT_EQ(resume.code, 0) << resume.err;
   EXPECT_EQ(IntegrityCheck(db), "ok");
-  EXPECT_EQ(Rows(db, kEpisodes), Rows(reference, kEpisodes));
-  EXPECT_EQ(Rows(db, kDecisions), Rows(reference, kDecisions));
+  EXPECT_EQ(AllTables(db), AllTables(reference));
 }
 
 // ---- two runs writing one database at once ---------------------------------
@@ -316,8 +320,7 @@ TEST_F(StorageFaultsTest, TwoRunsAtOnceEachFinishOrStopClearlyAndTheRowsEqualASi
   const std::vector<std::string> sets{"-q", "--set", "repeats=2"};
   const fs::path reference = base_ / "reference.sqlite";
   ASSERT_EQ(Tracer(RunArgs(reference, sets)).code, 0);
-  const std::string want_episodes = Rows(reference, kEpisodes);
-  const std::string want_decisions = Rows(reference, kDecisions);
+  const auto want = AllTables(reference);
 
   // Both on a new file at the same instant (racing to create the schema and
   // the experiment), the second one later, and both with --resume.
@@ -347,8 +350,7 @@ TEST_F(StorageFaultsTest, TwoRunsAtOnceEachFinishOrStopClearlyAndTheRowsEqualASi
     }
     both_finished += ra.code == 0 && rb.code == 0;
     EXPECT_EQ(IntegrityCheck(db), "ok");
-    EXPECT_EQ(Rows(db, kEpisodes), want_episodes);
-    EXPECT_EQ(Rows(db, kDecisions), want_decisions);
+    EXPECT_EQ(AllTables(db), want);
     EXPECT_EQ(Count(db, "experiment"), 1);
   }
   EXPECT_GE(both_finished, 2);

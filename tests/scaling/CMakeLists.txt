@@ -10,9 +10,12 @@ add_test(NAME Scaling.SubmitLocalShardsEqualSingleRun
   COMMAND ${_scaling}/submit_local_test.sh $<TARGET_FILE:tracer> ${CMAKE_SOURCE_DIR})
 add_test(NAME Scaling.SubmitTrainingShardsEqualOneProcess
   COMMAND ${_scaling}/submit_train_test.sh $<TARGET_FILE:tracer> ${CMAKE_SOURCE_DIR})
+add_test(NAME Scaling.SubmitScriptsQuoteEveryUserString
+  COMMAND ${_scaling}/submit_hostile_test.sh $<TARGET_FILE:tracer> ${CMAKE_SOURCE_DIR})
 add_test(NAME Scaling.SlurmClusterArrayEqualsSingleRun
   COMMAND ${_scaling}/slurm_cluster_test.sh $<TARGET_FILE:tracer> ${CMAKE_SOURCE_DIR})
 set_tests_properties(Scaling.SubmitSlurmWritesArrayScripts Scaling.SubmitLocalShardsEqualSingleRun
-  Scaling.SubmitTrainingShardsEqualOneProcess PROPERTIES TIMEOUT 300 LABELS scaling)
+  Scaling.SubmitTrainingShardsEqualOneProcess Scaling.SubmitScriptsQuoteEveryUserString
+  PROPERTIES TIMEOUT 300 LABELS scaling)
 set_tests_properties(Scaling.SlurmClusterArrayEqualsSingleRun
   PROPERTIES TIMEOUT 600 LABELS "scaling;slurm" SKIP_RETURN_CODE 77)

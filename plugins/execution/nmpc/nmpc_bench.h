@@ -44,7 +44,7 @@ WalkResult RunWalk(const RobotModel& model, const TerrainContext& context, const
                    const WalkOptions& options,
                    std::function<void(const NlpData&, const SolveOutcome&)> on_solve = nullptr);
 
-/// The rough Perlin context the benchmarks use (issue 3's defaults, seed 1).
+/// The rough Perlin context the benchmarks use (the spec's default Perlin parameters, seed 1).
 TerrainContext RoughBenchContext();
 
 struct NmpcBenchResult {
