@@ -3,6 +3,7 @@
 #   ./run.sh main   install deps, build, run the main job (see README)
 #   ./run.sh test   install deps, build, run the test suite
 #   ./run.sh build  install deps and build only
+#   ./run.sh hetero the heterogeneous benchmark (docs/heterogeneous.md)
 set -euo pipefail
 cd "$(dirname "$0")"
 
@@ -42,6 +43,22 @@ case "${1:-main}" in
     REPORT=results/report_$(basename "$SPEC" .json)
     "$BUILD_DIR/bin/tracer" report all --db "$DB" --out "$REPORT"
     echo "Open the report: file://$(pwd)/$REPORT/report.html" ;;
+  hetero)
+    # The heterogeneous benchmark (docs/heterogeneous.md): the Execution's
+    # envelope, then the shipped policy on the validation and test splits.
+    for NAME in capability validation test; do
+      SPEC=experiments/hetero/$NAME.json
+      DB=results/hetero_$NAME.sqlite
+      rm -f "$DB" "$DB-wal" "$DB-shm"
+      # Exit 1 = some episode is stored failed (a simulation fault, with its
+      # reason): a result of the envelope sweep, not an error of the run.
+      rc=0
+      "$BUILD_DIR/bin/tracer" run "$SPEC" --db "$DB" -q || rc=$?
+      [ "$rc" -le 1 ] || exit "$rc"
+      "$BUILD_DIR/bin/tracer" report all --db "$DB" --out "results/report_hetero_$NAME"
+    done
+    "$BUILD_DIR/bin/tracer" report capability --db results/hetero_capability.sqlite
+    "$BUILD_DIR/bin/tracer" report table1 --db results/hetero_test.sqlite ;;
   *)
-    echo "usage: ./run.sh [main|test|build]" >&2; exit 2 ;;
+    echo "usage: ./run.sh [main|test|build|hetero]" >&2; exit 2 ;;
 esac

@@ -3,6 +3,7 @@
 // plugin ABI (TracerBench), so the host links no plugin internals.
 
 #include <fmt/core.h>
+#include <fmt/format.h>
 
 #include <nlohmann/json.hpp>
 
@@ -22,6 +23,7 @@ struct BenchArgs {
   std::string robot = "experiments/robots/go2.urdf";
   int steps = 20000;
   std::int64_t seed = 1;
+  std::string context = "perlin";
   double seconds = 6.0;
   int repeats = 3;
   bool json = false, list = false;
@@ -29,15 +31,16 @@ struct BenchArgs {
 
 int SimBench(const BenchArgs& a) {
   const RobotModel model = RobotModel::FromUrdfFile(a.robot);
-  TerrainContext context;  // the default rough Perlin context
-  context.name = "bench";
-  context.terrain.seed = a.seed;
+  const TerrainContext context = BenchContext(a.context, a.seed);
   const SimBenchResult r = RunStandingBench(model, context, a.steps);
   if (a.json)
-    fmt::print("{}\n", nlohmann::json{{"us_per_step", r.us_per_step}, {"realtime_factor", r.realtime_factor}}.dump());
+    fmt::print("{}\n", nlohmann::json{{"us_per_step", r.us_per_step},
+                                      {"realtime_factor", r.realtime_factor},
+                                      {"context", a.context}}
+                           .dump());
   else
-    fmt::print("bench sim: {} steps of {} on Perlin seed {}: {:.1f} us/step, {:.1f}x real time\n", r.steps,
-               model.name(), a.seed, r.us_per_step, r.realtime_factor);
+    fmt::print("bench sim: {} steps of {} on {} (seed {}): {:.1f} us/step, {:.1f}x real time\n", r.steps,
+               model.name(), a.context, a.seed, r.us_per_step, r.realtime_factor);
   return 0;
 }
 
@@ -46,12 +49,13 @@ int PluginBench(const BenchArgs& a) {
   registry.DiscoverAll();
   if (a.list) {
     fmt::print("{:<14} {:<10} {}\n{:<14} {:<10} {}\n", "bench", "plugin", "what", "sim", "(built in)",
-               "physics throughput: robot held standing by joint PD on a Perlin context");
+               "physics throughput: robot held standing by joint PD (--context, default perlin)");
     for (const BenchDescriptor& b : registry.Benches())
       fmt::print("{:<14} {:<10} {}\n", b.name, b.plugin, b.description);
     return 0;
   }
-  const nlohmann::json options = {{"robot", a.robot}, {"seconds", a.seconds}, {"repeats", a.repeats}};
+  const nlohmann::json options = {
+      {"robot", a.robot}, {"seconds", a.seconds}, {"repeats", a.repeats}, {"context", a.context}, {"seed", a.seed}};
   const nlohmann::json r = nlohmann::json::parse(registry.RunBench(a.name, options.dump()));
   if (r.contains("error")) throw InputError("bench " + a.name + ": " + r["error"].get<std::string>());
   if (a.json) fmt::print("{}\n", r.at("figures").dump());
@@ -68,7 +72,9 @@ void AddBenchCommand(CLI::App& app, Action& action) {
   bench->add_flag("--list", a->list, "List the benchmarks the plugins offer");
   bench->add_option("--robot", a->robot, "Robot URDF");
   bench->add_option("--steps", a->steps, "sim: physics steps (dt 0.002 s)")->check(CLI::PositiveNumber);
-  bench->add_option("--seed", a->seed, "sim: terrain seed");
+  bench->add_option("--seed", a->seed, "terrain seed");
+  bench->add_option("--context", a->context, "terrain family: " + fmt::format("{}", fmt::join(BenchContextNames(), ", ")))
+      ->check(CLI::IsMember(BenchContextNames()));
   bench->add_option("--seconds,--walk-s,--sim-s", a->seconds, "plugin benchmarks: simulated seconds")
       ->check(CLI::PositiveNumber);
   bench->add_option("--repeats", a->repeats, "plugin benchmarks: repetitions")->check(CLI::PositiveNumber);

@@ -36,7 +36,7 @@ SimBenchResult RunStandingBench(const RobotModel& model, const TerrainContext& c
 }
 
 std::vector<std::string> BenchContextNames() {
-  return {"flat", "perlin", "slope", "stairs", "blocks", "patches", "soft"};
+  return {"flat", "perlin", "slope", "stairs", "blocks", "patches", "soft", "payload"};
 }
 
 TerrainContext BenchContext(const std::string& name, std::int64_t seed) {
@@ -52,7 +52,7 @@ TerrainContext BenchContext(const std::string& name, std::int64_t seed) {
     c.terrain.type = name;
     c.terrain.roughness_m = 0.005;
     if (name == "slope") c.terrain.slope_rad = 0.2;
-    if (name == "stairs") c.terrain.step_height_m = 0.1;
+    if (name == "stairs") c.terrain.step_height_m = 0.05;
     if (name == "blocks") c.terrain.block_height_m = 0.08;
     return c;
   }
@@ -60,12 +60,16 @@ TerrainContext BenchContext(const std::string& name, std::int64_t seed) {
     GroundPatch ice, mud;
     ice.x_from_m = -1.0;
     ice.x_to_m = 0.5;
-    ice.friction = 0.1;
+    ice.friction = 0.3;
     mud.x_from_m = 1.0;
     mud.x_to_m = 2.0;
     mud.contact_stiffness_Npm = 2e3;
     mud.contact_damping_Nspm = 100.0;
     c.patches = {ice, mud};
+    return c;
+  }
+  if (name == "payload") {
+    c.payload_kg = 15.0;
     return c;
   }
   if (name == "soft") {

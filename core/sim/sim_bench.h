@@ -33,16 +33,19 @@ SimBenchResult RunStandingBench(const RobotModel& model, const TerrainContext& c
                                 const WorldOptions& options, const Eigen::Vector2d& p_W_start_m);
 
 /// Names BenchContext knows: "flat", "perlin", "slope", "stairs", "blocks",
-/// "patches", "soft".
+/// "patches", "soft", "payload".
 std::vector<std::string> BenchContextNames();
 
 /// A representative context per terrain family for `tracer bench sim`
-/// (docs/simulation.md section 6): "perlin" is the default rough context
-/// (seed `seed`); "slope" 0.2 rad, "stairs" 0.1 m steps 0.3 m deep, "blocks"
+/// (docs/simulation.md section 6), each inside the nmpc Execution's envelope
+/// (docs/heterogeneous.md) so that the closed-loop benchmarks walk on them:
+/// "perlin" is the default rough context
+/// (seed `seed`); "slope" 0.2 rad, "stairs" 0.05 m steps 0.3 m deep, "blocks"
 /// up to 0.08 m on 0.3 m squares, each with a 5 mm roughness overlay;
-/// "patches" the perlin context with an ice strip (μ 0.1) under the start
+/// "patches" the perlin context with an ice strip (μ 0.3) under the start
 /// and a soft strip (2e3 N/m) beyond it; "soft" the perlin context on
-/// 2e3 N/m, 100 N s/m ground. Throws InputError for another name.
+/// 2e3 N/m, 100 N s/m ground; "payload" the perlin context with 15 kg on
+/// the trunk. Throws InputError for another name.
 TerrainContext BenchContext(const std::string& name, std::int64_t seed = 1);
 
 }  // namespace tracer

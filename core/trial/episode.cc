@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 
 #include "core/common/check.h"
 #include "core/model/portable_random.h"
@@ -325,6 +326,28 @@ void SummariseSolves(EpisodeRecord& rec) {
 
 }  // namespace
 
+double SpherePenetration_m(const TerrainMap& terrain, const Eigen::Vector3d& c, double radius_m, double search_m) {
+  constexpr double kSample_m = 0.005;
+  const int n = static_cast<int>(std::ceil(search_m / kSample_m));
+  double nearest_sq = std::numeric_limits<double>::infinity();
+  for (int i = -n; i <= n; ++i)
+    for (int j = -n; j <= n; ++j) {
+      const double x = c.x() + i * kSample_m, y = c.y() + j * kSample_m;
+      if (!terrain.Contains(x, y)) continue;
+      const Eigen::Vector3d q(x, y, terrain.HeightAt(x, y));
+      nearest_sq = std::min(nearest_sq, (q - c).squaredNorm());
+    }
+  const bool below = terrain.Contains(c.x(), c.y()) && c.z() < terrain.HeightAt(c.x(), c.y());
+  if (nearest_sq > search_m * search_m) {
+    // Nothing within the search radius: not touching, or buried deeper than
+    // we looked; then the height gap under the centre is the figure we have
+    // (an upper bound of the distance).
+    return below ? radius_m + terrain.HeightAt(c.x(), c.y()) - c.z() : 0.0;
+  }
+  const double distance = std::sqrt(nearest_sq);
+  return std::max(0.0, radius_m + (below ? distance : -distance));
+}
+
 std::string PhysicsViolation(const World& world, const PhysicsBounds& b) {
   const RobotState x = world.TrueState();
   const RobotModel& model = world.model();
@@ -351,10 +374,14 @@ std::string PhysicsViolation(const World& world, const PhysicsBounds& b) {
     // ground's expected static sinkage there (zero on rigid ground).
     const double bound = b.max_penetration_m + std::min(b.max_ground_sinkage_m,
                                                         world.context().StaticSinkageBoundAt_m(p.x(), p.y(), mass_kg));
-    const double depth = terrain.HeightAt(p.x(), p.y()) - (p.z() - model.foot_radius_m(leg));
+    const double radius_m = model.foot_radius_m(leg);
+    double depth = terrain.HeightAt(p.x(), p.y()) - (p.z() - radius_m);
+    // The height gap under the centre overstates penetration beside a steep
+    // face (a riser, a block's side); only then measure it properly.
+    if (depth > bound) depth = SpherePenetration_m(terrain, p, radius_m, radius_m + 2.0 * bound);
     if (depth > bound)
       return "interpenetration: foot " + model.leg(leg).name + " " + Format(depth) +
-             " m below the terrain surface, bound " + Format(bound) + " m";
+             " m into the terrain, bound " + Format(bound) + " m";
   }
   const Eigen::Vector3d& p = x.p_W_base_m;
   if (terrain.Contains(p.x(), p.y())) {

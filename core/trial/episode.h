@@ -77,9 +77,10 @@ struct PhysicsBounds {
   /// Joint j: max(min_joint_speed_radps, joint_speed_factor × its URDF velocity limit).
   double min_joint_speed_radps = 200.0;
   double joint_speed_factor = 10.0;
-  /// Interpenetration: the lowest point of a foot sphere, or the trunk
-  /// origin, this far below the terrain surface (only where there is terrain:
-  /// off the grid there is no ground to penetrate).
+  /// Interpenetration: a foot sphere this far into the terrain (along the
+  /// surface, SpherePenetration_m), or the trunk origin this far below the
+  /// surface (only where there is terrain: off the grid there is no ground
+  /// to penetrate).
   double max_penetration_m = 0.05;
   /// On compliant ground the bound grows by the ground's expected static
   /// sinkage under the robot's weight (TerrainContext::StaticSinkageBoundAt_m),
@@ -87,6 +88,17 @@ struct PhysicsBounds {
   /// ground, whatever its stiffness (e.g. k = 10 N/m, "quicksand").
   double max_ground_sinkage_m = 0.10;
 };
+
+/// How far a sphere (centre `c_W_m`, radius `radius_m`) reaches into the
+/// terrain: radius − distance from the centre to the surface, with the
+/// distance negative when the centre is below the surface at its own x-y;
+/// 0 when it does not touch. The surface is sampled at 5 mm within
+/// `search_m` of the centre, so the result is exact to about the sampling
+/// for penetrations up to `search_m` − `radius_m`. Unlike the height gap
+/// under the centre, it stays small for a foot pressed against a step's
+/// riser or a block's side, which is contact, not interpenetration.
+double SpherePenetration_m(const TerrainMap& terrain, const Eigen::Vector3d& c_W_m, double radius_m,
+                           double search_m);
 
 /// Empty when the world's true state is within `bounds`; else what is not,
 /// e.g. "exploding velocity: joint 2 (FL_calf_joint) at 812 rad/s, bound 200 rad/s".

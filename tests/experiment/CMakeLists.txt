@@ -37,6 +37,11 @@ tracer_add_test(shipped_artifacts_test SOURCES shipped_artifacts_test.cc LIBS tr
 add_dependencies(shipped_artifacts_test tracer_plugin_anchor tracer_plugin_none tracer_plugin_constant tracer_plugin_policy tracer_plugin_identity
   tracer_plugin_nmpc)
 
+# The heterogeneous study's splits: disjoint, every family in each.
+tracer_add_test(study_splits_test SOURCES study_splits_test.cc LIBS tracer_experiment tracer::analysis)
+add_dependencies(study_splits_test tracer_plugin_anchor tracer_plugin_none tracer_plugin_constant tracer_plugin_policy
+  tracer_plugin_identity tracer_plugin_nmpc)
+
 tracer_add_test(golden_rows_test SOURCES golden_rows_test.cc LIBS tracer_experiment)
 add_dependencies(golden_rows_test tracer_plugin_anchor tracer_plugin_none tracer_plugin_constant tracer_plugin_policy tracer_plugin_identity
   tracer_plugin_nmpc)

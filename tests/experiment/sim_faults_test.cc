@@ -64,7 +64,7 @@ TEST(PhysicsViolationTest, RobotInsideTheGroundIsInterpenetrationButNotOffTheGri
   const RobotModel robot = RobotModel::FromUrdfFile(kGo2);
   World flat(robot, Flat());
   flat.Reset(Eigen::Vector3d(0, 0, -0.2), 0.0, robot.home_q_rad());  // 20 cm into the ground
-  EXPECT_NE(PhysicsViolation(flat).find("interpenetration: foot FL 0.2 m below the terrain surface, bound 0.05 m"),
+  EXPECT_NE(PhysicsViolation(flat).find("interpenetration: foot FL 0.2 m into the terrain, bound 0.05 m"),
             std::string::npos)
       << PhysicsViolation(flat);
 
@@ -80,6 +80,57 @@ TEST(PhysicsViolationTest, RobotInsideTheGroundIsInterpenetrationButNotOffTheGri
   // would fall there; that is a fall, not a simulation fault).
   rough.Reset(Eigen::Vector3d(10.0, 10.0, -0.2), 0.0, robot.home_q_rad());
   EXPECT_EQ(PhysicsViolation(rough), "");
+}
+
+// SpherePenetration_m against closed forms: on flat ground and on a plane
+// slope the distance to the surface is the height gap times cos(slope); beside
+// a step's riser the height gap under the centre is large while the sphere
+// barely reaches into the ramp (Bullet's riser spans one grid cell).
+TEST(PhysicsViolationTest, SpherePenetrationIsMeasuredAlongTheSurfaceNormal) {
+  const double r = 0.02, search = 0.12;
+  TerrainContext slope;
+  slope.name = "slope";
+  slope.terrain.type = "slope";
+  slope.terrain.slope_rad = 0.4;
+  slope.terrain.size_x_m = 4.0;
+  slope.terrain.size_y_m = 2.0;
+  const TerrainMap flat_map = TerrainMap::FromContext(Flat());
+  const TerrainMap slope_map = TerrainMap::FromContext(slope);
+  EXPECT_EQ(SpherePenetration_m(flat_map, Eigen::Vector3d(0.3, 0.1, 0.05), r, search), 0.0);
+  EXPECT_NEAR(SpherePenetration_m(flat_map, Eigen::Vector3d(0.3, 0.1, 0.01), r, search), 0.01, 1e-3);
+  EXPECT_NEAR(SpherePenetration_m(flat_map, Eigen::Vector3d(0.3, 0.1, -0.03), r, search), 0.05, 1e-3);
+  // Deeper than the search radius: the height gap.
+  EXPECT_NEAR(SpherePenetration_m(flat_map, Eigen::Vector3d(0.3, 0.1, -0.3), r, search), 0.32, 1e-9);
+  for (const double gap : {0.01, -0.01, -0.03}) {
+    const double x = 1.2, h = slope_map.HeightAt(x, 0.0);
+    ASSERT_GT(h, 0.1);  // on the incline, past the landing
+    EXPECT_NEAR(SpherePenetration_m(slope_map, Eigen::Vector3d(x, 0.0, h + gap), r, search),
+                std::max(0.0, r - gap * std::cos(0.4)), 2e-3)
+        << "gap " << gap;
+  }
+  TerrainContext stairs;
+  stairs.name = "stairs";
+  stairs.terrain.type = "stairs";
+  stairs.terrain.step_height_m = 0.1;
+  stairs.terrain.size_x_m = 4.0;
+  stairs.terrain.size_y_m = 2.0;
+  const TerrainMap stairs_map = TerrainMap::FromContext(stairs);
+  // The first riser rises within one cell before x = 0.5; find that cell.
+  double x_top = 0.3;
+  while (stairs_map.HeightAt(x_top, 0.0) < 0.1 - 1e-9) x_top += 0.001;
+  const double x_bottom = x_top - stairs.terrain.resolution_m;
+  ASSERT_NEAR(stairs_map.HeightAt(x_bottom, 0.0), 0.0, 1e-9);
+  // A foot on the lower tread (its lowest point at z = 0) pushed 3/4 of a
+  // cell into the ramp z = k (x − x_bottom): its centre is below the ramp,
+  // at distance (k dx − r) / √(1 + k²) from it.
+  const double k = 0.1 / stairs.terrain.resolution_m;
+  const double dx = 0.75 * stairs.terrain.resolution_m;
+  const Eigen::Vector3d c(x_bottom + dx, 0.0, r);
+  const double height_gap = stairs_map.HeightAt(c.x(), 0.0) - (c.z() - r);
+  EXPECT_GT(height_gap, 0.05);  // what the height test alone would call a fault
+  const double expected = r + (k * dx - r) / std::sqrt(1.0 + k * k);
+  EXPECT_LT(expected, 0.05);
+  EXPECT_NEAR(SpherePenetration_m(stairs_map, c, r, search), expected, 2e-3);
 }
 
 // (condition/context, status, failure_reason) rows of a sweep.

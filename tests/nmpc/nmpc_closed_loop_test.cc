@@ -30,6 +30,52 @@ TEST(NmpcClosedLoopTest, WalksOnRoughTerrainWithAThreeKilogramPayload) {
   ExpectWalksOnRoughTerrain("go2", Rough(3, 1.0, /*payload_kg=*/3.0), 1.5);
 }
 
+// Every terrain family at a moderate difficulty, inside the envelope that
+// experiments/hetero/capability.json measures (docs/heterogeneous.md): the
+// nominal command walks 1.5 m without a fall. Patches lie across that path.
+TerrainContext Family(const std::string& family) {
+  TerrainContext c;
+  c.name = family;
+  c.terrain.type = "flat";
+  c.terrain.seed = 7;
+  if (family == "perlin") {
+    c.terrain.type = "perlin";
+    c.terrain.amplitude_m = 0.08;
+  } else if (family == "slope") {
+    c.terrain.type = "slope";
+    c.terrain.slope_rad = 0.2;
+  } else if (family == "stairs") {
+    c.terrain.type = "stairs";
+    c.terrain.step_height_m = 0.04;
+  } else if (family == "blocks") {
+    c.terrain.type = "blocks";
+    c.terrain.block_height_m = 0.05;
+  } else if (family == "friction") {
+    c.friction = 0.2;
+  } else if (family == "compliance") {
+    c.contact_stiffness_Npm = 5e3;
+    c.contact_damping_Nspm = 100.0;
+  } else if (family == "payload") {
+    c.payload_kg = 10.0;
+  } else if (family == "ice_patch" || family == "mud_patch") {
+    GroundPatch p;
+    p.x_from_m = 0.5;
+    p.x_to_m = 1.2;
+    if (family == "ice_patch") p.friction = 0.3;
+    else p.contact_stiffness_Npm = 2e3, p.contact_damping_Nspm = 100.0;
+    c.patches = {p};
+  }
+  return c;
+}
+
+class NmpcFamilyWalkTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(NmpcFamilyWalkTest, WalksModerateDifficulty) { ExpectWalksOnRoughTerrain("go2", Family(GetParam()), 1.5); }
+
+INSTANTIATE_TEST_SUITE_P(EveryFamily, NmpcFamilyWalkTest,
+                         ::testing::Values("perlin", "slope", "stairs", "blocks", "friction", "compliance", "payload",
+                                           "ice_patch", "mud_patch"));
+
 TEST(NmpcClosedLoopTest, AliengoWalksWithTheSameParameters) { ExpectWalksOnRoughTerrain("aliengo", Rough(4), 1.5); }
 
 TEST(NmpcClosedLoopTest, CrawlWalksOnFlatGround) {

@@ -103,14 +103,15 @@ TerrainContext RoughBenchContext() {
   return c;
 }
 
-NmpcBenchResult RunNmpcBench(const RobotModel& model, const NmpcParams& params, double walk_s, int repeats) {
+NmpcBenchResult RunNmpcBench(const RobotModel& model, const NmpcParams& params, double walk_s, int repeats,
+                             const TerrainContext& context) {
   TRACER_CHECK(walk_s > 0.0 && repeats >= 1);
   // 1. Record the problems of a closed-loop walk.
   std::vector<NlpData> problems;
   WalkOptions walk;
   walk.command.v_x_mps = 0.3;
   walk.duration_s = walk_s;
-  RunWalk(model, RoughBenchContext(), params, walk,
+  RunWalk(model, context, params, walk,
           [&](const NlpData& d, const SolveOutcome&) { problems.push_back(d); });
   TRACER_CHECK_MSG(!problems.empty(), "nmpc bench: the walk produced no solves");
 
@@ -146,11 +147,12 @@ NmpcBenchResult RunNmpcBench(const RobotModel& model, const NmpcParams& params, 
   return r;
 }
 
-ClosedLoopBenchResult RunClosedLoopBench(const RobotModel& model, const NmpcParams& params, double sim_s) {
+ClosedLoopBenchResult RunClosedLoopBench(const RobotModel& model, const NmpcParams& params, double sim_s,
+                                         const TerrainContext& context) {
   WalkOptions walk;
   walk.command.v_x_mps = 0.3;
   walk.duration_s = sim_s;
-  const WalkResult w = RunWalk(model, RoughBenchContext(), params, walk);
+  const WalkResult w = RunWalk(model, context, params, walk);
   ClosedLoopBenchResult r;
   r.sim_time_s = w.sim_time_s;
   r.fell = w.fell;

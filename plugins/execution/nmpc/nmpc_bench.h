@@ -67,7 +67,7 @@ struct NmpcBenchResult {
 /// the walk, timing each solve. `repeats` replays the sequence that many
 /// times (statistics over all).
 NmpcBenchResult RunNmpcBench(const RobotModel& model, const NmpcParams& params, double walk_s = 6.0,
-                             int repeats = 3);
+                             int repeats = 3, const TerrainContext& context = RoughBenchContext());
 
 struct ClosedLoopBenchResult {
   double realtime_factor = 0.0;  ///< simulated seconds per wall-clock second
@@ -76,7 +76,9 @@ struct ClosedLoopBenchResult {
   bool fell = false;
 };
 
-/// Physics + controller + metering of a walk at 0.3 m/s on RoughBenchContext().
-ClosedLoopBenchResult RunClosedLoopBench(const RobotModel& model, const NmpcParams& params, double sim_s = 6.0);
+/// Physics + controller + metering of a walk at 0.3 m/s on `context`
+/// (RoughBenchContext() by default).
+ClosedLoopBenchResult RunClosedLoopBench(const RobotModel& model, const NmpcParams& params, double sim_s = 6.0,
+                                         const TerrainContext& context = RoughBenchContext());
 
 }  // namespace tracer::nmpc

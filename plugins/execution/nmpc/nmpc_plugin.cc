@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/plugin/plugin_abi.h"
+#include "core/sim/sim_bench.h"
 #include "plugins/execution/nmpc/nmpc_bench.h"
 #include "plugins/execution/nmpc/nmpc_controller.h"
 
@@ -21,6 +22,12 @@ char* Copy(const std::string& s) {
   char* out = static_cast<char*>(std::malloc(s.size() + 1));
   if (out != nullptr) std::memcpy(out, s.c_str(), s.size() + 1);
   return out;
+}
+
+// The terrain of a benchmark: options "context" (a BenchContext name,
+// default "perlin") and "seed" (default 1).
+tracer::TerrainContext ContextOf(const json& o) {
+  return tracer::BenchContext(o.value("context", std::string("perlin")), o.value("seed", std::int64_t{1}));
 }
 
 // Runs `body` on the parsed options; any exception becomes {"error": ...}.
@@ -38,7 +45,7 @@ char* RunBench(const char* options_json, Body body) {
 char* SolveTimeBench(const char* options_json) {
   return RunBench(options_json, [](const json& o, const tracer::RobotModel& model) {
     const auto r = tracer::nmpc::RunNmpcBench(model, tracer::nmpc::NmpcParams{}, o.value("seconds", 6.0),
-                                              o.value("repeats", 3));
+                                              o.value("repeats", 3), ContextOf(o));
     return json{{"figures",
                  {{"median_ms", r.median_ms},
                   {"p99_ms", r.p99_ms},
@@ -47,7 +54,8 @@ char* SolveTimeBench(const char* options_json) {
                   {"mean_iterations", r.mean_iterations},
                   {"converged_fraction", r.converged_fraction},
                   {"solves", r.solves},
-                  {"horizon_s", r.horizon_s}}},
+                  {"horizon_s", r.horizon_s},
+                  {"context", o.value("context", std::string("perlin"))}}},
                 {"summary", fmt::format("bench nmpc: {} solves, horizon {:.2f} s: median {:.3f} ms, p99 {:.3f} ms, "
                                         "{:.2f} iterations, {:.2f} % converged",
                                         r.solves, r.horizon_s, r.median_ms, r.p99_ms, r.mean_iterations,
@@ -57,21 +65,24 @@ char* SolveTimeBench(const char* options_json) {
 
 char* ClosedLoopBench(const char* options_json) {
   return RunBench(options_json, [](const json& o, const tracer::RobotModel& model) {
-    const auto r = tracer::nmpc::RunClosedLoopBench(model, tracer::nmpc::NmpcParams{}, o.value("seconds", 6.0));
+    const auto r =
+        tracer::nmpc::RunClosedLoopBench(model, tracer::nmpc::NmpcParams{}, o.value("seconds", 6.0), ContextOf(o));
     return json{{"figures",
                  {{"realtime_factor", r.realtime_factor},
                   {"mpc_hz", r.mpc_hz},
                   {"sim_time_s", r.sim_time_s},
-                  {"fell", r.fell}}},
-                {"summary", fmt::format("bench closed-loop: {:.1f} s simulated: {:.1f}x real time, NMPC at {:.1f} Hz{}",
-                                        r.sim_time_s, r.realtime_factor, r.mpc_hz, r.fell ? " (the robot FELL)" : "")}};
+                  {"fell", r.fell},
+                  {"context", o.value("context", std::string("perlin"))}}},
+                {"summary", fmt::format("bench closed-loop on {}: {:.1f} s simulated: {:.1f}x real time, NMPC at {:.1f} Hz{}",
+                                        o.value("context", std::string("perlin")), r.sim_time_s, r.realtime_factor,
+                                        r.mpc_hz, r.fell ? " (the robot FELL)" : "")}};
   });
 }
 
 const TracerBench kBenches[] = {
-    {"nmpc", "NMPC solve time: replays the solver over the states of a closed-loop walk on a rough Perlin context",
+    {"nmpc", "NMPC solve time: replays the solver over the states of a closed-loop walk (--context, default perlin)",
      &SolveTimeBench},
-    {"closed-loop", "Physics + nmpc controller + metering of a 0.3 m/s walk on a rough Perlin context",
+    {"closed-loop", "Physics + nmpc controller + metering of a 0.3 m/s walk (--context, default perlin)",
      &ClosedLoopBench},
 };
 

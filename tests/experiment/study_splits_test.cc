@@ -1,0 +1,116 @@
+// The heterogeneous study's splits (experiments/hetero, docs/study_protocol.md)
+// keep their promise: training, validation and test share no terrain seed, no
+// patch layout and no context, none of them reuses a seed of the Perlin study
+// or of the capability sweep, each covers every terrain family (classified by
+// the same rule the reports use), and test.json is the study: at least nine
+// contexts under the five conditions of Table I.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <map>
+#include <set>
+#include <utility>
+
+#include "analysis/context_spec.h"
+#include "core/experiment/spec.h"
+#include "core/plugin/registry.h"
+
+namespace tracer {
+namespace {
+
+namespace fs = std::filesystem;
+const fs::path kExperiments = fs::path(TRACER_SOURCE_DIR) / "experiments";
+const std::set<std::string> kFamilies = {"perlin", "slope",      "stairs",  "blocks",
+                                         "friction", "compliance", "payload", "patches"};
+
+class StudySplitsTest : public ::testing::Test {
+ protected:
+  ExperimentSpec Load(const std::string& file, SpecKind kind = SpecKind::kExperiment) {
+    return LoadSpec(kExperiments / file, {}, registry_, kind);
+  }
+  PluginRegistry registry_{{fs::path(TRACER_PLUGIN_DIR)}};
+};
+
+std::set<std::int64_t> Seeds(const ExperimentSpec& s) {
+  std::set<std::int64_t> out;
+  for (const ContextSpec& c : s.contexts) out.insert(c.terrain.terrain.seed);
+  return out;
+}
+
+std::set<std::pair<double, double>> PatchLayouts(const ExperimentSpec& s) {
+  std::set<std::pair<double, double>> out;
+  for (const ContextSpec& c : s.contexts)
+    for (const GroundPatch& p : c.terrain.patches) out.insert({p.x_from_m, p.x_to_m});
+  return out;
+}
+
+std::set<std::string> Families(const ExperimentSpec& s) {
+  std::set<std::string> out;
+  for (const ContextSpec& c : s.contexts) {
+    const analysis::ContextDifficulty d = analysis::DeriveDifficulty(c.terrain);
+    EXPECT_TRUE(kFamilies.count(d.family)) << s.name << "/" << c.name << ": family " << d.family << " " << d.note;
+    out.insert(d.family);
+  }
+  return out;
+}
+
+template <class T>
+std::set<T> Common(const std::set<T>& a, const std::set<T>& b) {
+  std::set<T> out;
+  for (const T& x : a)
+    if (b.count(x)) out.insert(x);
+  return out;
+}
+
+TEST_F(StudySplitsTest, SplitsAreDisjointAndEachCoversEveryFamily) {
+  const std::map<std::string, ExperimentSpec> splits = {{"train", Load("hetero/train.json", SpecKind::kTraining)},
+                                                        {"validation", Load("hetero/validation.json")},
+                                                        {"test", Load("hetero/test.json")}};
+  for (const auto& [name, s] : splits) EXPECT_EQ(Families(s), kFamilies) << name;
+  for (auto a = splits.begin(); a != splits.end(); ++a)
+    for (auto b = std::next(a); b != splits.end(); ++b) {
+      EXPECT_TRUE(Common(Seeds(a->second), Seeds(b->second)).empty()) << a->first << " and " << b->first
+                                                                        << " share a terrain seed";
+      EXPECT_TRUE(Common(PatchLayouts(a->second), PatchLayouts(b->second)).empty())
+          << a->first << " and " << b->first << " share a patch strip";
+      std::set<std::string> terrains_a, terrains_b;
+      for (const ContextSpec& c : a->second.contexts) {
+        nlohmann::json j = c.json;
+        j.erase("name");
+        terrains_a.insert(j.dump());
+      }
+      for (const ContextSpec& c : b->second.contexts) {
+        nlohmann::json j = c.json;
+        j.erase("name");
+        terrains_b.insert(j.dump());
+      }
+      EXPECT_TRUE(Common(terrains_a, terrains_b).empty()) << a->first << " and " << b->first << " share a context";
+    }
+  // Nor do they reuse the Perlin study's seeds or the capability sweep's.
+  for (const char* other : {"table1.json", "hetero/capability.json"})
+    for (const auto& [name, s] : splits)
+      EXPECT_TRUE(Common(Seeds(s), Seeds(Load(other))).empty()) << name << " shares a seed with " << other;
+  EXPECT_TRUE(Common(Seeds(splits.at("test")), Seeds(Load("train_hl.json", SpecKind::kTraining))).empty());
+}
+
+TEST_F(StudySplitsTest, TestSplitIsTheHeterogeneousStudyUnderTheConditionsOfTableOne) {
+  const ExperimentSpec test = Load("hetero/test.json");
+  const ExperimentSpec table1 = Load("table1.json");
+  EXPECT_GE(test.contexts.size(), 9u);
+  ASSERT_EQ(test.conditions.size(), table1.conditions.size());
+  for (std::size_t i = 0; i < test.conditions.size(); ++i) {
+    EXPECT_EQ(test.conditions[i].name, table1.conditions[i].name);
+    // The same layers and parameters, files compared by content.
+    EXPECT_EQ(test.conditions[i].objective.params, table1.conditions[i].objective.params) << test.conditions[i].name;
+    EXPECT_EQ(test.conditions[i].strategy.plugin, table1.conditions[i].strategy.plugin) << test.conditions[i].name;
+  }
+  std::map<std::string, std::string> test_files, table1_files;
+  for (const InputFile& f : test.input_files) test_files[f.pointer] = f.sha256;
+  for (const InputFile& f : table1.input_files) table1_files[f.pointer] = f.sha256;
+  test_files.erase("/robot");
+  table1_files.erase("/robot");
+  EXPECT_EQ(test_files, table1_files);
+}
+
+}  // namespace
+}  // namespace tracer
