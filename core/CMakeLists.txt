@@ -4,9 +4,10 @@
 #   tracer_plugin -> tracer_core          (registry, host side)
 #   tracer_sim    -> tracer_model         (the only Bullet code)
 #   tracer_store  -> tracer_core          (the only sqlite3.h code)
+#   tracer_interaction -> tracer_core     (Interaction model; its fitting -> tracer_store)
 #   tracer_experiment -> all of the above (specs, episode loop, runner)
 #   tracer (CLI)  -> tracer_experiment, tracer_analysis
-foreach(dir common model plugin sim trial store experiment learning submit)
+foreach(dir common model plugin sim trial store interaction experiment learning submit)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -22,5 +22,6 @@ void AddTrainCommand(CLI::App& app, Action& action);
 void AddBaselineCommand(CLI::App& app, Action& action);
 void AddMergeCommand(CLI::App& app, Action& action);
 void AddSubmitCommand(CLI::App&, Action&);
+void AddFitCommand(CLI::App& app, Action& action);
 
 }  // namespace tracer::cli

@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   tracer::cli::AddBaselineCommand(app, action);
   tracer::cli::AddMergeCommand(app, action);
   tracer::cli::AddSubmitCommand(app, action);
+  tracer::cli::AddFitCommand(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -168,4 +168,42 @@ void ParamLister::VisitObjectArray(const ParamSpec& spec, ParamObjectArray& item
   Add(spec, "object[]", JsonTextWriter::ArrayText(items)).fields = element.entries_;
 }
 
+nlohmann::json ParamEntriesJson(const std::vector<ParamEntry>& entries) {
+  nlohmann::json params = nlohmann::json::array();
+  for (const ParamEntry& e : entries) {
+    nlohmann::json p = {{"name", e.path}, {"type", e.type}, {"unit", e.unit}, {"description", e.description},
+                        {"default", nlohmann::json::parse(e.value)}};
+    if (e.has_range) p["range"] = {FormatReal(e.min), FormatReal(e.max)};
+    if (!e.choices.empty()) p["choices"] = e.choices;
+    if (!e.fields.empty()) p["fields"] = ParamEntriesJson(e.fields);
+    params.push_back(p);
+  }
+  return params;
+}
+
+namespace {
+std::string PadRight(std::string s, std::size_t width) {
+  if (s.size() < width) s.append(width - s.size(), ' ');
+  return s;
+}
+}  // namespace
+
+std::string FormatParamEntries(const nlohmann::json& params, const std::string& indent) {
+  std::string out;
+  for (const auto& q : params) {
+    std::string range;
+    if (q.contains("range"))
+      range = " in [" + q["range"][0].get<std::string>() + ", " + q["range"][1].get<std::string>() + "]";
+    if (q.contains("choices")) {
+      range += " one of";
+      for (const auto& c : q["choices"]) range += " " + c.get<std::string>();
+    }
+    out += indent + PadRight(q["name"].get<std::string>(), 22) + " " + PadRight(q["type"].get<std::string>(), 9) +
+           " [" + q["unit"].get<std::string>() + "] default " + q["default"].dump() + range + "  " +
+           q["description"].get<std::string>() + "\n";
+    if (q.contains("fields")) out += FormatParamEntries(q["fields"], indent + "    ");
+  }
+  return out;
+}
+
 }  // namespace tracer

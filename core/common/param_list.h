@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "core/common/param.h"
 
 namespace tracer {
@@ -47,6 +49,16 @@ class ParamLister final : public ParamVisitor {
 
 /// Shortest round-trip text of a double, as JSON (non-finite -> "null").
 std::string FormatReal(double v);
+
+/// The entries as `tracer plugins --json` lists them: name, type, unit,
+/// description, default, and range, choices and (object arrays) fields when
+/// present.
+nlohmann::json ParamEntriesJson(const std::vector<ParamEntry>& entries);
+
+/// ParamEntriesJson's list as `tracer plugins` prints it, one line per
+/// entry ("name type [unit] default D in [lo, hi]  description"), fields of
+/// object arrays indented below their array.
+std::string FormatParamEntries(const nlohmann::json& params, const std::string& indent);
 
 
 }  // namespace tracer

@@ -31,6 +31,18 @@ InteractionLatent InteractionLayer::Infer(const InteractionHistory& history) {
   return z;
 }
 
+std::optional<ResponsePrediction> InteractionLayer::Predict(const InteractionLatent& z, const Observation& o,
+                                                           const StrategyAction& theta) {
+  std::optional<ResponsePrediction> p = DoPredict(z, o, theta);
+  if (p)
+    for (int i = 0; i < Response::kSize; ++i) {
+      TRACER_CHECK_MSG(std::isfinite(p->r_hat[i]), "interaction layer predicted a non-finite response");
+      TRACER_CHECK_MSG(std::isfinite(p->sigma[i]) && p->sigma[i] > 0.0,
+                       "interaction layer gave a response scale that is not positive and finite");
+    }
+  return p;
+}
+
 StrategyAction StrategyLayer::Act(const Observation& o, const Task& g, const Conditioning& beta,
                                   const InteractionLatent& z) {
   StrategyAction a = DoAct(o, g, beta, z);

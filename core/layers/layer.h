@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include "core/common/param.h"
@@ -73,17 +74,29 @@ class ObjectiveLayer : public Layer {
   virtual Conditioning DoSelect(const Task& g, const Preference& eta, const ContextFeatures& c) = 0;
 };
 
-/// Interaction: H_t = (o_{t-K:t}, Θ_{t-K:t-1}) -> z_int.
+/// Interaction: H_t = (o_{t-K:t}, Θ_{t-K:t-1}, r_{t-K:t-1}) -> z_int, and
+/// optionally the response r̂ the robot should show over the next interval
+/// under Θ_t (paper III-B: the prediction error is the adaptation signal).
 class InteractionLayer : public Layer {
  public:
   static constexpr LayerKind kKind = LayerKind::kInteraction;
   LayerKind kind() const final { return kKind; }
   InteractionLatent Infer(const InteractionHistory& history);
+  /// r̂_t from z_t, o_t and the Θ_t the Strategy chose; none when the layer
+  /// does not predict. Throws InvariantError on a non-finite or
+  /// non-positive σ.
+  std::optional<ResponsePrediction> Predict(const InteractionLatent& z, const Observation& o,
+                                            const StrategyAction& theta);
   /// How many past decisions the runner should keep in the history (K).
   int HistoryLength() const { return DoHistoryLength(); }
 
  private:
   virtual InteractionLatent DoInfer(const InteractionHistory& history) = 0;
+  virtual std::optional<ResponsePrediction> DoPredict(const InteractionLatent& z, const Observation& o,
+                                                      const StrategyAction& theta) {
+    (void)z, (void)o, (void)theta;
+    return std::nullopt;
+  }
   virtual int DoHistoryLength() const { return 0; }
 };
 

@@ -7,6 +7,15 @@
 
 namespace tracer {
 
+double ResponseError(const ResponsePrediction& p, const Response& r) {
+  double sum = 0.0;
+  for (int i = 0; i < Response::kSize; ++i) {
+    const double e = (p.r_hat[i] - r.values[i]) / p.sigma[i];
+    sum += e * e;
+  }
+  return std::sqrt(sum / Response::kSize);
+}
+
 std::string SimplexWeights::Violation(const std::array<double, 3>& w) { return SimplexViolation(w); }
 
 SimplexWeights::SimplexWeights(const std::array<double, 3>& w, const char* what) : w_(w) {

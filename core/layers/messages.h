@@ -111,12 +111,42 @@ struct Observation {
 /// z_int: the Interaction representation (empty for the `none` plugin).
 struct InteractionLatent {
   std::vector<double> z;
+  /// SHA-256 of the model that produced z ("" when none): a Strategy trained
+  /// with one Interaction model refuses the z of another.
+  std::string model_sha256;
 };
 
-/// H_t = {o_{t-K:t}, Θ_{t-K:t-1}}: kept by the runner, oldest first.
+/// r_t: the robot's realised response over one decision interval, from the
+/// simulator's sensing (docs/interaction.md). Means over the interval's
+/// physics steps; "stance" = established foot contacts.
+struct Response {
+  static constexpr int kSize = 6;
+  /// Component names, in order: forward velocity along the trunk's heading
+  /// [m/s], yaw rate [rad/s], trunk height above the terrain under it [m],
+  /// slip speed of stance feet [m/s], mechanical power |τ·q̇| [W], sinkage
+  /// of stance feet below the terrain surface [m].
+  static constexpr std::array<const char*, kSize> kNames = {"v_forward_mps", "yaw_rate_radps", "height_m",
+                                                            "slip_mps",      "power_W",        "sinkage_m"};
+  std::array<double, kSize> values{};
+};
+
+/// r̂ for the interval about to run, and the scale σ of each component
+/// (from the model's training data) the prediction error is normalised by.
+struct ResponsePrediction {
+  std::array<double, Response::kSize> r_hat{};
+  std::array<double, Response::kSize> sigma{};
+};
+
+/// RMS over the components of (r̂ − r)/σ: the normalised prediction error
+/// of one interval, stored per decision as `response_error`.
+double ResponseError(const ResponsePrediction& p, const Response& r);
+
+/// H_t = {o_{t-K:t}, Θ_{t-K:t-1}, r_{t-K:t-1}}: kept by the runner, oldest
+/// first; responses[i] is what followed actions[i].
 struct InteractionHistory {
   std::vector<Observation> observations;   ///< o_{t-K} ... o_t
   std::vector<StrategyAction> actions;     ///< Θ_{t-K} ... Θ_{t-1}
+  std::vector<Response> responses;         ///< r_{t-K} ... r_{t-1}
 };
 
 /// x_t: the low-level robot state estimate given to the Execution layer.

@@ -16,7 +16,8 @@
 
 /// Bumped when TracerPluginInfo's layout or meaning changes.
 /// 2: optional benchmarks (`benches`, `n_benches`).
-#define TRACER_PLUGIN_ABI_VERSION 2u
+/// 3: InteractionLayer::DoPredict (a new virtual: older plugins' vtables differ).
+#define TRACER_PLUGIN_ABI_VERSION 3u
 
 namespace tracer {
 

@@ -101,6 +101,10 @@ int MergeEpisodeRows(Connection& c) {
          "d.omega_z_radps, d.body_height_m, d.swing_height_m, d.gait_period_s, d.duty_factor, d.c_m, d.c_s, d.c_e, "
          "d.c_aux, d.c_posture, d.c_traction, d.reward, d.base_x_m, d.base_y_m, d.base_yaw_rad, d.roll_rad, "
          "d.pitch_rad, d.goal_distance_m FROM shard.decision d JOIN episode_map m ON m.old_id = d.episode_id");
+  c.Exec("INSERT INTO main.decision_response SELECT m.new_id, r.step, r.r_v_forward_mps, r.r_yaw_rate_radps, "
+         "r.r_height_m, r.r_slip_mps, r.r_power_W, r.r_sinkage_m, r.rhat_v_forward_mps, r.rhat_yaw_rate_radps, "
+         "r.rhat_height_m, r.rhat_slip_mps, r.rhat_power_W, r.rhat_sinkage_m, r.response_error, r.z_json, r.o_json "
+         "FROM shard.decision_response r JOIN episode_map m ON m.old_id = r.episode_id");
   c.Exec("INSERT INTO main.solver_stat SELECT m.new_id, s.seq, s.t_s, s.status, s.converged, s.used_fallback, "
          "s.iterations, s.solve_time_ms, s.cost, s.constraint_violation FROM shard.solver_stat s JOIN episode_map m "
          "ON m.old_id = s.episode_id");

@@ -12,6 +12,8 @@
 #include <thread>
 #include <tuple>
 
+#include <nlohmann/json.hpp>
+
 #include "core/common/error.h"
 #include "core/store/schema.h"
 #include "core/store/sqlite.h"
@@ -405,6 +407,21 @@ std::int64_t ResultStore::WriteEpisode(const EpisodeRecord& ep, IfStored if_stor
       s.Bind(17, d.costs.c_posture).Bind(18, d.costs.c_traction).Bind(19, d.costs.reward);
       s.Bind(20, d.base_x_m).Bind(21, d.base_y_m).Bind(22, d.base_yaw_rad).Bind(23, d.roll_rad);
       s.Bind(24, d.pitch_rad).Bind(25, d.goal_distance_m);
+      s.Run();
+    }
+  }
+  {
+    Statement s = c_->Prepare(
+        "INSERT INTO decision_response (episode_id, step, r_v_forward_mps, r_yaw_rate_radps, r_height_m, r_slip_mps, "
+        "r_power_W, r_sinkage_m, rhat_v_forward_mps, rhat_yaw_rate_radps, rhat_height_m, rhat_slip_mps, rhat_power_W, "
+        "rhat_sinkage_m, response_error, z_json, o_json) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
+    for (const auto& d : ep.decisions) {
+      s.Bind(1, id).Bind(2, d.step);
+      for (int i = 0; i < Response::kSize; ++i) {
+        s.Bind(3 + i, d.response.values[i]);
+        s.Bind(9 + i, d.prediction ? std::optional<double>(d.prediction->r_hat[i]) : std::nullopt);
+      }
+      s.Bind(15, d.response_error).Bind(16, nlohmann::json(d.z).dump()).Bind(17, ObservationToJson(d.observation));
       s.Run();
     }
   }

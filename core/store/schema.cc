@@ -328,10 +328,73 @@ CREATE TABLE input_file (
 ) STRICT;
 )SQL";
 
+
+// Schema v6: the Interaction layer's signals per decision (docs/interaction.md):
+// the realised response r_t, the prediction r̂_t when the layer predicts,
+// the normalised prediction error and z_t. A table of its own, one row per
+// decision row, so the decision table and every earlier database stay as
+// they were. o_json is the observation o_t the layers saw (what fitting an
+// Interaction model needs besides Θ and r): {"goal_B_m": [x, y],
+// "goal_distance_m", "v_B_mps": [3], "w_B_radps": [3], "roll_rad",
+// "pitch_rad", "base_height_m", "height_scan_m": [9]}.
+constexpr std::string_view kV6 = R"SQL(
+CREATE TABLE decision_response (
+  episode_id           INTEGER NOT NULL,
+  step                 INTEGER NOT NULL,
+  r_v_forward_mps      REAL NOT NULL,
+  r_yaw_rate_radps     REAL NOT NULL,
+  r_height_m           REAL NOT NULL,
+  r_slip_mps           REAL NOT NULL CHECK (r_slip_mps >= 0),
+  r_power_W            REAL NOT NULL CHECK (r_power_W >= 0),
+  r_sinkage_m          REAL NOT NULL CHECK (r_sinkage_m >= 0),
+  rhat_v_forward_mps   REAL,
+  rhat_yaw_rate_radps  REAL,
+  rhat_height_m        REAL,
+  rhat_slip_mps        REAL,
+  rhat_power_W         REAL,
+  rhat_sinkage_m       REAL,
+  response_error       REAL CHECK (response_error IS NULL OR response_error >= 0),
+  z_json               TEXT NOT NULL DEFAULT '[]' CHECK (json_valid(z_json)),
+  o_json               TEXT NOT NULL CHECK (json_valid(o_json)),
+  PRIMARY KEY (episode_id, step),
+  FOREIGN KEY (episode_id, step) REFERENCES decision(episode_id, step) ON DELETE CASCADE
+) STRICT, WITHOUT ROWID;
+
+DROP VIEW v_decision;
+CREATE VIEW v_decision AS
+SELECT d.episode_id,
+       e.experiment_id,
+       x.name AS experiment,
+       k.name AS condition,
+       c.name AS context,
+       d.step,
+       d.t_s,
+       d.beta_m, d.beta_s, d.beta_e,
+       d.v_x_mps, d.omega_z_radps, d.body_height_m,
+       d.swing_height_m, d.gait_period_s, d.duty_factor,
+       d.c_m, d.c_s, d.c_e, d.c_aux,
+       d.c_posture, d.c_traction,
+       d.reward,
+       d.base_x_m, d.base_y_m, d.base_yaw_rad,
+       d.roll_rad, d.pitch_rad, d.goal_distance_m,
+       r.r_v_forward_mps, r.r_yaw_rate_radps, r.r_height_m, r.r_slip_mps, r.r_power_W, r.r_sinkage_m,
+       r.rhat_v_forward_mps, r.rhat_yaw_rate_radps, r.rhat_height_m, r.rhat_slip_mps, r.rhat_power_W,
+       r.rhat_sinkage_m,
+       r.response_error,
+       r.z_json,
+       r.o_json
+FROM decision d
+JOIN episode e ON e.episode_id = d.episode_id
+JOIN experiment x ON x.experiment_id = e.experiment_id
+JOIN condition k ON k.condition_id = e.condition_id
+JOIN context c ON c.context_id = e.context_id
+LEFT JOIN decision_response r ON r.episode_id = d.episode_id AND r.step = d.step;
+)SQL";
+
 }  // namespace
 
 const std::vector<Migration>& Migrations() {
-  static const std::vector<Migration> kAll = {{1, kV1}, {2, kV2}, {3, kV3}, {4, kV4}, {5, kV5}};
+  static const std::vector<Migration> kAll = {{1, kV1}, {2, kV2}, {3, kV3}, {4, kV4}, {5, kV5}, {6, kV6}};
   return kAll;
 }
 

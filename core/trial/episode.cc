@@ -166,21 +166,35 @@ class EpisodeLoop {
     const InteractionLatent z = layers_.interaction->Infer(history_);
     stage_ = "strategy layer";
     const StrategyAction theta = layers_.strategy->Act(o, task_, beta, z);
+    stage_ = "interaction layer";
+    const std::optional<ResponsePrediction> prediction = layers_.interaction->Predict(z, o, theta);
 
     DecisionMeter meter(in_.metrics);
-    const double aux_event = SimulateInterval(theta, meter);
+    ResponseMeter response_meter;
+    const double aux_event = SimulateInterval(theta, meter, response_meter);
     if (!rec_.done()) return;
+    const Response response = response_meter.Finish(world_.time_s() - t_start);
     RecordDecision(step, t_start, o.goal_distance_m, beta, theta, meter, aux_event);
+    DecisionRecord& d = rec_.decisions.back();
+    d.response = response;
+    d.prediction = prediction;
+    if (prediction) d.response_error = ResponseError(*prediction, response);
+    d.z = z.z;
+    d.observation = o;
     stage_ = "execution layer";
     for (SolveRecord& s : layers_.execution->TakeSolveRecords()) rec_.solves.push_back(s);
     history_.actions.push_back(theta);
-    if (history_.actions.size() > history_length_) history_.actions.erase(history_.actions.begin());
+    history_.responses.push_back(response);
+    if (history_.actions.size() > history_length_) {
+      history_.actions.erase(history_.actions.begin());
+      history_.responses.erase(history_.responses.begin());
+    }
     previous_ = theta;
   }
 
   // The physics steps of one decision interval, Execution at every step.
   // Returns the β-independent event cost (fall, goal, timeout) and sets ended_.
-  double SimulateInterval(const StrategyAction& theta, DecisionMeter& meter) {
+  double SimulateInterval(const StrategyAction& theta, DecisionMeter& meter, ResponseMeter& response_meter) {
     const int steps = static_cast<int>(std::lround(in_.timing.dt_decision_s / in_.timing.dt_sim_s));
     double aux_event = 0.0;
     for (int k = 0; k < steps && !ended_; ++k) {
@@ -190,7 +204,7 @@ class EpisodeLoop {
       stage_ = "simulation";
       world_.Step(u);
       if (SimulationFault()) return aux_event;
-      Meter(meter);
+      Meter(meter, response_meter);
       aux_event += CheckEnd();
     }
     return aux_event;
@@ -210,8 +224,9 @@ class EpisodeLoop {
     return true;
   }
 
-  void Meter(DecisionMeter& meter) {
+  void Meter(DecisionMeter& meter, ResponseMeter& response_meter) {
     const StepMeter& m = world_.LastStep();
+    response_meter.AddStep(SampleResponse(m.abs_work_J));
     std::array<double, 4> slip{};
     std::array<bool, 4> established{};
     for (int f = 0; f < 4; ++f) {
@@ -228,6 +243,26 @@ class EpisodeLoop {
     // Tilt from level: the angle between trunk z and world z; for roll-pitch-yaw
     // angles, cos(tilt) = R_WB(2,2) = cos(roll) cos(pitch).
     tilt_series_.push_back(std::acos(std::clamp(std::cos(rpy.x()) * std::cos(rpy.y()), -1.0, 1.0)));
+  }
+
+  // What r_t sees of the step just taken (the simulator's true state).
+  ResponseSample SampleResponse(double abs_work_J) const {
+    const RobotState x = world_.TrueState();
+    const TerrainMap& terrain = world_.terrain();
+    ResponseSample s;
+    const double yaw = RollPitchYaw(x.q_WB).z();
+    s.v_forward_mps = x.v_W_base_mps.x() * std::cos(yaw) + x.v_W_base_mps.y() * std::sin(yaw);
+    s.yaw_rate_radps = x.w_W_base_radps.z();
+    s.height_m = x.p_W_base_m.z() - terrain.HeightAt(x.p_W_base_m.x(), x.p_W_base_m.y());
+    s.abs_work_J = abs_work_J;
+    for (int f = 0; f < 4; ++f) {
+      const FootSensing& foot = world_.Feet()[f];
+      s.stance[f] = foot.established;
+      s.slip_mps[f] = foot.slip_speed_mps;
+      const Eigen::Vector3d& p = foot.p_W_foot_m;
+      s.sinkage_m[f] = std::max(0.0, terrain.HeightAt(p.x(), p.y()) - (p.z() - in_.robot->foot_radius_m(f)));
+    }
+    return s;
   }
 
   // Fall, goal or task timeout after a physics step: sets ended_ and the

@@ -67,6 +67,32 @@ DecisionCosts DecisionMeter::Finish(double d_prev_m, double d_now_m, double elap
   return c;
 }
 
+void ResponseMeter::AddStep(const ResponseSample& s) {
+  v_sum_ += s.v_forward_mps;
+  yaw_sum_ += s.yaw_rate_radps;
+  height_sum_ += s.height_m;
+  work_J_ += s.abs_work_J;
+  ++steps_;
+  for (int f = 0; f < 4; ++f) {
+    if (!s.stance[f]) continue;
+    slip_sum_ += s.slip_mps[f];
+    sinkage_sum_ += s.sinkage_m[f];
+    ++stance_samples_;
+  }
+}
+
+Response ResponseMeter::Finish(double elapsed_s) const {
+  Response r;
+  if (steps_ == 0) return r;
+  const double n = steps_;
+  const double stance = std::max(1, stance_samples_);
+  r.values = {v_sum_ / n,        yaw_sum_ / n,
+              height_sum_ / n,   slip_sum_ / stance,
+              elapsed_s > 0.0 ? work_J_ / elapsed_s : 0.0,
+              sinkage_sum_ / stance};
+  return r;
+}
+
 double Rms(const std::vector<double>& x) {
   if (x.empty()) return 0.0;
   double s = 0.0;

@@ -74,6 +74,31 @@ class DecisionMeter {
   int clipped_steps_ = 0;
 };
 
+/// One physics step as the response r_t sees it (docs/interaction.md).
+struct ResponseSample {
+  double v_forward_mps = 0.0;   ///< base velocity along the trunk's heading (world x-y)
+  double yaw_rate_radps = 0.0;  ///< world z angular velocity of the trunk
+  double height_m = 0.0;        ///< trunk origin above the terrain under it
+  double abs_work_J = 0.0;      ///< Σ_j |τ_j q̇_j| Δt of the step
+  std::array<bool, 4> stance{};         ///< established contacts
+  std::array<double, 4> slip_mps{};     ///< slip speed per foot (0 when not in stance)
+  std::array<double, 4> sinkage_m{};    ///< foot depth below the terrain surface, ≥ 0
+};
+
+/// Accumulates r_t over one decision interval: means over its steps; slip
+/// and sinkage over the (step, stance foot) samples (0 without any);
+/// power = Σ |work| / elapsed time.
+class ResponseMeter {
+ public:
+  void AddStep(const ResponseSample& s);
+  Response Finish(double elapsed_s) const;
+
+ private:
+  double v_sum_ = 0.0, yaw_sum_ = 0.0, height_sum_ = 0.0, work_J_ = 0.0;
+  double slip_sum_ = 0.0, sinkage_sum_ = 0.0;
+  int steps_ = 0, stance_samples_ = 0;
+};
+
 /// Root mean square of a series (0 for an empty series).
 double Rms(const std::vector<double>& x);
 

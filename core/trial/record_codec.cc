@@ -21,6 +21,19 @@ std::optional<double> GetOpt(const json& j) {
   if (j.is_null()) return std::nullopt;
   return j.get<double>();
 }
+template <class Values>
+json NumArray(const Values& v) {
+  json out = json::array();
+  for (double x : v) out.push_back(Num(x));
+  return out;
+}
+template <std::size_t N>
+std::array<double, N> GetArray(const json& j) {
+  TRACER_CHECK_MSG(j.is_array() && j.size() == N, "worker sent a malformed response array");
+  std::array<double, N> out{};
+  for (std::size_t i = 0; i < N; ++i) out[i] = Get(j[i]);
+  return out;
+}
 
 EpisodeOutcome OutcomeFrom(const std::string& s) {
   for (EpisodeOutcome o : {EpisodeOutcome::kGoal, EpisodeOutcome::kFall, EpisodeOutcome::kTimeout,
@@ -54,7 +67,9 @@ std::string EncodeEpisode(const EpisodeRecord& r) {
                  Opt(x.theta.gait_period_s), Opt(x.theta.duty_factor), Num(c.c_motion), Num(c.c_stability),
                  Num(c.c_energy), Num(c.c_aux), Num(c.c_posture), Num(c.c_traction), Num(c.reward),
                  Num(x.base_x_m), Num(x.base_y_m), Num(x.base_yaw_rad), Num(x.roll_rad), Num(x.pitch_rad),
-                 Num(x.goal_distance_m)});
+                 Num(x.goal_distance_m), NumArray(x.response.values),
+                 x.prediction ? json::array({NumArray(x.prediction->r_hat), NumArray(x.prediction->sigma)}) : json(),
+                 Opt(x.response_error), NumArray(x.z), ObservationToJson(x.observation)});
   }
   json& s = j["solves"] = json::array();
   for (const SolveRecord& v : r.solves)
@@ -105,6 +120,11 @@ EpisodeRecord DecodeEpisode(const std::string& text) {
     d.roll_rad = Get(x[21]);
     d.pitch_rad = Get(x[22]);
     d.goal_distance_m = Get(x[23]);
+    d.response.values = GetArray<Response::kSize>(x[24]);
+    if (!x[25].is_null()) d.prediction = ResponsePrediction{GetArray<Response::kSize>(x[25][0]), GetArray<Response::kSize>(x[25][1])};
+    d.response_error = GetOpt(x[26]);
+    for (const json& v : x[27]) d.z.push_back(Get(v));
+    d.observation = ObservationFromJson(x[28].get<std::string>(), "worker record");
     r.decisions.push_back(d);
   }
   for (const json& x : j.at("solves"))

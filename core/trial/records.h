@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,13 @@ const char* ToString(EpisodeStatus s);
 /// Inverse of ToString; throws InvariantError for any other text.
 EpisodeStatus ParseEpisodeStatus(const std::string& text);
 
+/// o_t as stored (decision_response.o_json, docs/schema.md): every field but
+/// previous_action, which is the previous decision's Θ. Non-finite numbers
+/// are written as null and read back as NaN.
+std::string ObservationToJson(const Observation& o);
+/// Throws InputError naming `where` when the text is not such an object.
+Observation ObservationFromJson(const std::string& text, const std::string& where);
+
 /// One decision step's row.
 struct DecisionRecord {
   int step = 0;
@@ -30,6 +38,13 @@ struct DecisionRecord {
   DecisionCosts costs;
   double base_x_m = 0.0, base_y_m = 0.0, base_yaw_rad = 0.0;
   double roll_rad = 0.0, pitch_rad = 0.0, goal_distance_m = 0.0;
+  Response response;                             ///< r_t, what the interval's physics showed
+  std::optional<ResponsePrediction> prediction;  ///< r̂_t and σ, when the Interaction layer predicts
+  std::optional<double> response_error;          ///< ResponseError(*prediction, response)
+  std::vector<double> z;                         ///< z_t of the Interaction layer
+  /// o_t as the Strategy and Interaction layers saw it (goal, velocities,
+  /// attitude, height, scan; previous_action is the previous row's Θ).
+  Observation observation;
 };
 
 /// A named per-episode figure (long key/value rows: what varies by run).

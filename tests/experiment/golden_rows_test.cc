@@ -34,7 +34,9 @@ TEST(GoldenRowsTest, SmallNmpcSweepGivesTheGoldenRows) {
   const RunSummary s = RunSweep(spec, registry, o);
   ASSERT_EQ(s.ran, 10);
   const fs::path golden = golden_dir / "golden.sqlite";
-  for (const std::string& table : testing::ResultTables()) {
+  // The tables the golden database was written with (later schema versions
+  // add tables beside them; those are compared run-to-run elsewhere).
+  for (const std::string table : {"episode", "decision", "solver_stat", "metric"}) {
     const std::vector<std::string> columns = testing::TableColumns(golden, table);
     ASSERT_FALSE(columns.empty()) << table;
     const std::string want = testing::DumpTable(golden, table, columns);

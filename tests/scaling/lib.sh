@@ -1,13 +1,13 @@
 # Shared by the tests/scaling scripts (sourced, not run).
 
 # same_rows A.sqlite B.sqlite: the two databases hold the same results: every
-# row of episode, decision, solver_stat and metric, every column but the
+# row of episode, decision, decision_response, solver_stat and metric, every column but the
 # wall-clock ones, compared exactly (EXCEPT in both directions over an
 # ATTACH; a printed REAL would round). Prints what differs and returns 1.
 same_rows() {
   local a=$1 b=$2 t cols only n na nb
   local b_sql=${b//\'/\'\'}  # the path as an SQL string literal
-  for t in episode decision solver_stat metric; do
+  for t in episode decision decision_response solver_stat metric; do
     cols=$(sqlite3 "$a" "SELECT group_concat(name, ', ') FROM pragma_table_info('$t') WHERE name NOT IN \
       ('wall_time_s', 'finished_utc', 'created_utc', 'solve_time_ms', 'solve_time_median_ms')")
     only=$(sqlite3 "$a" "ATTACH '$b_sql' AS b; SELECT (SELECT count(*) FROM (SELECT $cols FROM main.$t EXCEPT \

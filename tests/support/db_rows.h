@@ -77,7 +77,8 @@ inline std::string DumpTable(const std::filesystem::path& db, const std::string&
 
 /// The tables that hold an experiment's results.
 inline const std::vector<std::string>& ResultTables() {
-  static const std::vector<std::string> kTables = {"episode", "decision", "solver_stat", "metric"};
+  static const std::vector<std::string> kTables = {"episode", "decision", "decision_response", "solver_stat",
+                                                    "metric"};
   return kTables;
 }
 

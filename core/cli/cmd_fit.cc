@@ -1,0 +1,33 @@
+// `tracer fit interaction FIT_SPEC`: the Interaction model from stored
+// sweeps, chosen on validation (core/interaction/fit.h).
+#include <fmt/core.h>
+
+#include "core/cli/commands.h"
+#include "core/common/error.h"
+#include "core/interaction/fit.h"
+
+namespace tracer::cli {
+
+void AddFitCommand(CLI::App& app, Action& action) {
+  auto* fit = app.add_subcommand("fit", "Fit a model from stored sweeps");
+  auto* cmd = fit->add_subcommand("interaction", "The Interaction model (encoder + response predictor), chosen on validation");
+  fit->require_subcommand(1);
+  auto file = std::make_shared<std::string>();
+  cmd->add_option("FIT_SPEC", *file, "Fit spec (JSON): train_db, validation_db, output, candidates")->required();
+  cmd->callback([&action, file] {
+    action = [file]() -> int {
+      const InteractionFitSpec spec = LoadInteractionFitSpec(*file);
+      const InteractionFitSummary s = FitInteraction(spec);
+      fmt::print("{:<10} {:>3} {:>9}  {:>14} {:>14}\n", "class", "K", "lambda", "val. error", "no history");
+      for (std::size_t i = 0; i < s.validation.size(); ++i) {
+        const auto& [c, e] = s.validation[i];
+        fmt::print("{:<10} {:>3} {:>9.3g}  {:>14.4f} {:>14.4f}{}\n", c.model_class, c.history_intervals,
+                   c.ridge_lambda, e.history, e.no_history, i == s.chosen ? "  <- chosen" : "");
+      }
+      fmt::print("{} training decisions; wrote {}\n", s.train_rows, s.output.string());
+      return 0;
+    };
+  });
+}
+
+}  // namespace tracer::cli

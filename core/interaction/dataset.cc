@@ -1,0 +1,102 @@
+#include "core/interaction/dataset.h"
+
+#include <algorithm>
+#include <limits>
+#include <map>
+#include <variant>
+
+#include <nlohmann/json.hpp>
+
+#include "core/common/error.h"
+#include "core/store/result_store.h"
+#include "core/trial/records.h"
+
+namespace tracer {
+
+namespace {
+
+double Real(const SqlValue& v) {
+  if (const double* d = std::get_if<double>(&v)) return *d;
+  if (const std::int64_t* i = std::get_if<std::int64_t>(&v)) return static_cast<double>(*i);
+  return std::numeric_limits<double>::quiet_NaN();
+}
+std::string Text(const SqlValue& v) {
+  const std::string* s = std::get_if<std::string>(&v);
+  return s ? *s : std::string();
+}
+
+}  // namespace
+
+std::size_t ResponseDataset::rows() const {
+  std::size_t n = 0;
+  for (const ResponseEpisode& e : episodes) n += e.rows.size();
+  return n;
+}
+
+InteractionHistory ResponseEpisode::HistoryAt(std::size_t i, int intervals) const {
+  InteractionHistory h;
+  const std::size_t k = std::min<std::size_t>(i, static_cast<std::size_t>(std::max(intervals, 0)));
+  for (std::size_t j = i - k; j <= i; ++j) h.observations.push_back(rows[j].observation);
+  for (std::size_t j = i - k; j < i; ++j) {
+    h.actions.push_back(rows[j].theta);
+    h.responses.push_back(rows[j].response);
+  }
+  return h;
+}
+
+ResponseDataset LoadResponseDataset(const std::filesystem::path& db, const std::string& experiment) {
+  if (!std::filesystem::is_regular_file(db))
+    throw InputError(db.string() + ": expected a result database (tracer run), found no such file");
+  auto store = ResultStore::Open(db, ResultStore::Access::kReadOnly);
+  const QueryResult experiments = store->Query(
+      "SELECT experiment_id, name, coalesce(identity_hash, spec_hash) FROM experiment ORDER BY experiment_id");
+  std::vector<std::vector<SqlValue>> picked;
+  for (const auto& row : experiments.rows)
+    if (experiment.empty() || Text(row[1]) == experiment) picked.push_back(row);
+  if (picked.size() != 1)
+    throw InputError(db.string() + ": expected exactly one experiment" +
+                     (experiment.empty() ? std::string() : " named '" + experiment + "'") + ", found " +
+                     std::to_string(picked.size()));
+  ResponseDataset data;
+  data.db = db;
+  data.experiment = Text(picked[0][1]);
+  data.identity_hash = Text(picked[0][2]);
+  // Decisions with their response and observation, episode by episode.
+  const QueryResult rows = store->Query(
+      "SELECT d.episode_id, d.step, c.name, d.v_x_mps, d.omega_z_radps, d.body_height_m, d.swing_height_m, "
+      "d.gait_period_s, d.duty_factor, r.r_v_forward_mps, r.r_yaw_rate_radps, r.r_height_m, r.r_slip_mps, "
+      "r.r_power_W, r.r_sinkage_m, r.o_json, r.z_json "
+      "FROM decision d JOIN decision_response r USING (episode_id, step) JOIN episode e USING (episode_id) "
+      "JOIN context c ON c.context_id = e.context_id WHERE e.experiment_id = :x ORDER BY d.episode_id, d.step",
+      {{":x", picked[0][0]}});
+  std::map<std::int64_t, std::size_t> index;
+  for (const auto& v : rows.rows) {
+    ResponseSampleRow r;
+    r.episode_id = std::get<std::int64_t>(v[0]);
+    r.step = static_cast<int>(std::get<std::int64_t>(v[1]));
+    r.context = Text(v[2]);
+    r.theta.v_x_mps = Real(v[3]);
+    r.theta.omega_z_radps = Real(v[4]);
+    r.theta.body_height_m = Real(v[5]);
+    if (!std::holds_alternative<std::monostate>(v[6])) r.theta.swing_height_m = Real(v[6]);
+    if (!std::holds_alternative<std::monostate>(v[7])) r.theta.gait_period_s = Real(v[7]);
+    if (!std::holds_alternative<std::monostate>(v[8])) r.theta.duty_factor = Real(v[8]);
+    for (int c = 0; c < Response::kSize; ++c) r.response.values[c] = Real(v[9 + c]);
+    const std::string where = db.string() + ": decision_response episode " + std::to_string(r.episode_id) +
+                              " step " + std::to_string(r.step) + ": o_json";
+    r.observation = ObservationFromJson(Text(v[15]), where);
+    for (const auto& z : nlohmann::json::parse(Text(v[16]), nullptr, false))
+      if (z.is_number()) r.stored_z.push_back(z.get<double>());
+    auto [it, inserted] = index.try_emplace(r.episode_id, data.episodes.size());
+    if (inserted) data.episodes.emplace_back();
+    ResponseEpisode& e = data.episodes[it->second];
+    if (!e.rows.empty()) r.observation.previous_action = e.rows.back().theta;
+    e.rows.push_back(std::move(r));
+  }
+  if (data.rows() == 0)
+    throw InputError(db.string() + ": experiment '" + data.experiment +
+                     "' holds no decisions with a stored response (schema 6 or newer runs)");
+  return data;
+}
+
+}  // namespace tracer

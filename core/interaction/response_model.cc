@@ -1,0 +1,283 @@
+#include "core/interaction/response_model.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "core/common/error.h"
+#include "core/common/sha256.h"
+
+namespace tracer {
+
+using nlohmann::json;
+
+namespace {
+
+// The scan is a 3 × 3 grid ahead of the robot (x rows 0.15/0.35/0.55 m, y
+// columns −0.15/0/0.15 m, core/trial/episode.cc); its mean, fore-aft slope
+// and range summarise the ground ahead in three numbers.
+void ScanSummary(const std::vector<double>& scan, double& mean, double& slope, double& range) {
+  mean = slope = range = 0.0;
+  if (scan.empty()) return;
+  double lo = scan[0], hi = scan[0];
+  for (double v : scan) {
+    mean += v;
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+  }
+  mean /= static_cast<double>(scan.size());
+  range = hi - lo;
+  if (scan.size() == 9) slope = ((scan[6] + scan[7] + scan[8]) - (scan[0] + scan[1] + scan[2])) / (3.0 * 0.4);
+}
+
+Eigen::VectorXd ToVector(const std::vector<double>& x) {
+  return Eigen::Map<const Eigen::VectorXd>(x.data(), static_cast<Eigen::Index>(x.size()));
+}
+
+[[noreturn]] void Bad(const std::string& file, const std::string& pointer, const std::string& expected,
+                      const json& found) {
+  throw InputError(file + ": " + pointer + ": expected " + expected + ", found " +
+                   (found.is_null() ? std::string("nothing") : found.dump()));
+}
+
+std::vector<double> Numbers(const json& j, const std::string& file, const std::string& pointer,
+                            std::size_t size) {
+  if (!j.is_array() || (size != 0 && j.size() != size))
+    Bad(file, pointer, "an array of " + (size ? std::to_string(size) : std::string("some")) + " numbers", j);
+  std::vector<double> out;
+  for (std::size_t i = 0; i < j.size(); ++i) {
+    if (!j[i].is_number()) Bad(file, pointer + "/" + std::to_string(i), "a number", j[i]);
+    const double v = j[i].get<double>();
+    if (!std::isfinite(v)) Bad(file, pointer + "/" + std::to_string(i), "a finite number", j[i]);
+    out.push_back(v);
+  }
+  return out;
+}
+
+json MatrixJson(const Eigen::MatrixXd& m) {
+  json rows = json::array();
+  for (Eigen::Index i = 0; i < m.rows(); ++i) {
+    json row = json::array();
+    for (Eigen::Index k = 0; k < m.cols(); ++k) row.push_back(m(i, k));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+Eigen::MatrixXd MatrixFrom(const json& j, const std::string& file, const std::string& pointer, Eigen::Index rows,
+                           Eigen::Index cols) {
+  if (!j.is_array() || static_cast<Eigen::Index>(j.size()) != rows)
+    Bad(file, pointer, "an array of " + std::to_string(rows) + " rows", j.is_array() ? json(j.size()) : j);
+  Eigen::MatrixXd m(rows, cols);
+  for (Eigen::Index i = 0; i < rows; ++i) {
+    const std::vector<double> row = Numbers(j[i], file, pointer + "/" + std::to_string(i), cols);
+    for (Eigen::Index k = 0; k < cols; ++k) m(i, k) = row[k];
+  }
+  return m;
+}
+
+const json& Member(const json& j, const char* key, const std::string& file, const std::string& pointer) {
+  if (!j.is_object() || !j.contains(key)) Bad(file, pointer + "/" + key, "a value", json());
+  return j.at(key);
+}
+
+}  // namespace
+
+std::vector<std::string> CurrentFeatureNames() {
+  return {"v_x_mps",     "v_y_mps",        "w_z_radps",     "roll_rad",       "pitch_rad",
+          "base_height_m", "scan_mean_m",  "scan_slope",    "scan_range_m",   "theta_v_x_mps",
+          "theta_omega_z_radps", "theta_body_height_m", "theta_v_x_sq", "theta_v_x_times_omega_z"};
+}
+
+std::vector<double> CurrentFeatures(const Observation& o, const StrategyAction& theta) {
+  double mean = 0, slope = 0, range = 0;
+  ScanSummary(o.height_scan_m, mean, slope, range);
+  return {o.v_B_mps.x(), o.v_B_mps.y(),  o.w_B_radps.z(), o.roll_rad,
+          o.pitch_rad,   o.base_height_m, mean,          slope,
+          range,         theta.v_x_mps,  theta.omega_z_radps, theta.body_height_m,
+          theta.v_x_mps * theta.v_x_mps, theta.v_x_mps * theta.omega_z_radps};
+}
+
+std::vector<std::string> HistoryFeatureNames() {
+  std::vector<std::string> names;
+  for (const char* r : Response::kNames) names.push_back(std::string("mean_") + r);
+  for (const char* t : {"mean_theta_v_x_mps", "mean_theta_omega_z_radps", "mean_theta_body_height_m",
+                        "mean_v_tracking_error_mps", "mean_yaw_tracking_error_radps", "mean_height_error_m"})
+    names.push_back(t);
+  for (const char* r : Response::kNames) names.push_back(std::string("last_") + r);
+  names.push_back("history_fraction");
+  return names;
+}
+
+std::vector<double> HistoryFeatures(const InteractionHistory& h, int intervals) {
+  const int available = static_cast<int>(std::min(h.actions.size(), h.responses.size()));
+  const int n = std::min(std::max(intervals, 1), available);
+  std::vector<double> f(HistoryFeatureNames().size(), 0.0);
+  if (n == 0) return f;
+  const std::size_t first_action = h.actions.size() - n, first_response = h.responses.size() - n;
+  for (int i = 0; i < n; ++i) {
+    const Response& r = h.responses[first_response + i];
+    const StrategyAction& a = h.actions[first_action + i];
+    for (int c = 0; c < Response::kSize; ++c) f[c] += r.values[c] / n;
+    f[6] += a.v_x_mps / n;
+    f[7] += a.omega_z_radps / n;
+    f[8] += a.body_height_m / n;
+    f[9] += (r.values[0] - a.v_x_mps) / n;
+    f[10] += (r.values[1] - a.omega_z_radps) / n;
+    f[11] += (r.values[2] - a.body_height_m) / n;
+  }
+  const Response& last = h.responses.back();
+  for (int c = 0; c < Response::kSize; ++c) f[12 + c] = last.values[c];
+  f[18] = static_cast<double>(n) / std::max(intervals, 1);
+  return f;
+}
+
+Eigen::VectorXd StandardisedLinear::Apply(const Eigen::VectorXd& x) const {
+  Eigen::VectorXd u(1 + x.size());
+  u(0) = 1.0;
+  u.tail(x.size()) = (x - mean).cwiseQuotient(scale);
+  return weights.transpose() * u;
+}
+
+Eigen::VectorXd StandardisedLinear::Apply(const std::vector<double>& x) const { return Apply(ToVector(x)); }
+
+json StandardisedLinear::ToJson() const {
+  return {{"mean", std::vector<double>(mean.data(), mean.data() + mean.size())},
+          {"scale", std::vector<double>(scale.data(), scale.data() + scale.size())},
+          {"weights", MatrixJson(weights)}};
+}
+
+StandardisedLinear StandardisedLinear::FromJson(const json& j, const std::string& file, const std::string& pointer) {
+  StandardisedLinear m;
+  m.mean = ToVector(Numbers(Member(j, "mean", file, pointer), file, pointer + "/mean", 0));
+  m.scale = ToVector(Numbers(Member(j, "scale", file, pointer), file, pointer + "/scale", m.mean.size()));
+  for (Eigen::Index i = 0; i < m.scale.size(); ++i)
+    if (!(m.scale(i) > 0.0)) Bad(file, pointer + "/scale/" + std::to_string(i), "a positive number", m.scale(i));
+  const json& w = Member(j, "weights", file, pointer);
+  const Eigen::Index cols = w.is_array() && !w.empty() && w[0].is_array() ? static_cast<Eigen::Index>(w[0].size()) : 0;
+  m.weights = MatrixFrom(w, file, pointer + "/weights", 1 + m.mean.size(), cols);
+  return m;
+}
+
+std::vector<double> ResponseModel::Encode(const InteractionHistory& history) const {
+  const Eigen::VectorXd z = encoder.Apply(HistoryFeatures(history, history_intervals));
+  return std::vector<double>(z.data(), z.data() + z.size());
+}
+
+ResponsePrediction ResponseModel::Predict(const std::vector<double>& z, const Observation& o,
+                                          const StrategyAction& theta) const {
+  const std::vector<double> now = CurrentFeatures(o, theta);
+  Eigen::VectorXd y;
+  if (z.empty()) {
+    y = baseline.Apply(now);
+  } else {
+    y = predictor.Apply(now) + ToVector(z);
+    if (coupling.size() > 0) {
+      const Eigen::Vector3d t =
+          (Eigen::Vector3d(theta.v_x_mps, theta.omega_z_radps, theta.body_height_m) - theta_mean)
+              .cwiseQuotient(theta_scale);
+      Eigen::VectorXd zt(z.size() * 3);
+      for (std::size_t i = 0; i < z.size(); ++i) zt.segment<3>(3 * i) = z[i] * t;
+      y += coupling.transpose() * zt;
+    }
+  }
+  ResponsePrediction p;
+  for (int c = 0; c < Response::kSize; ++c) {
+    p.r_hat[c] = response_mean[c] + response_sigma[c] * y(c);
+    p.sigma[c] = response_sigma[c];
+  }
+  return p;
+}
+
+namespace {
+constexpr const char* kFormat = "tracer-interaction-model-1";
+}
+
+void SaveResponseModel(const ResponseModelFile& f, const std::filesystem::path& file) {
+  const ResponseModel& m = f.model;
+  json j = {{"format", kFormat},
+            {"model_class", m.model_class},
+            {"history_intervals", m.history_intervals},
+            {"ridge_lambda", m.ridge_lambda},
+            {"z_dim", m.z_dim()},
+            {"response_names", Response::kNames},
+            {"response_mean", m.response_mean},
+            {"response_sigma", m.response_sigma},
+            {"current_features", CurrentFeatureNames()},
+            {"history_features", HistoryFeatureNames()},
+            {"encoder", m.encoder.ToJson()},
+            {"predictor", m.predictor.ToJson()},
+            {"baseline", m.baseline.ToJson()},
+            {"provenance", f.provenance}};
+  if (m.coupling.size() > 0) {
+    j["coupling"] = MatrixJson(m.coupling);
+    j["theta_mean"] = {m.theta_mean.x(), m.theta_mean.y(), m.theta_mean.z()};
+    j["theta_scale"] = {m.theta_scale.x(), m.theta_scale.y(), m.theta_scale.z()};
+  }
+  std::ofstream out(file);
+  if (!out) throw InputError(file.string() + ": cannot write the interaction model");
+  out << j.dump(1) << "\n";
+  if (!out) throw InputError(file.string() + ": writing the interaction model failed");
+}
+
+ResponseModelFile LoadResponseModel(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(file + ": cannot read the interaction model file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  const json j = json::parse(text.str(), nullptr, false);
+  if (j.is_discarded()) throw InputError(file + ": not JSON (an interaction model file written by tracer fit interaction)");
+  if (!j.is_object() || j.value("format", "") != kFormat)
+    Bad(file, "/format", std::string("\"") + kFormat + "\"", j.is_object() ? j.value("format", json()) : j);
+  ResponseModelFile f;
+  f.sha256 = Sha256Hex(text.str());
+  ResponseModel& m = f.model;
+  const json& cls = Member(j, "model_class", file, "");
+  if (!cls.is_string() || (cls != "linear" && cls != "bilinear")) Bad(file, "/model_class", "\"linear\" or \"bilinear\"", cls);
+  m.model_class = cls.get<std::string>();
+  const json& k = Member(j, "history_intervals", file, "");
+  if (!k.is_number_integer() || k.get<int>() < 1 || k.get<int>() > 1000) Bad(file, "/history_intervals", "an integer in [1, 1000]", k);
+  m.history_intervals = k.get<int>();
+  m.ridge_lambda = j.value("ridge_lambda", 0.0);
+  const json& names = Member(j, "response_names", file, "");
+  if (names != json(Response::kNames)) Bad(file, "/response_names", json(Response::kNames).dump(), names);
+  if (Member(j, "current_features", file, "") != json(CurrentFeatureNames()))
+    Bad(file, "/current_features", "the feature names of this build", j["current_features"]);
+  if (Member(j, "history_features", file, "") != json(HistoryFeatureNames()))
+    Bad(file, "/history_features", "the feature names of this build", j["history_features"]);
+  const std::vector<double> mu = Numbers(Member(j, "response_mean", file, ""), file, "/response_mean", Response::kSize);
+  const std::vector<double> sd = Numbers(Member(j, "response_sigma", file, ""), file, "/response_sigma", Response::kSize);
+  for (int c = 0; c < Response::kSize; ++c) {
+    if (!(sd[c] > 0.0)) Bad(file, "/response_sigma/" + std::to_string(c), "a positive number", sd[c]);
+    m.response_mean[c] = mu[c];
+    m.response_sigma[c] = sd[c];
+  }
+  m.encoder = StandardisedLinear::FromJson(Member(j, "encoder", file, ""), file, "/encoder");
+  m.predictor = StandardisedLinear::FromJson(Member(j, "predictor", file, ""), file, "/predictor");
+  m.baseline = StandardisedLinear::FromJson(Member(j, "baseline", file, ""), file, "/baseline");
+  const Eigen::Index n_hist = static_cast<Eigen::Index>(HistoryFeatureNames().size());
+  const Eigen::Index n_now = static_cast<Eigen::Index>(CurrentFeatureNames().size());
+  if (m.encoder.mean.size() != n_hist || m.encoder.weights.cols() != Response::kSize)
+    Bad(file, "/encoder", std::to_string(n_hist) + " inputs and " + std::to_string(Response::kSize) + " outputs",
+        json::array({m.encoder.mean.size(), m.encoder.weights.cols()}));
+  for (const auto& [name, part] : {std::pair<const char*, const StandardisedLinear*>{"/predictor", &m.predictor},
+                                   {"/baseline", &m.baseline}})
+    if (part->mean.size() != n_now || part->weights.cols() != Response::kSize)
+      Bad(file, name, std::to_string(n_now) + " inputs and " + std::to_string(Response::kSize) + " outputs",
+          json::array({part->mean.size(), part->weights.cols()}));
+  if (m.model_class == "bilinear") {
+    m.coupling = MatrixFrom(Member(j, "coupling", file, ""), file, "/coupling", 3 * Response::kSize, Response::kSize);
+    const std::vector<double> tm = Numbers(Member(j, "theta_mean", file, ""), file, "/theta_mean", 3);
+    const std::vector<double> ts = Numbers(Member(j, "theta_scale", file, ""), file, "/theta_scale", 3);
+    m.theta_mean = Eigen::Vector3d(tm[0], tm[1], tm[2]);
+    m.theta_scale = Eigen::Vector3d(ts[0], ts[1], ts[2]);
+    for (int i = 0; i < 3; ++i)
+      if (!(ts[i] > 0.0)) Bad(file, "/theta_scale/" + std::to_string(i), "a positive number", ts[i]);
+  }
+  f.provenance = j.value("provenance", json::object());
+  return f;
+}
+
+}  // namespace tracer

@@ -1,0 +1,49 @@
+#pragma once
+// The Interaction layer over a ResponseModel file, shared by the `history`
+// plugin (z = the encoder over the last K intervals) and the `no_history`
+// plugin (z ≡ 0: the baseline predictor of the same file). Both predict r̂
+// for every interval, so the episode stores the prediction error of either.
+
+#include <filesystem>
+#include <string>
+
+#include "core/interaction/response_model.h"
+#include "core/layers/layer.h"
+
+namespace tracer {
+
+template <bool kWithHistory>
+class ResponseModelLayer : public InteractionLayer {
+ private:
+  void DoVisitParams(ParamVisitor& v) override {
+    v.Visit({.name = "file", .unit = "",
+             .description = "interaction model file (tracer fit interaction), relative to the spec",
+             .required = true, .file = true},
+            file_, {});
+  }
+
+  void DoConfigure(const LayerConfig& config) override {
+    const std::filesystem::path p = std::filesystem::path(file_).is_absolute() ? std::filesystem::path(file_)
+                                                                               : config.spec_dir / file_;
+    model_ = LoadResponseModel(p);
+  }
+
+  InteractionLatent DoInfer(const InteractionHistory& history) override {
+    InteractionLatent z;
+    z.model_sha256 = model_.sha256;
+    if (kWithHistory) z.z = model_.model.Encode(history);
+    return z;
+  }
+
+  std::optional<ResponsePrediction> DoPredict(const InteractionLatent& z, const Observation& o,
+                                              const StrategyAction& theta) override {
+    return model_.model.Predict(kWithHistory ? z.z : std::vector<double>{}, o, theta);
+  }
+
+  int DoHistoryLength() const override { return kWithHistory ? model_.model.history_intervals : 0; }
+
+  std::string file_;
+  ResponseModelFile model_;
+};
+
+}  // namespace tracer

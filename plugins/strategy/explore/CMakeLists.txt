@@ -1,0 +1,1 @@
+tracer_add_plugin(NAME explore SOURCES explore.cc)

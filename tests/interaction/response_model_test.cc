@@ -1,0 +1,148 @@
+// The Interaction model against data whose answer is known: a response
+// linear in the command is recovered exactly by both predictors; a hidden
+// per-episode shift of the response is invisible to the no-history baseline
+// and recovered from the history; fitting is deterministic; the file round
+// trip keeps every prediction; broken files are refused with the JSON path.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "core/common/error.h"
+#include "core/interaction/fit.h"
+#include "core/interaction/response_model.h"
+#include "core/model/portable_random.h"
+
+namespace tracer {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Episodes of `steps` decisions with random held commands; every response
+// component is a known affine function of Θ plus `shift` × (a hidden
+// per-episode value in [−1, 1]).
+ResponseDataset Synthetic(int episodes, int steps, double shift, std::uint64_t seed) {
+  SplitMix64 rng(seed);
+  ResponseDataset d;
+  d.experiment = "synthetic";
+  d.identity_hash = std::string(64, 'a');
+  for (int e = 0; e < episodes; ++e) {
+    const double hidden = 2.0 * rng.Uniform01() - 1.0;
+    ResponseEpisode ep;
+    for (int t = 0; t < steps; ++t) {
+      ResponseSampleRow r;
+      r.episode_id = e + 1;
+      r.step = t;
+      r.context = "c" + std::to_string(e);
+      r.theta.v_x_mps = 0.05 + 0.4 * rng.Uniform01();
+      r.theta.omega_z_radps = 0.4 * rng.Uniform01() - 0.2;
+      r.theta.body_height_m = 0.22 + 0.1 * rng.Uniform01();
+      r.observation.height_scan_m.assign(9, 0.0);
+      const double v = r.theta.v_x_mps, w = r.theta.omega_z_radps, h = r.theta.body_height_m;
+      r.response.values = {0.9 * v - 0.01 + 0.05 * shift * hidden,
+                           0.8 * w + 0.02 * shift * hidden,
+                           h - 0.01 - 0.01 * shift * hidden,
+                           0.01 + 0.05 * v + 0.02 * shift * (hidden + 1.0),
+                           40.0 + 100.0 * v + 20.0 * shift * hidden,
+                           0.002 + 0.002 * shift * (hidden + 1.0)};
+      ep.rows.push_back(r);
+    }
+    d.episodes.push_back(ep);
+  }
+  return d;
+}
+
+TEST(ResponseModelTest, ALinearResponseIsRecoveredByBothPredictors) {
+  const ResponseDataset train = Synthetic(20, 30, /*shift=*/0.0, 1);
+  const ResponseDataset test = Synthetic(5, 30, 0.0, 2);
+  const ResponseModel m = FitResponseModel(train, {"linear", 3, 1e-8});
+  const ResponseErrors e = EvaluateResponseModel(m, test);
+  EXPECT_LT(e.history, 1e-4);
+  EXPECT_LT(e.no_history, 1e-4);
+  EXPECT_EQ(e.rows, 150u);
+}
+
+TEST(ResponseModelTest, AHiddenShiftIsRecoveredFromTheHistoryOnly) {
+  const ResponseDataset train = Synthetic(60, 30, /*shift=*/1.0, 3);
+  const ResponseDataset test = Synthetic(10, 30, 1.0, 4);
+  for (const char* cls : {"linear", "bilinear"}) {
+    const ResponseModel m = FitResponseModel(train, {cls, 5, 1e-6});
+    const ResponseErrors e = EvaluateResponseModel(m, test);
+    // Without history the shift is unexplained: far above the < 1e-4 of the
+    // shift-free data (its size is the shift's share of each σ, ≈ 0.4 here).
+    EXPECT_GT(e.no_history, 0.2) << cls;
+    // With history only the first interval of each episode is unexplained.
+    EXPECT_LT(e.history, 0.25 * e.no_history) << cls << " " << e.history << " vs " << e.no_history;
+  }
+}
+
+TEST(ResponseModelTest, FittingIsDeterministicAndTheFileKeepsEveryPrediction) {
+  const ResponseDataset train = Synthetic(30, 20, 1.0, 5);
+  const ResponseModel a = FitResponseModel(train, {"bilinear", 3, 0.1});
+  const ResponseModel b = FitResponseModel(train, {"bilinear", 3, 0.1});
+  EXPECT_EQ(a.predictor.weights, b.predictor.weights);
+  EXPECT_EQ(a.encoder.weights, b.encoder.weights);
+  EXPECT_EQ(a.coupling, b.coupling);
+  EXPECT_EQ(a.baseline.weights, b.baseline.weights);
+
+  const fs::path file = fs::temp_directory_path() / ("tracer_model_" + std::to_string(::getpid()) + ".json");
+  ResponseModelFile f;
+  f.model = a;
+  f.provenance = {{"note", "test"}};
+  SaveResponseModel(f, file);
+  const ResponseModelFile back = LoadResponseModel(file);
+  EXPECT_EQ(back.sha256.size(), 64u);
+  EXPECT_EQ(back.provenance["note"], "test");
+  const ResponseDataset test = Synthetic(3, 20, 1.0, 6);
+  for (const ResponseEpisode& ep : test.episodes)
+    for (std::size_t i = 0; i < ep.rows.size(); ++i) {
+      const InteractionHistory h = ep.HistoryAt(i, 3);
+      const std::vector<double> z = a.Encode(h);
+      EXPECT_EQ(back.model.Encode(h), z);
+      const ResponsePrediction p = a.Predict(z, ep.rows[i].observation, ep.rows[i].theta);
+      const ResponsePrediction q = back.model.Predict(z, ep.rows[i].observation, ep.rows[i].theta);
+      for (int c = 0; c < Response::kSize; ++c) EXPECT_NEAR(q.r_hat[c], p.r_hat[c], 1e-12 * (1 + std::abs(p.r_hat[c])));
+    }
+  fs::remove(file);
+}
+
+std::string LoadError(const std::string& text) {
+  const fs::path file = fs::temp_directory_path() / ("tracer_bad_model_" + std::to_string(::getpid()) + ".json");
+  std::ofstream(file) << text;
+  std::string what;
+  try {
+    LoadResponseModel(file);
+  } catch (const InputError& e) {
+    what = e.what();
+  }
+  fs::remove(file);
+  return what;
+}
+
+TEST(ResponseModelTest, BrokenModelFilesAreRefusedWithTheJsonPath) {
+  EXPECT_NE(LoadError("not json").find("not JSON"), std::string::npos);
+  EXPECT_NE(LoadError("{\"format\": \"other\"}").find("/format: expected \"tracer-interaction-model-1\""),
+            std::string::npos);
+  // A valid file with one number broken.
+  ResponseModelFile f;
+  f.model = FitResponseModel(Synthetic(10, 10, 1.0, 7), {"linear", 2, 1.0});
+  const fs::path file = fs::temp_directory_path() / ("tracer_model_ok_" + std::to_string(::getpid()) + ".json");
+  SaveResponseModel(f, file);
+  std::ifstream in(file);
+  nlohmann::json j = nlohmann::json::parse(in);
+  fs::remove(file);
+  j["response_sigma"][4] = -1.0;
+  EXPECT_NE(LoadError(j.dump()).find("/response_sigma/4: expected a positive number"), std::string::npos);
+  j["response_sigma"][4] = 1.0;
+  j["history_intervals"] = 0;
+  EXPECT_NE(LoadError(j.dump()).find("/history_intervals: expected an integer in [1, 1000]"), std::string::npos);
+  j["history_intervals"] = 2;
+  j["encoder"]["weights"].erase(0);
+  EXPECT_NE(LoadError(j.dump()).find("/encoder/weights: expected an array of 20 rows"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace tracer
