@@ -1,6 +1,7 @@
 #include "analysis/commands.h"
 
 #include "analysis/capability.h"
+#include "analysis/interaction.h"
 #include "analysis/pca.h"
 #include "analysis/report.h"
 #include "analysis/table1.h"
@@ -44,6 +45,13 @@ ReportText CapabilityReportText(ResultStore& store, const ExperimentSelector& se
   if (format == "svg")
     return {"fig_capability.svg", "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n" + BuildCapabilityFigure(r).svg};
   return {"capability.md", RenderCapabilityMarkdown(r)};
+}
+
+ReportText InteractionReportText(ResultStore& store, const ExperimentSelector& selector, const std::string& format) {
+  const InteractionReport r = ComputeInteraction(store, SelectExperiment(store, selector));
+  if (format == "json") return {"interaction.json", RenderInteractionJson(r) + "\n"};
+  if (format == "svg") return {"fig_interaction_boundaries.svg", RenderBoundaryFigure(r)};
+  return {"interaction.md", RenderInteractionMarkdown(r)};
 }
 
 WrittenReport WriteFullReport(ResultStore& store, const ExperimentSelector& selector,

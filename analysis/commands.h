@@ -38,6 +38,9 @@ ReportText CompareReportText(ResultStore& store, const ExperimentSelector& selec
 ReportText CapabilityReportText(ResultStore& store, const ExperimentSelector& selector, const std::string& format,
                                 const std::string& database_label);
 
+/// `tracer report interaction`: format md | json | svg (the boundary figure).
+ReportText InteractionReportText(ResultStore& store, const ExperimentSelector& selector, const std::string& format);
+
 /// `tracer report all`: writes the page and every file behind it into
 /// `out_dir` (empty: DefaultReportDir of the experiment's name).
 struct WrittenReport {

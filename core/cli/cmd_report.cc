@@ -111,6 +111,18 @@ void AddReportCommand(CLI::App& app, Action& action) {
     };
   });
 
+  auto* inter = report->add_subcommand(
+      "interaction", "Response-prediction error per condition and context, around patch boundaries, probe of z");
+  auto in = std::make_shared<ReportArgs>();
+  AddSelector(inter, in);
+  AddFormat(inter, in, {"md", "json", "svg"});
+  inter->callback([&action, in] {
+    action = [in]() -> int {
+      Emit(*in, analysis::InteractionReportText(*Open(*in), in->selector, in->format));
+      return 0;
+    };
+  });
+
   auto* all = report->add_subcommand(
       "all", "Everything: one self-contained offline HTML page with SVG figures, plus Markdown, CSV, JSON and SVG files");
   auto c = std::make_shared<ReportArgs>();

@@ -1,5 +1,5 @@
 tracer_add_test(response_test SOURCES response_test.cc LIBS tracer_trial)
 tracer_add_test(response_model_test SOURCES response_model_test.cc LIBS tracer_interaction_fit tracer_model)
-tracer_add_test(stored_signals_test SOURCES stored_signals_test.cc LIBS tracer_interaction_fit tracer_experiment)
+tracer_add_test(stored_signals_test SOURCES stored_signals_test.cc LIBS tracer_interaction_fit tracer_experiment tracer::analysis)
 add_dependencies(stored_signals_test tracer_plugin_anchor tracer_plugin_explore tracer_plugin_history
   tracer_plugin_no_history tracer_plugin_none tracer_plugin_joint_pd)

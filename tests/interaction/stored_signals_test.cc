@@ -9,6 +9,7 @@
 
 #include <filesystem>
 
+#include "analysis/interaction.h"
 #include "core/experiment/runner.h"
 #include "core/interaction/dataset.h"
 #include "core/interaction/fit.h"
@@ -98,6 +99,19 @@ TEST(StoredSignalsTest, StoredZPredictionAndErrorAreTheModelsOwn) {
   EXPECT_EQ(r, rows.rows.size());
   EXPECT_GE(checked, 20u);
   EXPECT_GE(with_history, 8u);  // rows whose z came from a non-empty history
+
+  // The report's means are the stored errors' means; `none` is not a row.
+  const analysis::InteractionReport report =
+      analysis::ComputeInteraction(*store, analysis::SelectExperiment(*store, {}));
+  EXPECT_EQ(report.conditions, (std::vector<std::string>{"history", "no_history"}));
+  for (const std::string c : {"history", "no_history"}) {
+    const QueryResult mean = store->Query(
+        "SELECT avg(response_error) FROM v_decision WHERE condition = :c", {{":c", SqlValue(c)}});
+    EXPECT_NEAR(report.mean_error.at(c), std::get<double>(mean.rows[0][0]), 1e-12) << c;
+  }
+  EXPECT_EQ(report.lower + report.higher + report.ties, 2);
+  EXPECT_EQ(report.probe_condition, "history");
+  EXPECT_EQ(report.boundaries, 0);  // no patches in these contexts
   fs::remove_all(dir);
 }
 

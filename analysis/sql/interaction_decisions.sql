@@ -1,0 +1,16 @@
+-- The Interaction layer's signals per decision (docs/interaction.md): the
+-- normalised prediction error, z and where the base was at the end of the
+-- interval, for every condition whose Interaction layer predicts.
+-- Parameter :experiment_id = experiment id (experiments.sql lists them).
+SELECT d.condition,
+       d.context,
+       d.episode_id,
+       d.step,
+       d.t_s,
+       d.base_x_m,
+       d.base_y_m,
+       d.response_error,
+       d.z_json
+FROM v_decision d
+WHERE d.experiment_id = :experiment_id AND d.response_error IS NOT NULL
+ORDER BY d.condition, d.context, d.episode_id, d.step;
