@@ -13,6 +13,7 @@
 #include "core/common/json_params.h"
 #include "core/model/robot_model.h"
 #include "core/plugin/registry.h"
+#include "core/trial/trial.h"
 
 namespace tracer {
 
@@ -53,6 +54,7 @@ class SpecParser {
   // The objective, interaction and strategy choices of an object (a
   // condition, or a training spec's top level).
   void ParseLayerChoices(const json& obj, const std::string& pointer, ConditionSpec& out);
+  void CheckInteractionFits(const ConditionSpec& cond, const std::string& pointer);
   void ParseContexts(const json& doc, ExperimentSpec& spec);
   void ParseConditions(const json& doc, ExperimentSpec& spec);
   bool CheckName(const json& obj, const std::string& pointer, std::set<std::string>& seen, std::string& out);
@@ -274,6 +276,25 @@ void SpecParser::ParseContexts(const json& doc, ExperimentSpec& spec) {
 }
 
 // Conditions: each merged over condition_defaults (an RFC 7386 merge patch).
+// A Strategy may refuse the z of the condition's Interaction layer (a policy
+// trained with another Interaction model): asked with the z of an empty
+// history, once both layers configure. Any other problem of either layer is
+// already an issue of its own.
+void SpecParser::CheckInteractionFits(const ConditionSpec& cond, const std::string& pointer) {
+  if (robot_ == nullptr || cond.interaction.plugin.empty() || cond.strategy.plugin.empty()) return;
+  std::string problem;
+  try {
+    const LayerPtr<InteractionLayer> interaction = BuildLayer<InteractionLayer>(registry_, cond.interaction, layer_config_);
+    const LayerPtr<StrategyLayer> strategy = BuildLayer<StrategyLayer>(registry_, cond.strategy, layer_config_);
+    problem = strategy->InteractionProblem(interaction->Infer(InteractionHistory{}));
+  } catch (const std::exception&) {
+    return;
+  }
+  if (!problem.empty())
+    Issue(cond.strategy.pointer.empty() ? pointer + "/strategy" : cond.strategy.pointer,
+          "a Strategy that can read the z of " + pointer + "/interaction", problem);
+}
+
 void SpecParser::ParseConditions(const json& doc, ExperimentSpec& spec) {
   auto cond_it = doc.find("conditions");
   if (kind_ == SpecKind::kTraining) {
@@ -281,6 +302,7 @@ void SpecParser::ParseConditions(const json& doc, ExperimentSpec& spec) {
     if (doc.contains("condition_defaults")) Issue("/condition_defaults", "no condition defaults in a training spec", "an object");
     spec.training_layers.name = "training";
     ParseLayerChoices(doc, "", spec.training_layers);
+    CheckInteractionFits(spec.training_layers, "");
     return;
   }
   json defaults = json::object();
@@ -312,6 +334,7 @@ void SpecParser::ParseConditions(const json& doc, ExperimentSpec& spec) {
       for (const char* k : {"objective", "interaction", "strategy"}) reader.MarkKnown(k);
       reader.ReportUnknownKeys();
       ParseLayerChoices(merged, p, cond);
+      CheckInteractionFits(cond, p);
       spec.conditions.push_back(std::move(cond));
     }
   }

@@ -107,8 +107,16 @@ class StrategyLayer : public Layer {
   LayerKind kind() const final { return kKind; }
   StrategyAction Act(const Observation& o, const Task& g, const Conditioning& beta,
                      const InteractionLatent& z);
+  /// Why this (configured) Strategy cannot take the z of an Interaction
+  /// layer — e.g. a policy trained with another Interaction model — or ""
+  /// (the spec validator asks with the z of an empty history).
+  std::string InteractionProblem(const InteractionLatent& z) const { return DoInteractionProblem(z); }
 
  private:
+  virtual std::string DoInteractionProblem(const InteractionLatent& z) const {
+    (void)z;
+    return "";
+  }
   virtual StrategyAction DoAct(const Observation& o, const Task& g, const Conditioning& beta,
                                const InteractionLatent& z) = 0;
 };

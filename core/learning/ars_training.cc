@@ -62,8 +62,14 @@ PolicyNetwork UntrainedNetwork(PluginRegistry& registry, const ExperimentSpec& s
   if (trainable == nullptr)
     throw InputError(spec.file + ": " + choice.pointer + "/plugin: expected a trainable Strategy plugin (one that "
                      "implements TrainableStrategy, e.g. a policy network), found '" + choice.plugin + "'");
-  return trainable->UntrainedNetwork(o.hidden_width > 0 ? std::vector<int>{static_cast<int>(o.hidden_width)}
-                                                        : std::vector<int>{});
+  // The policy reads the z of the spec's Interaction layer: its size and
+  // model from one inference on an empty history.
+  const LayerPtr<InteractionLayer> interaction =
+      BuildLayer<InteractionLayer>(registry, spec.training_layers.interaction, TrainingConfig(spec, robot));
+  const InteractionLatent z = interaction->Infer(InteractionHistory{});
+  return trainable->UntrainedNetwork(
+      o.hidden_width > 0 ? std::vector<int>{static_cast<int>(o.hidden_width)} : std::vector<int>{},
+      {static_cast<int>(z.z.size()), z.z.empty() ? std::string() : z.model_sha256});
 }
 
 }  // namespace

@@ -30,16 +30,45 @@ Eigen::VectorXd Features(const Observation& o, const Conditioning& beta) {
   return f;
 }
 
-PolicyNetwork::PolicyNetwork(std::vector<int> hidden, ActionBounds bounds) : bounds_(bounds) {
-  sizes_.push_back(kNumFeatures);
+Eigen::VectorXd Features(const Observation& o, const Conditioning& beta, const std::vector<double>& z) {
+  Eigen::VectorXd f(kNumFeatures + static_cast<int>(z.size()));
+  f.head(kNumFeatures) = Features(o, beta);
+  for (std::size_t i = 0; i < z.size(); ++i) f(kNumFeatures + static_cast<int>(i)) = z[i];
+  return f;
+}
+
+std::string InteractionMismatch(const InteractionInput& input, const InteractionLatent& z) {
+  if (input.z_dim == 0) return "";
+  if (static_cast<int>(z.z.size()) == input.z_dim && z.model_sha256 == input.model_sha256) return "";
+  auto describe = [](const std::string& sha, std::size_t n) {
+    return (sha.empty() ? std::string("no model") : "model " + sha.substr(0, 12)) + " with z of " +
+           std::to_string(n) + " numbers";
+  };
+  return "a policy trained with Interaction " + describe(input.model_sha256, static_cast<std::size_t>(input.z_dim)) +
+         " cannot run with this condition's Interaction layer, which gives " + describe(z.model_sha256, z.z.size()) +
+         " (use the Interaction layer and model file the policy was trained with)";
+}
+
+namespace {
+std::vector<std::string> FeatureNamesWith(int z_dim) {
+  std::vector<std::string> names = FeatureNames();
+  for (int i = 0; i < z_dim; ++i) names.push_back("z_" + std::to_string(i));
+  return names;
+}
+}  // namespace
+
+PolicyNetwork::PolicyNetwork(std::vector<int> hidden, ActionBounds bounds, InteractionInput interaction)
+    : bounds_(bounds), interaction_(std::move(interaction)) {
+  const int inputs = kNumFeatures + interaction_.z_dim;
+  sizes_.push_back(inputs);
   for (int h : hidden) sizes_.push_back(h);
   sizes_.push_back(3);
   for (std::size_t l = 0; l + 1 < sizes_.size(); ++l) {
     W_.push_back(Eigen::MatrixXd::Zero(sizes_[l + 1], sizes_[l]));
     b_.push_back(Eigen::VectorXd::Zero(sizes_[l + 1]));
   }
-  obs_mean_ = Eigen::VectorXd::Zero(kNumFeatures);
-  obs_std_ = Eigen::VectorXd::Ones(kNumFeatures);
+  obs_mean_ = Eigen::VectorXd::Zero(inputs);
+  obs_std_ = Eigen::VectorXd::Ones(inputs);
 }
 
 namespace {
@@ -109,7 +138,7 @@ PolicyNetwork PolicyNetwork::FromJson(const json& j, const std::string& file) {
   // not gigabytes of zeros (docs/reliability.md, "Fuzzing").
   {
     constexpr double kMaxParameters = 1 << 24;
-    double n = 0, previous = kNumFeatures;
+    double n = 0, previous = kNumFeatures + 64;
     for (int w : widths) {
       n += previous * w + w;
       previous = w;
@@ -121,19 +150,33 @@ PolicyNetwork PolicyNetwork::FromJson(const json& j, const std::string& file) {
                  std::to_string(static_cast<long long>(n)) + ")",
              hidden);
   }
+  InteractionInput interaction;
+  if (j.contains("interaction")) {
+    const json& in = j["interaction"];
+    const json& n = r.At(in, "z_dim", "/interaction");
+    if (!n.is_number_integer() || n.get<std::int64_t>() < 1 || n.get<std::int64_t>() > 64)
+      r.Fail("/interaction/z_dim", "an integer in [1, 64]", n);
+    interaction.z_dim = static_cast<int>(n.get<std::int64_t>());
+    const json& sha = r.At(in, "model_sha256", "/interaction");
+    if (!sha.is_string() || sha.get<std::string>().size() != 64)
+      r.Fail("/interaction/model_sha256", "the SHA-256 (64 hex digits) of an Interaction model file", sha);
+    interaction.model_sha256 = sha.get<std::string>();
+  }
+  const int inputs = kNumFeatures + interaction.z_dim;
   const json& features = r.At(j, "features", "");
-  if (features != json(FeatureNames())) r.Fail("/features", "the " + std::to_string(kNumFeatures) + " feature names of this build", features);
+  if (features != json(FeatureNamesWith(interaction.z_dim)))
+    r.Fail("/features", "the " + std::to_string(inputs) + " feature names of this build", features);
   ActionBounds bounds;
   const json& a = r.At(j, "action_bounds", "");
   bounds.lower = r.Vector(r.At(a, "lower", "/action_bounds"), 3, "/action_bounds/lower");
   bounds.upper = r.Vector(r.At(a, "upper", "/action_bounds"), 3, "/action_bounds/upper");
   for (int i = 0; i < 3; ++i)
     if (!(bounds.upper(i) > bounds.lower(i))) r.Fail("/action_bounds/upper/" + std::to_string(i), "a value above lower", bounds.upper(i));
-  PolicyNetwork p(widths, bounds);
+  PolicyNetwork p(widths, bounds, interaction);
   const json& norm = r.At(j, "observation", "");
-  p.obs_mean_ = r.Vector(r.At(norm, "mean", "/observation"), kNumFeatures, "/observation/mean");
-  p.obs_std_ = r.Vector(r.At(norm, "std", "/observation"), kNumFeatures, "/observation/std");
-  for (int i = 0; i < kNumFeatures; ++i)
+  p.obs_mean_ = r.Vector(r.At(norm, "mean", "/observation"), inputs, "/observation/mean");
+  p.obs_std_ = r.Vector(r.At(norm, "std", "/observation"), inputs, "/observation/std");
+  for (int i = 0; i < inputs; ++i)
     if (!(p.obs_std_(i) > 0)) r.Fail("/observation/std/" + std::to_string(i), "a positive number", p.obs_std_(i));
   const json& layers = r.At(j, "layers", "");
   if (!layers.is_array() || layers.size() != p.W_.size())
@@ -151,7 +194,9 @@ json PolicyNetwork::ToJson() const {
   json j;
   j["format"] = "tracer-policy-v1";
   j["hidden"] = std::vector<int>(sizes_.begin() + 1, sizes_.end() - 1);
-  j["features"] = FeatureNames();
+  j["features"] = FeatureNamesWith(interaction_.z_dim);
+  if (interaction_.z_dim > 0)
+    j["interaction"] = {{"z_dim", interaction_.z_dim}, {"model_sha256", interaction_.model_sha256}};
   j["action_bounds"] = {{"lower", {bounds_.lower(0), bounds_.lower(1), bounds_.lower(2)}},
                         {"upper", {bounds_.upper(0), bounds_.upper(1), bounds_.upper(2)}}};
   j["observation"]["mean"] = std::vector<double>(obs_mean_.data(), obs_mean_.data() + obs_mean_.size());
@@ -170,7 +215,7 @@ json PolicyNetwork::ToJson() const {
 }
 
 StrategyAction PolicyNetwork::Act(const Eigen::VectorXd& features) const {
-  TRACER_CHECK(features.size() == kNumFeatures);
+  TRACER_CHECK(features.size() == num_inputs());
   Eigen::VectorXd h = (features - obs_mean_).cwiseQuotient(obs_std_);
   for (std::size_t l = 0; l < W_.size(); ++l) {
     h = W_[l] * h + b_[l];

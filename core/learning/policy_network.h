@@ -21,9 +21,25 @@ namespace tracer::policy {
 /// (rad/s); roll, pitch (rad); base height above terrain (m); 9 terrain
 /// height-scan values (m, relative to the terrain under the base); previous
 /// Θ v_x, ω_z, h_body; β motion, stability, energy. 27 values.
+/// A policy trained with an Interaction layer reads its z after these
+/// (z_0 … z_{n−1}).
 inline constexpr int kNumFeatures = 27;
 const std::vector<std::string>& FeatureNames();
 Eigen::VectorXd Features(const Observation& o, const Conditioning& beta);
+/// Features(o, β) followed by z.
+Eigen::VectorXd Features(const Observation& o, const Conditioning& beta, const std::vector<double>& z);
+
+/// The Interaction model a policy was trained with: its z is part of the
+/// policy's input, and another model's z (or none) is refused.
+struct InteractionInput {
+  int z_dim = 0;              ///< 0: the policy reads no z
+  std::string model_sha256;   ///< of the Interaction model file ("" when z_dim is 0)
+  bool operator==(const InteractionInput&) const = default;
+};
+
+/// Why `z` cannot feed a policy trained with `input` ("" when it can). A
+/// policy without z accepts any z (it never reads it).
+std::string InteractionMismatch(const InteractionInput& input, const InteractionLatent& z);
 
 /// Output Θ = lower + (tanh(y) + 1)/2 · (upper − lower), per component
 /// [v_x_mps, omega_z_radps, body_height_m].
@@ -35,7 +51,7 @@ struct ActionBounds {
 class PolicyNetwork {
  public:
   /// Random-free construction: all weights zero (Θ = middle of the bounds).
-  PolicyNetwork(std::vector<int> hidden, ActionBounds bounds);
+  PolicyNetwork(std::vector<int> hidden, ActionBounds bounds, InteractionInput interaction = {});
 
   /// Parses a policy file; throws InputError naming the file, the JSON path,
   /// expected and found (wrong format tag, shapes, non-finite numbers, ...).
@@ -57,6 +73,7 @@ class PolicyNetwork {
   Eigen::VectorXd& obs_mean() { return obs_mean_; }
   Eigen::VectorXd& obs_std() { return obs_std_; }
   const ActionBounds& bounds() const { return bounds_; }
+  const InteractionInput& interaction() const { return interaction_; }
   nlohmann::json& metadata() { return metadata_; }
   const nlohmann::json& metadata() const { return metadata_; }
 
@@ -66,6 +83,7 @@ class PolicyNetwork {
   std::vector<Eigen::VectorXd> b_;
   Eigen::VectorXd obs_mean_, obs_std_;
   ActionBounds bounds_;
+  InteractionInput interaction_;
   nlohmann::json metadata_ = nlohmann::json::object();
 };
 

@@ -3,3 +3,6 @@ tracer_add_test(response_model_test SOURCES response_model_test.cc LIBS tracer_i
 tracer_add_test(stored_signals_test SOURCES stored_signals_test.cc LIBS tracer_interaction_fit tracer_experiment tracer::analysis)
 add_dependencies(stored_signals_test tracer_plugin_anchor tracer_plugin_explore tracer_plugin_history
   tracer_plugin_no_history tracer_plugin_none tracer_plugin_joint_pd)
+tracer_add_test(policy_z_test SOURCES policy_z_test.cc LIBS tracer_experiment tracer_learning)
+add_dependencies(policy_z_test tracer_plugin_anchor tracer_plugin_explore tracer_plugin_history
+  tracer_plugin_no_history tracer_plugin_none tracer_plugin_joint_pd tracer_plugin_policy)

@@ -121,7 +121,10 @@ TEST(TrainerTest, RunsTheInteractionLayerTheSpecNames) {
   std::ifstream in(log);
   std::int64_t calls = 0;
   for (std::string line; std::getline(in, line);) calls += line == "infer";
-  EXPECT_EQ(calls, decisions) << "one Infer call per decision of every rollout";
+  // One Infer call per decision of every rollout, and two on an empty
+  // history before any: the spec validator's check that the Strategy can
+  // read this z, and the trainer's sizing of the policy's z input.
+  EXPECT_EQ(calls, decisions + 2) << "one Infer call per decision of every rollout (+2 probes)";
   fs::remove_all(dir);
 }
 

@@ -12,15 +12,17 @@ namespace tracer::plugins {
 
 class PolicyStrategy final : public StrategyLayer, public learning::TrainableStrategy {
  public:
-  policy::PolicyNetwork UntrainedNetwork(const std::vector<int>& hidden) const override {
-    return policy::PolicyNetwork(hidden, policy::ActionBounds{});
+  policy::PolicyNetwork UntrainedNetwork(const std::vector<int>& hidden,
+                                         const policy::InteractionInput& interaction) const override {
+    return policy::PolicyNetwork(hidden, policy::ActionBounds{}, interaction);
   }
   void UseNetwork(const policy::PolicyNetwork& net) override {
     network_ = std::make_unique<policy::PolicyNetwork>(net);
+    if (stats_.mean.size() != net.num_inputs()) stats_ = learning::RunningStats(net.num_inputs());
   }
   learning::RunningStats TakeFeatureStats() override {
     learning::RunningStats out = std::move(stats_);
-    stats_ = learning::RunningStats(policy::kNumFeatures);
+    stats_ = learning::RunningStats(network_ ? network_->num_inputs() : policy::kNumFeatures);
     return out;
   }
 
@@ -39,11 +41,17 @@ class PolicyStrategy final : public StrategyLayer, public learning::TrainableStr
     const std::filesystem::path path = std::filesystem::path(file_).is_absolute() ? std::filesystem::path(file_)
                                                                                   : config.spec_dir / file_;
     network_ = std::make_unique<policy::PolicyNetwork>(policy::PolicyNetwork::FromFile(path));
+    stats_ = learning::RunningStats(network_->num_inputs());
+  }
+  std::string DoInteractionProblem(const InteractionLatent& z) const override {
+    return network_ ? policy::InteractionMismatch(network_->interaction(), z) : std::string();
   }
   StrategyAction DoAct(const Observation& o, const Task&, const Conditioning& beta,
-                       const InteractionLatent&) override {
+                       const InteractionLatent& z) override {
     if (!network_) throw InputError("policy: Act called before a network was given (file or trainer)");
-    const Eigen::VectorXd f = policy::Features(o, beta);
+    const policy::InteractionInput& in = network_->interaction();
+    if (const std::string why = policy::InteractionMismatch(in, z); !why.empty()) throw InputError("policy: " + why);
+    const Eigen::VectorXd f = in.z_dim > 0 ? policy::Features(o, beta, z.z) : policy::Features(o, beta);
     stats_.Add(f);
     return network_->Act(f);
   }
