@@ -33,5 +33,8 @@ void PcaSection(std::string& out, const ReportData& d, const std::vector<Figure>
 void CostsSection(std::string& out, const ReportData& d, const std::vector<Figure>& figs);
 void TrajectoriesSection(std::string& out, const std::vector<Figure>& figs);
 void CapabilitySection(std::string& out, const CapabilityReport& r, const Figure* fig);
+/// The Interaction layer's prediction error, per context and around patch
+/// boundaries (with the figure), and the probe of z.
+void InteractionSection(std::string& out, const InteractionReport& r);
 
 }  // namespace tracer::analysis::html

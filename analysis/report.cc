@@ -58,6 +58,11 @@ std::vector<std::filesystem::path> WriteReport(const ReportData& data, const std
   }
   put("capability.md", RenderCapabilityMarkdown(data.capability));
   put("capability.json", RenderCapabilityJson(data.capability) + "\n");
+  if (data.interaction) {
+    put("interaction.md", RenderInteractionMarkdown(*data.interaction));
+    put("interaction.json", RenderInteractionJson(*data.interaction) + "\n");
+    put("fig_interaction_boundaries.svg", RenderBoundaryFigure(*data.interaction));
+  }
   for (const Figure& f : figs) put(f.file, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n" + f.svg);
   return written;
 }

@@ -16,6 +16,7 @@
 #include <Eigen/Core>
 
 #include "analysis/capability.h"
+#include "analysis/interaction.h"
 #include "analysis/compare.h"
 #include "analysis/pca.h"
 #include "analysis/table1.h"
@@ -60,6 +61,8 @@ struct ReportData {
   std::optional<PcaAnalysis> pca;        ///< absent when it cannot be computed (see pca_note)
   std::string pca_note;
   CapabilityReport capability;
+  /// When some condition's Interaction layer predicts the response.
+  std::optional<InteractionReport> interaction;
   std::vector<std::string> conditions;   ///< every condition, in spec order
   std::map<std::string, std::vector<Trajectory>> trajectories;  ///< by context
   std::map<std::string, TerrainContext> context_specs;          ///< by context, parsed from context.spec_json

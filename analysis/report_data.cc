@@ -100,6 +100,11 @@ ReportData LoadReportData(ResultStore& store, const ExperimentSelector& selector
   d.conditions = study.conditions;
   LoadTable1(study, d);
   d.capability = ComputeCapability(study);
+  try {
+    d.interaction = ComputeInteraction(store, study.experiment);
+  } catch (const InputError&) {
+    // No Interaction layer predicted: the page has no Interaction section.
+  }
   LoadTrajectories(store, d);
   LoadTerrains(study, d);
   LoadTask(store, d);

@@ -160,6 +160,42 @@ void FamilyTable(std::string& o, const CapabilityFamily& f, const std::vector<st
 
 }  // namespace
 
+void InteractionSection(std::string& o, const InteractionReport& r) {
+  auto num = [](double v, int d) { return std::isfinite(v) ? fmt::format("{:.{}f}", v, d) : std::string("—"); };
+  o += "<section id=\"interaction\">\n<h2>Interaction: how well the response is predicted</h2>\n";
+  o += "<p>Mean normalised prediction error per decision (RMS over the six response components of (r̂ − r)/σ; "
+       "<code>docs/interaction.md</code>).</p>\n<table><tr><th>context</th>";
+  for (const std::string& c : r.conditions) o += "<th>" + Escape(c) + "</th>";
+  o += "</tr>\n";
+  for (const InteractionContextRow& row : r.contexts) {
+    o += "<tr><td>" + Escape(row.context) + "</td>";
+    for (const std::string& c : r.conditions)
+      o += "<td>" + num(row.mean_error.count(c) ? row.mean_error.at(c) : std::nan(""), 4) + "</td>";
+    o += "</tr>\n";
+  }
+  o += "<tr><th>all decisions</th>";
+  for (const std::string& c : r.conditions) o += "<th>" + num(r.mean_error.at(c), 4) + "</th>";
+  o += "</tr></table>\n";
+  if (r.conditions.size() >= 2)
+    o += fmt::format("<p>{} lower than {} in {}/{} contexts (sign test p {}).</p>\n", Escape(r.conditions[0]),
+                     Escape(r.conditions[1]), r.lower, r.lower + r.higher + r.ties, num(r.sign_p, 4));
+  if (r.boundaries > 0) {
+    std::string svg = RenderBoundaryFigure(r);
+    svg.erase(0, svg.find("<svg"));  // inline: no XML declaration
+    o += "<figure>" + svg + "<figcaption>Mean error against the time since the base crossed a patch boundary (" +
+         std::to_string(r.boundaries) + " crossings).</figcaption></figure>\n";
+  }
+  if (!r.probes.empty()) {
+    o += "<p>Linear probe of z (condition " + Escape(r.probe_condition) +
+         ", leave one context out), R²:</p>\n<table><tr><th>property</th><th>unit</th><th>R²</th></tr>\n";
+    for (const ProbeResult& p : r.probes)
+      o += "<tr><td>" + Escape(p.property) + "</td><td>" + Escape(p.unit) + "</td><td>" + num(p.r2, 3) +
+           "</td></tr>\n";
+    o += "</table>\n";
+  }
+  o += "</section>\n";
+}
+
 void CapabilitySection(std::string& o, const CapabilityReport& r, const Figure* fig) {
   o += "<section id=\"capability\">\n<h2>Capability: outcomes against difficulty, per terrain family</h2>\n";
   o += "<p>Each context's terrain family and difficulty, read from its stored spec (the rule: "
