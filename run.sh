@@ -4,6 +4,7 @@
 #   ./run.sh test   install deps, build, run the test suite
 #   ./run.sh build  install deps and build only
 #   ./run.sh hetero the heterogeneous benchmark (docs/heterogeneous.md)
+#   ./run.sh interaction  data, fit and held-out evaluation of the Interaction layer
 set -euo pipefail
 cd "$(dirname "$0")"
 
@@ -59,6 +60,24 @@ case "${1:-main}" in
     done
     "$BUILD_DIR/bin/tracer" report capability --db results/hetero_capability.sqlite
     "$BUILD_DIR/bin/tracer" report table1 --db results/hetero_test.sqlite ;;
+  interaction)
+    # The Interaction layer (docs/interaction.md): collect the training and
+    # validation data, fit and choose the model, evaluate it on the test
+    # split's contexts. Rewrites experiments/interaction/models/go2_interaction.json
+    # with the same numbers (data and fit are deterministic); only the data
+    # experiments' identity hashes in its provenance change, since they
+    # include the plugins' build hashes.
+    for NAME in collect_train collect_validation; do
+      DB=results/interaction_$NAME.sqlite
+      rm -f "$DB" "$DB-wal" "$DB-shm"
+      "$BUILD_DIR/bin/tracer" run "experiments/interaction/$NAME.json" --db "$DB" -q
+    done
+    "$BUILD_DIR/bin/tracer" fit interaction experiments/interaction/fit.json
+    DB=results/interaction_eval.sqlite
+    rm -f "$DB" "$DB-wal" "$DB-shm"
+    "$BUILD_DIR/bin/tracer" run experiments/interaction_eval.json --db "$DB" -q
+    "$BUILD_DIR/bin/tracer" report interaction --db "$DB"
+    "$BUILD_DIR/bin/tracer" report all --db "$DB" --out results/report_interaction_eval ;;
   *)
-    echo "usage: ./run.sh [main|test|build|hetero]" >&2; exit 2 ;;
+    echo "usage: ./run.sh [main|test|build|hetero|interaction]" >&2; exit 2 ;;
 esac

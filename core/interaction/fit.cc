@@ -11,6 +11,7 @@
 #include "core/common/check.h"
 #include "core/common/error.h"
 #include "core/common/sha256.h"
+#include "core/interaction/json_file.h"
 
 namespace tracer {
 
@@ -82,11 +83,7 @@ Eigen::MatrixXd ZTheta(const Eigen::MatrixXd& z, const Eigen::MatrixXd& theta) {
   return out;
 }
 
-[[noreturn]] void Bad(const std::string& file, const std::string& pointer, const std::string& expected,
-                      const json& found) {
-  throw InputError(file + ": " + pointer + ": expected " + expected + ", found " +
-                   (found.is_null() ? std::string("nothing") : found.dump()));
-}
+using interaction_io::Bad;
 
 }  // namespace
 
@@ -160,15 +157,12 @@ ResponseErrors EvaluateResponseModel(const ResponseModel& model, const ResponseD
 
 InteractionFitSpec LoadInteractionFitSpec(const std::filesystem::path& path) {
   const std::string file = path.string();
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(file + ": cannot read the fit spec");
-  std::ostringstream text;
-  text << in.rdbuf();
-  const json j = json::parse(text.str(), nullptr, false);
+  const std::string text = interaction_io::ReadText(path, "the fit spec");
+  const json j = json::parse(text, nullptr, false);
   if (j.is_discarded() || !j.is_object()) throw InputError(file + ": expected a JSON object (an interaction fit spec)");
   InteractionFitSpec s;
   s.file = path;
-  s.sha256 = Sha256Hex(text.str());
+  s.sha256 = Sha256Hex(text);
   for (const auto& [key, value] : j.items())
     if (key != "name" && key != "description" && key != "train_db" && key != "validation_db" && key != "output" &&
         key != "seed" && key != "candidates")

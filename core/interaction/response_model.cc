@@ -7,6 +7,7 @@
 
 #include "core/common/error.h"
 #include "core/common/sha256.h"
+#include "core/interaction/json_file.h"
 
 namespace tracer {
 
@@ -35,11 +36,7 @@ Eigen::VectorXd ToVector(const std::vector<double>& x) {
   return Eigen::Map<const Eigen::VectorXd>(x.data(), static_cast<Eigen::Index>(x.size()));
 }
 
-[[noreturn]] void Bad(const std::string& file, const std::string& pointer, const std::string& expected,
-                      const json& found) {
-  throw InputError(file + ": " + pointer + ": expected " + expected + ", found " +
-                   (found.is_null() ? std::string("nothing") : found.dump()));
-}
+using interaction_io::Bad;
 
 std::vector<double> Numbers(const json& j, const std::string& file, const std::string& pointer,
                             std::size_t size) {
@@ -223,16 +220,13 @@ void SaveResponseModel(const ResponseModelFile& f, const std::filesystem::path& 
 
 ResponseModelFile LoadResponseModel(const std::filesystem::path& path) {
   const std::string file = path.string();
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(file + ": cannot read the interaction model file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  const json j = json::parse(text.str(), nullptr, false);
+  const std::string text = interaction_io::ReadText(path, "the interaction model file");
+  const json j = json::parse(text, nullptr, false);
   if (j.is_discarded()) throw InputError(file + ": not JSON (an interaction model file written by tracer fit interaction)");
   if (!j.is_object() || j.value("format", "") != kFormat)
     Bad(file, "/format", std::string("\"") + kFormat + "\"", j.is_object() ? j.value("format", json()) : j);
   ResponseModelFile f;
-  f.sha256 = Sha256Hex(text.str());
+  f.sha256 = Sha256Hex(text);
   ResponseModel& m = f.model;
   const json& cls = Member(j, "model_class", file, "");
   if (!cls.is_string() || (cls != "linear" && cls != "bilinear")) Bad(file, "/model_class", "\"linear\" or \"bilinear\"", cls);

@@ -1,0 +1,32 @@
+#pragma once
+// Shared by the model file and the fit spec readers: a file's bytes, and
+// the error that names the file, the JSON pointer, what was expected and
+// what was found.
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "core/common/error.h"
+
+namespace tracer::interaction_io {
+
+/// The whole file; InputError "<file>: cannot read <what>" when it cannot be opened.
+inline std::string ReadText(const std::filesystem::path& path, const std::string& what) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path.string() + ": cannot read " + what);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+[[noreturn]] inline void Bad(const std::string& file, const std::string& pointer, const std::string& expected,
+                             const nlohmann::json& found) {
+  throw InputError(file + ": " + pointer + ": expected " + expected + ", found " +
+                   (found.is_null() ? std::string("nothing") : found.dump()));
+}
+
+}  // namespace tracer::interaction_io
