@@ -211,8 +211,15 @@ InteractionFitSpec LoadInteractionFitSpec(const std::filesystem::path& path) {
 }
 
 InteractionFitSummary FitInteraction(const InteractionFitSpec& spec) {
-  const ResponseDataset train = LoadResponseDataset(spec.train_db);
-  const ResponseDataset validation = LoadResponseDataset(spec.validation_db);
+  auto load = [&](const std::filesystem::path& db, const char* pointer) {
+    try {
+      return LoadResponseDataset(db);
+    } catch (const InputError& e) {
+      throw InputError(spec.file.string() + ": " + pointer + ": " + e.what());
+    }
+  };
+  const ResponseDataset train = load(spec.train_db, "/train_db");
+  const ResponseDataset validation = load(spec.validation_db, "/validation_db");
   if (train.identity_hash == validation.identity_hash)
     throw InputError(spec.file.string() + ": /validation_db: expected another experiment than /train_db, found the same");
   InteractionFitSummary summary;

@@ -144,5 +144,34 @@ TEST(ResponseModelTest, BrokenModelFilesAreRefusedWithTheJsonPath) {
   EXPECT_NE(LoadError(j.dump()).find("/encoder/weights: expected an array of 20 rows"), std::string::npos);
 }
 
+std::string FitSpecError(const std::string& text) {
+  const fs::path file = fs::temp_directory_path() / ("tracer_fit_spec_" + std::to_string(::getpid()) + ".json");
+  std::ofstream(file) << text;
+  std::string what;
+  try {
+    FitInteraction(LoadInteractionFitSpec(file));
+  } catch (const InputError& e) {
+    what = e.what();
+  }
+  fs::remove(file);
+  return what;
+}
+
+TEST(InteractionFitSpecTest, BadSpecsAreRefusedWithTheJsonPath) {
+  const std::string base = R"("name": "x", "train_db": "no_such_train.sqlite", "validation_db": "v.sqlite", "output": "m.json")";
+  EXPECT_NE(FitSpecError("{" + base + R"(, "extra": 1})").find("/extra: expected one of name"), std::string::npos);
+  EXPECT_NE(FitSpecError("{" + base + R"(, "candidates": {"ridge_lambda": [-1]}})")
+                .find("/candidates/ridge_lambda/0: expected a positive number, found -1"),
+            std::string::npos);
+  EXPECT_NE(FitSpecError("{" + base + R"(, "candidates": {"model_class": ["mlp"]}})")
+                .find("/candidates/model_class/0: expected \"linear\" or \"bilinear\""),
+            std::string::npos);
+  EXPECT_NE(FitSpecError(R"({"name": "x"})").find("/train_db: expected a path"), std::string::npos);
+  const std::string missing = FitSpecError("{" + base + "}");
+  EXPECT_NE(missing.find("tracer_fit_spec_"), std::string::npos) << missing;  // the spec file
+  EXPECT_NE(missing.find("/train_db: "), std::string::npos) << missing;
+  EXPECT_NE(missing.find("no such file"), std::string::npos) << missing;
+}
+
 }  // namespace
 }  // namespace tracer
