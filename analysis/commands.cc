@@ -48,7 +48,7 @@ ReportText CapabilityReportText(ResultStore& store, const ExperimentSelector& se
 }
 
 ReportText InteractionReportText(ResultStore& store, const ExperimentSelector& selector, const std::string& format) {
-  const InteractionReport r = ComputeInteraction(store, SelectExperiment(store, selector));
+  const InteractionReport r = ComputeInteraction(store, LoadStudy(store, SelectExperiment(store, selector)));
   if (format == "json") return {"interaction.json", RenderInteractionJson(r) + "\n"};
   if (format == "svg") return {"fig_interaction_boundaries.svg", RenderBoundaryFigure(r)};
   return {"interaction.md", RenderInteractionMarkdown(r)};

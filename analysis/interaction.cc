@@ -48,16 +48,18 @@ ProbeResult Probe(const std::string& name, const std::string& unit, const std::v
   const Eigen::Index d = static_cast<Eigen::Index>(rows[0]->z.size());
   std::map<std::string, std::vector<std::size_t>> by_context;
   for (std::size_t i = 0; i < rows.size(); ++i) by_context[rows[i]->context].push_back(i);
-  std::vector<double> values;
+  // How many contexts differ from the most common per-context mean value.
+  std::map<double, int> per_value;
+  std::vector<double> means;
   for (const auto& [c, idx] : by_context) {
     double m = 0;
     for (std::size_t i : idx) m += y[i];
-    values.push_back(m / static_cast<double>(idx.size()));
+    means.push_back(m / static_cast<double>(idx.size()));
+    ++per_value[means.back()];
   }
-  std::map<double, int> mode;
-  for (double v : values) ++mode[v];
-  const double common = std::max_element(mode.begin(), mode.end(), [](auto& a, auto& b) { return a.second < b.second; })->first;
-  for (double v : values) p.contexts_varying += std::abs(v - common) > 1e-12 ? 1 : 0;
+  const double common =
+      std::max_element(per_value.begin(), per_value.end(), [](auto& a, auto& b) { return a.second < b.second; })->first;
+  for (double v : means) p.contexts_varying += std::abs(v - common) > 1e-12 ? 1 : 0;
   std::vector<double> pred(rows.size(), kNaN);
   for (const auto& [held_out, test_idx] : by_context) {
     std::vector<std::size_t> train;
@@ -100,13 +102,14 @@ std::string Fixed(double v, int decimals) { return std::isfinite(v) ? fmt::forma
 
 }  // namespace
 
-InteractionReport ComputeInteraction(ResultStore& store, const ExperimentSummary& experiment) {
+InteractionReport ComputeInteraction(ResultStore& store, const Study& study) {
+  const ExperimentSummary& experiment = study.experiment;
   InteractionReport r;
   r.experiment = experiment;
   std::map<std::string, TerrainContext> contexts;
-  for (const QueryRows::Row row : RunQuery(store, sql::k_contexts_sql, {{":experiment_id", experiment.id}})) {
+  for (const auto& [name, spec_json] : study.context_json) {
     TerrainContext c;
-    if (ParseStoredContext(row.Text("name"), row.Text("spec_json"), c).empty()) contexts[row.Text("name")] = c;
+    if (ParseStoredContext(name, spec_json, c).empty()) contexts[name] = c;
   }
   std::vector<Decision> decisions;
   for (const QueryRows::Row row :
@@ -167,10 +170,7 @@ InteractionReport ComputeInteraction(ResultStore& store, const ExperimentSummary
         }
       }
   }
-  double dt = 0.2;
-  for (const QueryRows::Row row :
-       RunQuery(store, sql::k_params_sql, {{":experiment_id", experiment.id}, {":scope", std::string("timing")}}))
-    if (row.Text("name") == "dt_decision_s") dt = std::stod(row.Text("value_json"));
+  const double dt = study.dt_decision_s;
   for (const std::string& c : r.conditions) {
     BoundaryCurve curve{c, {}, {}, {}};
     for (int off = -kBefore; off <= kAfter; ++off) {

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/cells.h"
 #include "analysis/experiment.h"
 
 namespace tracer {
@@ -56,7 +57,9 @@ struct InteractionReport {
   std::vector<ProbeResult> probes;
 };
 
-InteractionReport ComputeInteraction(ResultStore& store, const ExperimentSummary& experiment);
+/// The study gives the contexts (their stored specs) and Δt_HL; the store
+/// the decisions' signals.
+InteractionReport ComputeInteraction(ResultStore& store, const Study& study);
 std::string RenderInteractionMarkdown(const InteractionReport& r);
 std::string RenderInteractionJson(const InteractionReport& r);
 /// The boundary figure (SVG): mean error against time since a crossing.

@@ -101,7 +101,7 @@ ReportData LoadReportData(ResultStore& store, const ExperimentSelector& selector
   LoadTable1(study, d);
   d.capability = ComputeCapability(study);
   try {
-    d.interaction = ComputeInteraction(store, study.experiment);
+    d.interaction = ComputeInteraction(store, study);
   } catch (const InputError&) {
     // No Interaction layer predicted: the page has no Interaction section.
   }

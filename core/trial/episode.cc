@@ -204,8 +204,9 @@ class EpisodeLoop {
       stage_ = "simulation";
       world_.Step(u);
       if (SimulationFault()) return aux_event;
-      Meter(meter, response_meter);
-      aux_event += CheckEnd();
+      const StepState now = CurrentStep();
+      Meter(now, meter, response_meter);
+      aux_event += CheckEnd(now);
     }
     return aux_event;
   }
@@ -224,9 +225,22 @@ class EpisodeLoop {
     return true;
   }
 
-  void Meter(DecisionMeter& meter, ResponseMeter& response_meter) {
+  // The state after a physics step, read once and shared by the metering
+  // and the end test.
+  struct StepState {
+    RobotState x;
+    Eigen::Vector3d rpy;
+    double ground_m = 0.0;  ///< terrain height under the trunk origin
+  };
+  StepState CurrentStep() const {
+    StepState s{world_.TrueState(), world_.RollPitchYaw(), 0.0};
+    s.ground_m = world_.terrain().HeightAt(s.x.p_W_base_m.x(), s.x.p_W_base_m.y());
+    return s;
+  }
+
+  void Meter(const StepState& now, DecisionMeter& meter, ResponseMeter& response_meter) {
     const StepMeter& m = world_.LastStep();
-    response_meter.AddStep(SampleResponse(m.abs_work_J));
+    response_meter.AddStep(SampleResponse(now, m.abs_work_J));
     std::array<double, 4> slip{};
     std::array<bool, 4> established{};
     for (int f = 0; f < 4; ++f) {
@@ -237,7 +251,7 @@ class EpisodeLoop {
     meter.AddStep(m.abs_work_J, slip, established, clipped);
     for (int f = 0; f < 4; ++f) slip_m_ += established[f] ? slip[f] * in_.timing.dt_sim_s : 0.0;
     total_clipped_steps_ += clipped ? 1 : 0;
-    const Eigen::Vector3d rpy = world_.RollPitchYaw();
+    const Eigen::Vector3d& rpy = now.rpy;
     roll_series_.push_back(rpy.x());
     pitch_series_.push_back(rpy.y());
     // Tilt from level: the angle between trunk z and world z; for roll-pitch-yaw
@@ -246,14 +260,14 @@ class EpisodeLoop {
   }
 
   // What r_t sees of the step just taken (the simulator's true state).
-  ResponseSample SampleResponse(double abs_work_J) const {
-    const RobotState x = world_.TrueState();
+  ResponseSample SampleResponse(const StepState& now, double abs_work_J) const {
     const TerrainMap& terrain = world_.terrain();
+    const RobotState& x = now.x;
     ResponseSample s;
-    const double yaw = RollPitchYaw(x.q_WB).z();
+    const double yaw = now.rpy.z();
     s.v_forward_mps = x.v_W_base_mps.x() * std::cos(yaw) + x.v_W_base_mps.y() * std::sin(yaw);
     s.yaw_rate_radps = x.w_W_base_radps.z();
-    s.height_m = x.p_W_base_m.z() - terrain.HeightAt(x.p_W_base_m.x(), x.p_W_base_m.y());
+    s.height_m = x.p_W_base_m.z() - now.ground_m;
     s.abs_work_J = abs_work_J;
     for (int f = 0; f < 4; ++f) {
       const FootSensing& foot = world_.Feet()[f];
@@ -267,12 +281,12 @@ class EpisodeLoop {
 
   // Fall, goal or task timeout after a physics step: sets ended_ and the
   // outcome, returns the event's cost (the goal bonus is negative).
-  double CheckEnd() {
+  double CheckEnd(const StepState& now) {
     EpisodeResult& J = rec_.result;
     const MetricConstants& k = in_.metrics;
-    const Eigen::Vector3d rpy = world_.RollPitchYaw();
-    const RobotState xt = world_.TrueState();
-    const double ground = world_.terrain().HeightAt(xt.p_W_base_m.x(), xt.p_W_base_m.y());
+    const RobotState& xt = now.x;
+    const Eigen::Vector3d& rpy = now.rpy;
+    const double ground = now.ground_m;
     const double fall_height_m = k.fall_height_fraction * in_.robot->nominal_standing_height_m();
     const bool fell = xt.p_W_base_m.z() - ground < fall_height_m || std::abs(rpy.x()) > k.fall_tilt_rad ||
                       std::abs(rpy.y()) > k.fall_tilt_rad || world_.body_contacts().trunk;

@@ -102,7 +102,7 @@ TEST(StoredSignalsTest, StoredZPredictionAndErrorAreTheModelsOwn) {
 
   // The report's means are the stored errors' means; `none` is not a row.
   const analysis::InteractionReport report =
-      analysis::ComputeInteraction(*store, analysis::SelectExperiment(*store, {}));
+      analysis::ComputeInteraction(*store, analysis::LoadStudy(*store, analysis::SelectExperiment(*store, {})));
   EXPECT_EQ(report.conditions, (std::vector<std::string>{"history", "no_history"}));
   for (const std::string c : {"history", "no_history"}) {
     const QueryResult mean = store->Query(

@@ -42,7 +42,7 @@ std::string FlatName(const ::testing::TestParamInfo<FlatCase>& info) {
   return "vx" + s(info.param.v_x) + "_wz" + s(info.param.omega_z) + "_h" + s(info.param.height);
 }
 
-INSTANTIATE_TEST_SUITE_P(Issue4, FlatGroundGrid, ::testing::ValuesIn(AllFlatCases()), FlatName);
+INSTANTIATE_TEST_SUITE_P(AllCases, FlatGroundGrid, ::testing::ValuesIn(AllFlatCases()), FlatName);
 
 class RoughTerrainGrid : public ::testing::TestWithParam<int> {};
 

@@ -26,8 +26,9 @@ char* Copy(const std::string& s) {
 
 // The terrain of a benchmark: options "context" (a BenchContext name,
 // default "perlin") and "seed" (default 1).
+std::string ContextName(const json& o) { return o.value("context", std::string("perlin")); }
 tracer::TerrainContext ContextOf(const json& o) {
-  return tracer::BenchContext(o.value("context", std::string("perlin")), o.value("seed", std::int64_t{1}));
+  return tracer::BenchContext(ContextName(o), o.value("seed", std::int64_t{1}));
 }
 
 // Runs `body` on the parsed options; any exception becomes {"error": ...}.
@@ -55,7 +56,7 @@ char* SolveTimeBench(const char* options_json) {
                   {"converged_fraction", r.converged_fraction},
                   {"solves", r.solves},
                   {"horizon_s", r.horizon_s},
-                  {"context", o.value("context", std::string("perlin"))}}},
+                  {"context", ContextName(o)}}},
                 {"summary", fmt::format("bench nmpc: {} solves, horizon {:.2f} s: median {:.3f} ms, p99 {:.3f} ms, "
                                         "{:.2f} iterations, {:.2f} % converged",
                                         r.solves, r.horizon_s, r.median_ms, r.p99_ms, r.mean_iterations,
@@ -72,9 +73,9 @@ char* ClosedLoopBench(const char* options_json) {
                   {"mpc_hz", r.mpc_hz},
                   {"sim_time_s", r.sim_time_s},
                   {"fell", r.fell},
-                  {"context", o.value("context", std::string("perlin"))}}},
+                  {"context", ContextName(o)}}},
                 {"summary", fmt::format("bench closed-loop on {}: {:.1f} s simulated: {:.1f}x real time, NMPC at {:.1f} Hz{}",
-                                        o.value("context", std::string("perlin")), r.sim_time_s, r.realtime_factor,
+                                        ContextName(o), r.sim_time_s, r.realtime_factor,
                                         r.mpc_hz, r.fell ? " (the robot FELL)" : "")}};
   });
 }
