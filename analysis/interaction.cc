@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "analysis/context_spec.h"
+#include "analysis/figure_kit.h"
 #include "analysis/rows.h"
 #include "analysis/stats.h"
 #include "analysis/svg.h"
@@ -288,44 +289,35 @@ std::string RenderInteractionJson(const InteractionReport& r) {
 }
 
 std::string RenderBoundaryFigure(const InteractionReport& r) {
-  constexpr double W = 560, H = 300, left = 60, right = 20, top = 30, bottom = 50;
+  constexpr double kW = 560, kH = 300, kLeft = 60, kRight = 20, kTop = 44, kBottom = 50;
   double hi = 0;
   for (const BoundaryCurve& c : r.boundary)
     for (double v : c.mean_error)
       if (std::isfinite(v)) hi = std::max(hi, v);
   const auto [ya, yb] = svg::NiceRange(0.0, hi > 0 ? hi : 1.0, 4);
-  const double step = r.boundary.empty() || r.boundary[0].t_s.size() < 2 ? 0.2 : r.boundary[0].t_s[1] - r.boundary[0].t_s[0];
-  const double t0 = -kBefore * step, t1 = kAfter * step;
-  const svg::LinearScale x{t0, t1, left, W - right}, y{ya, yb, H - bottom, top};
-  std::ostringstream o;
-  o << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W
-    << "\" height=\"" << H << "\" viewBox=\"0 0 " << W << " " << H << "\" font-family=\"sans-serif\" font-size=\"12\">\n";
-  o << "<title>Prediction error around patch boundaries</title>\n";
-  o << "<text x=\"" << left << "\" y=\"18\">Mean normalised prediction error around patch boundaries ("
-    << r.boundaries << " crossings)</text>\n";
-  for (double t : svg::NiceTicks(ya, yb, 4))
-    o << "<line x1=\"" << left << "\" x2=\"" << W - right << "\" y1=\"" << svg::Num(y(t)) << "\" y2=\""
-      << svg::Num(y(t)) << "\" stroke=\"#ddd\"/><text x=\"" << left - 6 << "\" y=\"" << svg::Num(y(t) + 4)
-      << "\" text-anchor=\"end\">" << svg::Num(t, 2) << "</text>\n";
-  for (double t = t0; t <= t1 + 1e-9; t += 2 * step)
-    o << "<text x=\"" << svg::Num(x(t)) << "\" y=\"" << H - bottom + 16 << "\" text-anchor=\"middle\">"
-      << svg::Num(t, 1) << "</text>\n";
-  o << "<line x1=\"" << svg::Num(x(0)) << "\" x2=\"" << svg::Num(x(0)) << "\" y1=\"" << top << "\" y2=\""
-    << H - bottom << "\" stroke=\"#888\" stroke-dasharray=\"4 3\"/>\n";
-  o << "<text x=\"" << (left + W - right) / 2 << "\" y=\"" << H - 12
-    << "\" text-anchor=\"middle\">time since the base crossed the boundary [s]</text>\n";
-  const char* colours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd"};
-  for (std::size_t i = 0; i < r.boundary.size(); ++i) {
-    const BoundaryCurve& c = r.boundary[i];
+  const std::vector<double>& t = r.boundary.empty() ? std::vector<double>{} : r.boundary[0].t_s;
+  const double t0 = t.empty() ? -1.0 : t.front(), t1 = t.empty() ? 2.0 : t.back();
+  const svg::LinearScale x{t0, t1, kLeft, kW - kRight}, y{ya, yb, kH - kBottom, kTop};
+  svg::Writer w(kW, kH, "fig-interaction-boundaries", "Prediction error around patch boundaries",
+                "Mean normalised prediction error against the time since the base crossed a patch boundary, per "
+                "condition");
+  fig::Title(w, kLeft, 18, "Prediction error around patch boundaries (" + std::to_string(r.boundaries) + " crossings)");
+  fig::Axis(w, true, y, svg::NiceTicks(ya, yb, 4), kLeft, kW - kRight, "mean error");
+  fig::Axis(w, false, x, svg::NiceTicks(t0, t1, 6), kH - kBottom, kTop, "time since the crossing [s]");
+  w.Element("line", {{"x1", x(0)}, {"x2", x(0)}, {"y1", kTop}, {"y2", kH - kBottom}, {"stroke", fig::kMuted},
+                     {"stroke-dasharray", "4 3"}});
+  for (const BoundaryCurve& c : r.boundary) {
     std::string pts;
     for (std::size_t k = 0; k < c.t_s.size(); ++k)
-      if (std::isfinite(c.mean_error[k])) pts += svg::Num(x(c.t_s[k])) + "," + svg::Num(y(c.mean_error[k])) + " ";
-    o << "<polyline points=\"" << pts << "\" fill=\"none\" stroke=\"" << colours[i % 4] << "\" stroke-width=\"2\"/>\n";
-    o << "<text x=\"" << W - right - 110 << "\" y=\"" << top + 16 * (i + 1) << "\" fill=\"" << colours[i % 4] << "\">"
-      << svg::Escape(c.condition) << "</text>\n";
+      if (std::isfinite(c.mean_error[k]))
+        pts += (pts.empty() ? "" : " ") + svg::Num(x(c.t_s[k]), 1) + "," + svg::Num(y(c.mean_error[k]), 1);
+    svg::Attrs a = {{"points", pts}, {"fill", "none"}, {"stroke", ConditionColour(c.condition, r.conditions)},
+                    {"stroke-width", 2}, {"data-condition", c.condition}};
+    if (!fig::Dash(c.condition).empty()) a.push_back({"stroke-dasharray", fig::Dash(c.condition)});
+    w.Element("polyline", a);
   }
-  o << "</svg>\n";
-  return o.str();
+  fig::Legend(w, kLeft, 34, r.conditions, r.conditions, fig::Swatch::kLine);
+  return "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n" + w.Finish();
 }
 
 }  // namespace tracer::analysis
