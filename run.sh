@@ -5,15 +5,21 @@
 #   ./run.sh build  install deps and build only
 #   ./run.sh hetero the heterogeneous benchmark (docs/heterogeneous.md)
 #   ./run.sh interaction  data, fit and held-out evaluation of the Interaction layer
+#   ./run.sh strategy     train the heterogeneous policy and its ablations from
+#                         scratch, evaluate every stage on validation (≈ 1 h)
 set -euo pipefail
 cd "$(dirname "$0")"
 
 BUILD_DIR=${TRACER_BUILD_DIR:-build}
 JOBS=${TRACER_JOBS:-$(nproc)}
 
-./install_deps.sh
-cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build "$BUILD_DIR" -j "$JOBS"
+# TRACER_NO_BUILD=1: use the build (or TRACER_STUDY_BIN) as it is, e.g. for a
+# long study that must not pick up code being changed meanwhile.
+if [ "${TRACER_NO_BUILD:-0}" != 1 ]; then
+  ./install_deps.sh
+  cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release >/dev/null
+  cmake --build "$BUILD_DIR" -j "$JOBS"
+fi
 
 case "${1:-main}" in
   build) ;;
@@ -46,7 +52,8 @@ case "${1:-main}" in
     echo "Open the report: file://$(pwd)/$REPORT/report.html" ;;
   hetero)
     # The heterogeneous benchmark (docs/heterogeneous.md): the Execution's
-    # envelope, then the shipped policy on the validation and test splits.
+    # envelope, then the heterogeneous policy (6-D Θ + z, docs/training.md)
+    # on the validation and test splits: the second main result.
     for NAME in capability validation test; do
       SPEC=experiments/hetero/$NAME.json
       DB=results/hetero_$NAME.sqlite
@@ -59,7 +66,8 @@ case "${1:-main}" in
       "$BUILD_DIR/bin/tracer" report all --db "$DB" --out "results/report_hetero_$NAME"
     done
     "$BUILD_DIR/bin/tracer" report capability --db results/hetero_capability.sqlite
-    "$BUILD_DIR/bin/tracer" report table1 --db results/hetero_test.sqlite ;;
+    "$BUILD_DIR/bin/tracer" report table1 --db results/hetero_test.sqlite
+    "$BUILD_DIR/bin/tracer" report strategy --db results/hetero_test.sqlite ;;
   interaction)
     # The Interaction layer (docs/interaction.md): collect the training and
     # validation data, fit and choose the model, evaluate it on the test
@@ -78,6 +86,56 @@ case "${1:-main}" in
     "$BUILD_DIR/bin/tracer" run experiments/interaction_eval.json --db "$DB" -q
     "$BUILD_DIR/bin/tracer" report interaction --db "$DB"
     "$BUILD_DIR/bin/tracer" report all --db "$DB" --out results/report_interaction_eval ;;
+  strategy)
+    # The Strategy study (docs/training.md, "The heterogeneous policy"), all
+    # on experiments/hetero/train.json with the same budget, in stages of
+    # TRACER_STRATEGY_STAGES iterations. Variants:
+    #   gait_z, gait_z_timeout10  6-D Θ + z with the timeout penalty of the
+    #                             training reward at 2 (default) and 10: the
+    #                             candidates of the shipped go2_hetero.json
+    #   gait_no_z, paper_z        the ablations, with train.json's reward:
+    #                             6-D without z, 3-D Θ + z
+    # After each stage the policy and its Fixed command are copied to
+    # results/strategy/candidates/ and run on experiments/hetero/validation.json
+    # (docs/study_protocol.md says which figure chooses). Training is
+    # deterministic: a stage's policy equals `tracer train` of the same spec
+    # and overrides with training.iterations=N run from scratch.
+    # TRACER_STUDY_BIN: a frozen install (cmake --install build --prefix DIR)
+    # so that rebuilding the build folder during the hours this takes cannot
+    # change the study midway.
+    TRACER=${TRACER_STUDY_BIN:-$BUILD_DIR/bin/tracer}
+    mkdir -p results/strategy/candidates
+    for VARIANT in ${TRACER_STRATEGY_VARIANTS:-gait_z gait_z_timeout10 gait_no_z paper_z}; do
+      case $VARIANT in
+        gait_z) SETS=(); POLICY=experiments/policies/go2_hetero.json ;;
+        gait_z_timeout10) SETS=(--set metrics.timeout_penalty=10); POLICY=experiments/policies/go2_hetero.json ;;
+        gait_no_z) SETS=(--set 'interaction={"plugin":"none"}'
+                         --set training.output=../policies/ablations/go2_hetero_no_z.json)
+                   POLICY=experiments/policies/ablations/go2_hetero_no_z.json ;;
+        paper_z) SETS=(--set training.action=paper
+                       --set training.output=../policies/ablations/go2_hetero_3d_z.json)
+                 POLICY=experiments/policies/ablations/go2_hetero_3d_z.json ;;
+        *) echo "unknown variant $VARIANT" >&2; exit 2 ;;
+      esac
+      OUT=results/strategy/train_$VARIANT
+      for N in ${TRACER_STRATEGY_STAGES:-30 60 90}; do
+        "$TRACER" train experiments/hetero/train.json "${SETS[@]}" --set training.iterations="$N" \
+          --db "$OUT.sqlite" --checkpoints "$OUT" --resume -j "$JOBS" -q
+        CAND=results/strategy/candidates/${VARIANT}_it$N
+        cp "$POLICY" "$CAND.json"
+        "$TRACER" baseline fixed --spec experiments/hetero/train.json --policy "$CAND.json" --out "${CAND}_fixed.json" \
+          --db "results/strategy/fixed_${VARIANT}_it$N.sqlite" -j "$JOBS"
+        DB=results/strategy/validation_${VARIANT}_it$N.sqlite
+        rm -f "$DB" "$DB-wal" "$DB-shm"
+        SET_FILES=(--set "conditions.0.strategy.params.file=$(pwd)/${CAND}_fixed.json")
+        for I in 1 2 3 4; do SET_FILES+=(--set "conditions.$I.strategy.params.file=$(pwd)/$CAND.json"); done
+        rc=0
+        "$TRACER" run experiments/hetero/validation.json "${SET_FILES[@]}" --db "$DB" -q -j "$JOBS" || rc=$?
+        [ "$rc" -le 1 ] || exit "$rc"
+        echo "== validation: $VARIANT after $N iterations"
+        "$TRACER" report table1 --db "$DB"
+      done
+    done ;;
   *)
-    echo "usage: ./run.sh [main|test|build|hetero|interaction]" >&2; exit 2 ;;
+    echo "usage: ./run.sh [main|test|build|hetero|interaction|strategy]" >&2; exit 2 ;;
 esac

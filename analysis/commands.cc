@@ -4,6 +4,7 @@
 #include "analysis/interaction.h"
 #include "analysis/pca.h"
 #include "analysis/report.h"
+#include "analysis/strategy.h"
 #include "analysis/table1.h"
 #include "core/common/error.h"
 
@@ -52,6 +53,12 @@ ReportText InteractionReportText(ResultStore& store, const ExperimentSelector& s
   if (format == "json") return {"interaction.json", RenderInteractionJson(r) + "\n"};
   if (format == "svg") return {"fig_interaction_boundaries.svg", RenderBoundaryFigure(r)};
   return {"interaction.md", RenderInteractionMarkdown(r)};
+}
+
+ReportText StrategyReportText(ResultStore& store, const ExperimentSelector& selector, const std::string& format) {
+  const StrategyAuthority s = ComputeStrategyAuthority(store, LoadStudy(store, SelectExperiment(store, selector)));
+  if (format == "json") return {"strategy.json", RenderStrategyJson(s) + "\n"};
+  return {"strategy.md", RenderStrategyMarkdown(s)};
 }
 
 WrittenReport WriteFullReport(ResultStore& store, const ExperimentSelector& selector,

@@ -41,6 +41,10 @@ ReportText CapabilityReportText(ResultStore& store, const ExperimentSelector& se
 /// `tracer report interaction`: format md | json | svg (the boundary figure).
 ReportText InteractionReportText(ResultStore& store, const ExperimentSelector& selector, const std::string& format);
 
+/// `tracer report strategy`: PCA over every commanded component of Θ and
+/// the components' use per condition; format md | json.
+ReportText StrategyReportText(ResultStore& store, const ExperimentSelector& selector, const std::string& format);
+
 /// `tracer report all`: writes the page and every file behind it into
 /// `out_dir` (empty: DefaultReportDir of the experiment's name).
 struct WrittenReport {

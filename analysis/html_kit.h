@@ -36,5 +36,7 @@ void CapabilitySection(std::string& out, const CapabilityReport& r, const Figure
 /// The Interaction layer's prediction error, per context and around patch
 /// boundaries (with the figure), and the probe of z.
 void InteractionSection(std::string& out, const InteractionReport& r);
+/// PCA over every commanded component of Θ and each component's use.
+void StrategySection(std::string& out, const StrategyAuthority& s);
 
 }  // namespace tracer::analysis::html

@@ -63,6 +63,10 @@ std::vector<std::filesystem::path> WriteReport(const ReportData& data, const std
     put("interaction.json", RenderInteractionJson(*data.interaction) + "\n");
     put("fig_interaction_boundaries.svg", RenderBoundaryFigure(*data.interaction));
   }
+  if (data.strategy) {
+    put("strategy.md", RenderStrategyMarkdown(*data.strategy));
+    put("strategy.json", RenderStrategyJson(*data.strategy) + "\n");
+  }
   for (const Figure& f : figs) put(f.file, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n" + f.svg);
   return written;
 }

@@ -19,6 +19,7 @@
 #include "analysis/interaction.h"
 #include "analysis/compare.h"
 #include "analysis/pca.h"
+#include "analysis/strategy.h"
 #include "analysis/table1.h"
 #include "core/model/terrain.h"
 
@@ -63,6 +64,8 @@ struct ReportData {
   CapabilityReport capability;
   /// When some condition's Interaction layer predicts the response.
   std::optional<InteractionReport> interaction;
+  /// When the anchors' Strategy commands gait components (analysis/strategy.h).
+  std::optional<StrategyAuthority> strategy;
   std::vector<std::string> conditions;   ///< every condition, in spec order
   std::map<std::string, std::vector<Trajectory>> trajectories;  ///< by context
   std::map<std::string, TerrainContext> context_specs;          ///< by context, parsed from context.spec_json

@@ -105,6 +105,13 @@ ReportData LoadReportData(ResultStore& store, const ExperimentSelector& selector
   } catch (const InputError&) {
     // No Interaction layer predicted: the page has no Interaction section.
   }
+  try {
+    StrategyAuthority s = ComputeStrategyAuthority(store, study);
+    // The 3-D paper action is the PCA section's; this one is for more.
+    if (s.components.size() > 3) d.strategy = std::move(s);
+  } catch (const InputError&) {
+    // No anchor condition completed an episode: nothing to analyse.
+  }
   LoadTrajectories(store, d);
   LoadTerrains(study, d);
   LoadTask(store, d);

@@ -160,6 +160,39 @@ void FamilyTable(std::string& o, const CapabilityFamily& f, const std::vector<st
 
 }  // namespace
 
+void StrategySection(std::string& o, const StrategyAuthority& s) {
+  o += "<section id=\"strategy\">\n<h2>Strategy authority over every component of Θ</h2>\n";
+  o += fmt::format("<p>PCA of the {} (context, anchor) mean actions, each component normalised to [−1, 1] over "
+                   "the gait action space (<code>docs/training.md</code>). Explained variance:",
+                   s.n_points);
+  for (int i = 0; i < s.explained_ratio.size(); ++i)
+    o += fmt::format(" PC{} {:.1f} %{}", i + 1, 100 * s.explained_ratio(i), i + 1 < s.explained_ratio.size() ? "," : ".");
+  o += "</p>\n<table><tr><th></th>";
+  for (const std::string& c : s.components) o += "<th>" + Escape(c) + "</th>";
+  o += "</tr>\n<tr><td>PC1 loading</td>";
+  for (int i = 0; i < s.pc1.size(); ++i) o += fmt::format("<td>{:+.3f}</td>", s.pc1(i));
+  o += "</tr>\n";
+  for (const char* k : {"motion", "stability", "energy"}) {
+    o += std::string("<tr><td>d<sub>") + k + "</sub> (vs Balanced)</td>";
+    const Eigen::VectorXd& d = s.directions.at(k);
+    for (int i = 0; i < d.size(); ++i) o += fmt::format("<td>{:+.3f}</td>", d(i));
+    o += "</tr>\n";
+  }
+  o += fmt::format("</table>\n<p>cos(M, S) = {:.3f}, cos(M, E) = {:.3f}, cos(S, E) = {:.3f}.</p>\n", s.cos_m_s,
+                   s.cos_m_e, s.cos_s_e);
+  o += "<p>Mean commanded value per condition (share of decisions within 2 % of a bound):</p>\n<table><tr>"
+       "<th>condition</th><th>decisions</th>";
+  for (const std::string& c : s.components) o += "<th>" + Escape(c) + "</th>";
+  o += "</tr>\n";
+  for (const auto& u : s.use) {
+    o += "<tr><td>" + Escape(u.condition) + "</td><td>" + std::to_string(u.n_decisions) + "</td>";
+    for (std::size_t i = 0; i < u.mean.size(); ++i)
+      o += fmt::format("<td>{:.3f} ({:.0f} %)</td>", u.mean[i], 100 * u.at_bound[i]);
+    o += "</tr>\n";
+  }
+  o += "</table>\n</section>\n";
+}
+
 void InteractionSection(std::string& o, const InteractionReport& r) {
   auto num = [](double v, int d) { return std::isfinite(v) ? fmt::format("{:.{}f}", v, d) : std::string("—"); };
   o += "<section id=\"interaction\">\n<h2>Interaction: how well the response is predicted</h2>\n";

@@ -21,6 +21,11 @@ function(tracer_add_plugin)
     # In tree: into the build's plugin folder, and installed with tracer.
     set_target_properties(${target} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${TRACER_PLUGIN_OUTPUT_DIR})
     install(TARGETS ${target} LIBRARY DESTINATION ${TRACER_INSTALL_PLUGIN_DIR})
+    # Installed, a plugin finds the tracer libraries it links (libtracer_core,
+    # the nmpc's clock library, ...) in <prefix>/lib from its own folder
+    # <prefix>/lib/tracer/plugins, not in <prefix>/lib/tracer/lib.
+    file(RELATIVE_PATH _to_lib "/${TRACER_INSTALL_PLUGIN_DIR}" "/${CMAKE_INSTALL_LIBDIR}")
+    set_target_properties(${target} PROPERTIES INSTALL_RPATH "$ORIGIN/${_to_lib}")
   endif()
   # An identifier recorded with every run that loads the plugin: in tree the
   # commit it was built from (stable across reconfigures, so configuring

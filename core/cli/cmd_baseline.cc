@@ -27,9 +27,10 @@ void AddBaselineCommand(CLI::App& app, Action& action) {
     action = [a]() -> int {
       PluginRegistry registry;
       const FixedCommand c = DeriveFixedCommand({a->training_spec, a->policy, a->out, a->db, a->jobs, {}}, registry);
-      fmt::print("Fixed command v_x = {:.4f} m/s, omega_z = {:.4f} rad/s, h_body = {:.4f} m over {} decisions -> {}\n",
-                 c.file["v_x_mps"].get<double>(), c.file["omega_z_radps"].get<double>(),
-                 c.file["body_height_m"].get<double>(), c.n_decisions, c.out.string());
+      std::string command;
+      for (const char* k : {"v_x_mps", "omega_z_radps", "body_height_m", "swing_height_m", "gait_period_s", "duty_factor"})
+        if (c.file.contains(k)) command += fmt::format("{}{} = {:.4f}", command.empty() ? "" : ", ", k, c.file[k].get<double>());
+      fmt::print("Fixed command {} over {} decisions -> {}\n", command, c.n_decisions, c.out.string());
       return 0;
     };
   });

@@ -78,6 +78,17 @@ void AddReportCommand(CLI::App& app, Action& action) {
     };
   });
 
+  auto* st = report->add_subcommand("strategy", "PCA over every commanded component of Theta, and each one's use");
+  auto g = std::make_shared<ReportArgs>();
+  AddSelector(st, g);
+  AddFormat(st, g, {"md", "json"});
+  st->callback([&action, g] {
+    action = [g]() -> int {
+      Emit(*g, analysis::StrategyReportText(*Open(*g), g->selector, g->format));
+      return 0;
+    };
+  });
+
   auto* cmp = report->add_subcommand(
       "compare", "Any conditions against a reference: better/worse/ties, excluded contexts, exact sign test");
   auto e = std::make_shared<ReportArgs>();

@@ -72,6 +72,12 @@ FixedCommand DeriveFixedCommand(const FixedBaselineOptions& o, PluginRegistry& r
                 {"n_episodes", mean.n_episodes},
                 {"failed_episodes", s.unfinished},
                 {"git_commit", TRACER_GIT_COMMIT}}}};
+  // A policy with gait authority has a Fixed command with gait variables:
+  // their means too, so the baseline differs from the policy only in not
+  // adapting.
+  if (mean.swing_height_m) out.file["swing_height_m"] = *mean.swing_height_m;
+  if (mean.gait_period_s) out.file["gait_period_s"] = *mean.gait_period_s;
+  if (mean.duty_factor) out.file["duty_factor"] = *mean.duty_factor;
   std::ofstream(out.out) << out.file.dump(2) << "\n";
   return out;
 }

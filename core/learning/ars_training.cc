@@ -69,7 +69,8 @@ PolicyNetwork UntrainedNetwork(PluginRegistry& registry, const ExperimentSpec& s
   const InteractionLatent z = interaction->Infer(InteractionHistory{});
   return trainable->UntrainedNetwork(
       o.hidden_width > 0 ? std::vector<int>{static_cast<int>(o.hidden_width)} : std::vector<int>{},
-      {static_cast<int>(z.z.size()), z.z.empty() ? std::string() : z.model_sha256});
+      {static_cast<int>(z.z.size()), z.z.empty() ? std::string() : z.model_sha256},
+      policy::ActionSpace::Named(o.action));
 }
 
 }  // namespace
@@ -142,7 +143,7 @@ std::vector<RolloutResult> ArsTraining::Evaluate(const IterationPlan& plan, cons
 
 TrainingIterationRecord ArsTraining::Apply(TrainerState& st, const IterationPlan& plan,
                                            std::vector<RolloutResult> results, double iteration_wall_s,
-                                           double session_wall_s) {
+                                           double invocation_wall_s) {
   std::vector<double> r_plus(ars_.directions, 0.0), r_minus(ars_.directions, 0.0);
   std::vector<TrainingRolloutRecord> rows;
   TrainingIterationRecord rec;
@@ -179,7 +180,7 @@ TrainingIterationRecord ArsTraining::Apply(TrainerState& st, const IterationPlan
   st.iterations_done = plan.iteration + 1;
   st.net.obs_mean() = st.stats.mean;
   st.net.obs_std() = st.stats.Std();
-  const double wall = st.previous_wall_s + session_wall_s;
+  const double wall = st.previous_wall_s + invocation_wall_s;
   st.net.metadata() = {{"training_spec", spec_.file},       {"training_spec_hash", spec_.hash},
                        {"git_commit", Commit()},            {"algorithm", "ARS V2-t"},
                        {"iterations_done", st.iterations_done}, {"training_wall_time_s", wall},

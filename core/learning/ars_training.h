@@ -55,7 +55,7 @@ class ArsTraining {
   /// rows and the checkpoint (policy with the statistics it will be used
   /// with, and the trainer state, each written atomically).
   TrainingIterationRecord Apply(TrainerState& st, const IterationPlan& plan, std::vector<RolloutResult> results,
-                                double iteration_wall_s, double session_wall_s);
+                                double iteration_wall_s, double invocation_wall_s);
 
   void Report(const TrainingIterationRecord& rec, int first_iteration, double elapsed_s) const;
 

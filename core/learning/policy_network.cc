@@ -1,5 +1,6 @@
 #include "core/learning/policy_network.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <fstream>
@@ -57,12 +58,76 @@ std::vector<std::string> FeatureNamesWith(int z_dim) {
 }
 }  // namespace
 
-PolicyNetwork::PolicyNetwork(std::vector<int> hidden, ActionBounds bounds, InteractionInput interaction)
-    : bounds_(bounds), interaction_(std::move(interaction)) {
+const std::vector<std::string>& StrategyActionFieldNames() {
+  static const std::vector<std::string> kNames = {"v_x_mps",        "omega_z_radps", "body_height_m",
+                                                  "swing_height_m", "gait_period_s", "duty_factor"};
+  return kNames;
+}
+
+ActionSpace ActionSpace::Paper() {
+  return {{{"v_x_mps", 0.0, 0.5}, {"omega_z_radps", -0.5, 0.5}, {"body_height_m", 0.22, 0.32}}};
+}
+
+ActionSpace ActionSpace::Gait() {
+  // Each interval's ends walked, under a constant command on the gait
+  // envelope sweep (experiments/hetero/gait_envelope.json), every context the
+  // nominal gait walks; docs/training.md ("Action spaces") has the figures.
+  ActionSpace a = Paper();
+  a.components.push_back({"swing_height_m", 0.04, 0.16});
+  a.components.push_back({"gait_period_s", 0.35, 0.65});
+  a.components.push_back({"duty_factor", 0.55, 0.75});
+  return a;
+}
+
+ActionSpace ActionSpace::Named(const std::string& name) {
+  if (name == "paper") return Paper();
+  if (name == "gait") return Gait();
+  throw InputError("unknown action space '" + name + "' (expected \"paper\" or \"gait\")");
+}
+
+std::optional<double> ActionValue(const StrategyAction& a, const std::string& name) {
+  if (name == "v_x_mps") return a.v_x_mps;
+  if (name == "omega_z_radps") return a.omega_z_radps;
+  if (name == "body_height_m") return a.body_height_m;
+  if (name == "swing_height_m") return a.swing_height_m;
+  if (name == "gait_period_s") return a.gait_period_s;
+  if (name == "duty_factor") return a.duty_factor;
+  TRACER_CHECK_MSG(false, "not a field of Θ: " << name);
+  return std::nullopt;
+}
+
+std::vector<std::string> ActionSpace::names() const {
+  std::vector<std::string> n;
+  for (const ActionComponent& c : components) n.push_back(c.name);
+  return n;
+}
+
+std::string ActionSpace::Violation() const {
+  const std::vector<std::string>& fields = StrategyActionFieldNames();
+  if (components.size() < 3) return "at least the three components v_x_mps, omega_z_radps, body_height_m";
+  std::size_t next = 0;  // components follow the fixed field order, each once
+  for (std::size_t i = 0; i < components.size(); ++i) {
+    const ActionComponent& c = components[i];
+    const auto at = std::find(fields.begin(), fields.end(), c.name);
+    if (at == fields.end()) return "component " + std::to_string(i) + " '" + c.name + "' is not a field of Θ";
+    const auto index = static_cast<std::size_t>(at - fields.begin());
+    if (i < 3 && index != i) return "component " + std::to_string(i) + " must be " + fields[i];
+    if (index < next) return "component '" + c.name + "' out of the order " + fields[0] + ", ..., " + fields.back() + " or repeated";
+    next = index + 1;
+    if (!std::isfinite(c.lower) || !std::isfinite(c.upper) || !(c.upper > c.lower))
+      return "component '" + c.name + "' needs finite bounds with lower < upper";
+  }
+  return "";
+}
+
+PolicyNetwork::PolicyNetwork(std::vector<int> hidden, ActionSpace action, InteractionInput interaction)
+    : action_(std::move(action)), interaction_(std::move(interaction)) {
+  const std::string why = action_.Violation();
+  TRACER_CHECK_MSG(why.empty(), "invalid action space: " << why);
   const int inputs = kNumFeatures + interaction_.z_dim;
   sizes_.push_back(inputs);
   for (int h : hidden) sizes_.push_back(h);
-  sizes_.push_back(3);
+  sizes_.push_back(action_.size());
   for (std::size_t l = 0; l + 1 < sizes_.size(); ++l) {
     W_.push_back(Eigen::MatrixXd::Zero(sizes_[l + 1], sizes_[l]));
     b_.push_back(Eigen::VectorXd::Zero(sizes_[l + 1]));
@@ -143,7 +208,7 @@ PolicyNetwork PolicyNetwork::FromJson(const json& j, const std::string& file) {
       n += previous * w + w;
       previous = w;
     }
-    n += previous * 3 + 3;
+    n += previous * 6 + 6;
     if (n > kMaxParameters)
       r.Fail("/hidden",
              "layer widths giving at most 16777216 parameters (found " +
@@ -166,13 +231,32 @@ PolicyNetwork PolicyNetwork::FromJson(const json& j, const std::string& file) {
   const json& features = r.At(j, "features", "");
   if (features != json(FeatureNamesWith(interaction.z_dim)))
     r.Fail("/features", "the " + std::to_string(inputs) + " feature names of this build", features);
-  ActionBounds bounds;
+  // "components" is absent from files written before policies could output
+  // gait variables: those are the paper's 3-D action.
   const json& a = r.At(j, "action_bounds", "");
-  bounds.lower = r.Vector(r.At(a, "lower", "/action_bounds"), 3, "/action_bounds/lower");
-  bounds.upper = r.Vector(r.At(a, "upper", "/action_bounds"), 3, "/action_bounds/upper");
-  for (int i = 0; i < 3; ++i)
-    if (!(bounds.upper(i) > bounds.lower(i))) r.Fail("/action_bounds/upper/" + std::to_string(i), "a value above lower", bounds.upper(i));
-  PolicyNetwork p(widths, bounds, interaction);
+  std::vector<std::string> names = ActionSpace::Paper().names();
+  if (a.is_object() && a.contains("components")) {
+    const json& c = a["components"];
+    if (!c.is_array() || c.size() < 3 || c.size() > 6 ||
+        !std::all_of(c.begin(), c.end(), [](const json& e) { return e.is_string(); }))
+      r.Fail("/action_bounds/components", "an array of 3 to 6 names of Θ fields", c);
+    names = c.get<std::vector<std::string>>();
+  }
+  const int n_out = static_cast<int>(names.size());
+  const Eigen::VectorXd lower = r.Vector(r.At(a, "lower", "/action_bounds"), n_out, "/action_bounds/lower");
+  const Eigen::VectorXd upper = r.Vector(r.At(a, "upper", "/action_bounds"), n_out, "/action_bounds/upper");
+  ActionSpace action;
+  for (int i = 0; i < n_out; ++i) {
+    if (!(upper(i) > lower(i))) r.Fail("/action_bounds/upper/" + std::to_string(i), "a value above lower", upper(i));
+    action.components.push_back({names[i], lower(i), upper(i)});
+  }
+  if (const std::string why = action.Violation(); !why.empty())
+    r.Fail("/action_bounds/components", "the Θ fields " + [] {
+      std::string all;
+      for (const std::string& f : StrategyActionFieldNames()) all += (all.empty() ? "" : ", ") + f;
+      return all;
+    }() + " in this order, the first three required (" + why + ")", a.value("components", json(nullptr)));
+  PolicyNetwork p(widths, action, interaction);
   const json& norm = r.At(j, "observation", "");
   p.obs_mean_ = r.Vector(r.At(norm, "mean", "/observation"), inputs, "/observation/mean");
   p.obs_std_ = r.Vector(r.At(norm, "std", "/observation"), inputs, "/observation/std");
@@ -197,8 +281,12 @@ json PolicyNetwork::ToJson() const {
   j["features"] = FeatureNamesWith(interaction_.z_dim);
   if (interaction_.z_dim > 0)
     j["interaction"] = {{"z_dim", interaction_.z_dim}, {"model_sha256", interaction_.model_sha256}};
-  j["action_bounds"] = {{"lower", {bounds_.lower(0), bounds_.lower(1), bounds_.lower(2)}},
-                        {"upper", {bounds_.upper(0), bounds_.upper(1), bounds_.upper(2)}}};
+  json lower = json::array(), upper = json::array();
+  for (const ActionComponent& c : action_.components) {
+    lower.push_back(c.lower);
+    upper.push_back(c.upper);
+  }
+  j["action_bounds"] = {{"components", action_.names()}, {"lower", lower}, {"upper", upper}};
   j["observation"]["mean"] = std::vector<double>(obs_mean_.data(), obs_mean_.data() + obs_mean_.size());
   j["observation"]["std"] = std::vector<double>(obs_std_.data(), obs_std_.data() + obs_std_.size());
   for (std::size_t l = 0; l < W_.size(); ++l) {
@@ -221,12 +309,19 @@ StrategyAction PolicyNetwork::Act(const Eigen::VectorXd& features) const {
     h = W_[l] * h + b_[l];
     if (l + 1 < W_.size()) h = h.array().tanh().matrix();
   }
-  const Eigen::Vector3d unit = (h.array().tanh() + 1.0) * 0.5;
-  const Eigen::Vector3d theta = bounds_.lower + unit.cwiseProduct(bounds_.upper - bounds_.lower);
   StrategyAction a;
-  a.v_x_mps = theta(0);
-  a.omega_z_radps = theta(1);
-  a.body_height_m = theta(2);
+  for (int i = 0; i < action_.size(); ++i) {
+    const ActionComponent& c = action_.components[static_cast<std::size_t>(i)];
+    const double value = c.lower + (std::tanh(h(i)) + 1.0) * 0.5 * (c.upper - c.lower);
+    // The order is fixed (ActionSpace::Violation), so the first three are
+    // always v_x, ω_z, h_body and the rest follow in field order.
+    if (c.name == "v_x_mps") a.v_x_mps = value;
+    else if (c.name == "omega_z_radps") a.omega_z_radps = value;
+    else if (c.name == "body_height_m") a.body_height_m = value;
+    else if (c.name == "swing_height_m") a.swing_height_m = value;
+    else if (c.name == "gait_period_s") a.gait_period_s = value;
+    else a.duty_factor = value;
+  }
   return a;
 }
 

@@ -6,6 +6,7 @@
 // plugin and by `tracer train`.
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -41,17 +42,54 @@ struct InteractionInput {
 /// policy without z accepts any z (it never reads it).
 std::string InteractionMismatch(const InteractionInput& input, const InteractionLatent& z);
 
-/// Output Θ = lower + (tanh(y) + 1)/2 · (upper − lower), per component
-/// [v_x_mps, omega_z_radps, body_height_m].
-struct ActionBounds {
-  Eigen::Vector3d lower{0.0, -0.5, 0.22};
-  Eigen::Vector3d upper{0.5, 0.5, 0.32};
+/// One component of Θ a policy outputs: a StrategyAction field by name, and
+/// the interval the squashed output spans.
+struct ActionComponent {
+  std::string name;  ///< one of StrategyActionFieldNames()
+  double lower = 0.0, upper = 1.0;
+  bool operator==(const ActionComponent&) const = default;
 };
+
+/// The six StrategyAction fields a policy may output, in their fixed order:
+/// v_x_mps, omega_z_radps, body_height_m (always output), then
+/// swing_height_m, gait_period_s, duty_factor (paper Eq. 1).
+const std::vector<std::string>& StrategyActionFieldNames();
+
+/// What a policy outputs: Θ_i = lower_i + (tanh(y_i) + 1)/2 · (upper_i − lower_i)
+/// for each component, so every output lies inside its bounds. Components not
+/// output are left unset in the StrategyAction: the Execution holds its nominal.
+/// docs/training.md ("Action spaces") gives the bounds and the measurements
+/// behind them.
+struct ActionSpace {
+  std::vector<ActionComponent> components;
+
+  /// The paper's 3-D action [v_x, ω_z, h_body] (the Table I study).
+  static ActionSpace Paper();
+  /// The 6-D action with gait authority: Paper() + swing apex, gait period,
+  /// duty factor.
+  static ActionSpace Gait();
+  /// "paper" or "gait"; throws InputError otherwise.
+  static ActionSpace Named(const std::string& name);
+  /// "" when the components are valid (names known, in the fixed order, each
+  /// at most once, the first three present, lower < upper, finite), else why.
+  std::string Violation() const;
+
+  int size() const { return static_cast<int>(components.size()); }
+  std::vector<std::string> names() const;
+  bool operator==(const ActionSpace&) const = default;
+};
+
+/// The value of the StrategyAction field `name` (one of
+/// StrategyActionFieldNames()), empty when that optional field is unset.
+std::optional<double> ActionValue(const StrategyAction& a, const std::string& name);
+
+/// Names of the action spaces ActionSpace::Named accepts.
+inline const std::vector<std::string> kActionSpaceNames = {"paper", "gait"};
 
 class PolicyNetwork {
  public:
   /// Random-free construction: all weights zero (Θ = middle of the bounds).
-  PolicyNetwork(std::vector<int> hidden, ActionBounds bounds, InteractionInput interaction = {});
+  PolicyNetwork(std::vector<int> hidden, ActionSpace action, InteractionInput interaction = {});
 
   /// Parses a policy file; throws InputError naming the file, the JSON path,
   /// expected and found (wrong format tag, shapes, non-finite numbers, ...).
@@ -72,17 +110,17 @@ class PolicyNetwork {
 
   Eigen::VectorXd& obs_mean() { return obs_mean_; }
   Eigen::VectorXd& obs_std() { return obs_std_; }
-  const ActionBounds& bounds() const { return bounds_; }
+  const ActionSpace& action_space() const { return action_; }
   const InteractionInput& interaction() const { return interaction_; }
   nlohmann::json& metadata() { return metadata_; }
   const nlohmann::json& metadata() const { return metadata_; }
 
  private:
-  std::vector<int> sizes_;  ///< layer widths, inputs first, 3 outputs last
+  std::vector<int> sizes_;  ///< layer widths, inputs first, one output per action component last
   std::vector<Eigen::MatrixXd> W_;
   std::vector<Eigen::VectorXd> b_;
   Eigen::VectorXd obs_mean_, obs_std_;
-  ActionBounds bounds_;
+  ActionSpace action_;
   InteractionInput interaction_;
   nlohmann::json metadata_ = nlohmann::json::object();
 };

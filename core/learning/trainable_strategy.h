@@ -23,9 +23,10 @@ class TrainableStrategy {
   virtual ~TrainableStrategy() = default;
   /// A network of this Strategy's architecture with every weight zero (its
   /// output is the middle of its action bounds), `hidden` tanh layers wide,
-  /// reading the z of `interaction` (z_dim 0: none).
+  /// reading the z of `interaction` (z_dim 0: none), outputting `action`.
   virtual policy::PolicyNetwork UntrainedNetwork(const std::vector<int>& hidden,
-                                                 const policy::InteractionInput& interaction) const = 0;
+                                                 const policy::InteractionInput& interaction,
+                                                 const policy::ActionSpace& action) const = 0;
   /// Acts with `net` from now on.
   virtual void UseNetwork(const policy::PolicyNetwork& net) = 0;
   /// Statistics of the feature vectors computed since the last call.

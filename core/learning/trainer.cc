@@ -29,6 +29,11 @@ void TrainingOptions::VisitParams(ParamVisitor& v) {
            .unit = "",
            .description = "episode score: mean_cost = -N_max beta.Cbar - sum C_aux (N_max = timeout/dt_decision); sum = sum_t r_t"},
           objective, {"mean_cost", "sum"});
+  v.Visit({.name = "action",
+           .unit = "",
+           .description = "components of Theta the policy outputs: paper = [v_x, omega_z, h_body]; gait adds "
+                          "swing_height_m, gait_period_s, duty_factor (bounds in docs/training.md)"},
+          action, policy::kActionSpaceNames);
 }
 
 TrainingOptions ParseTrainingOptions(const ExperimentSpec& spec) {

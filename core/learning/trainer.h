@@ -45,6 +45,10 @@ struct TrainingOptions {
   ///   the β-independent task terms (fall, timeout, goal, torque limits) summed;
   /// "sum": Σ_t r_t, the plain undiscounted return.
   std::string objective = "mean_cost";
+  /// The components of Θ the policy outputs (policy::ActionSpace::Named):
+  /// "paper" = [v_x, ω_z, h_body]; "gait" adds swing apex, gait period and
+  /// duty factor.
+  std::string action = "paper";
   void VisitParams(ParamVisitor& v);
 };
 

@@ -17,7 +17,8 @@
 /// Bumped when TracerPluginInfo's layout or meaning changes.
 /// 2: optional benchmarks (`benches`, `n_benches`).
 /// 3: InteractionLayer::DoPredict (a new virtual: older plugins' vtables differ).
-#define TRACER_PLUGIN_ABI_VERSION 3u
+/// 4: TrainableStrategy::UntrainedNetwork takes the action space.
+#define TRACER_PLUGIN_ABI_VERSION 4u
 
 namespace tracer {
 

@@ -469,7 +469,8 @@ void ResultStore::WideCommitWindowForTests() {
 
 MeanAction ResultStore::MeanActionOfFinishedEpisodes(std::int64_t experiment_id) {
   Statement s = c_->Prepare(
-      "SELECT avg(d.v_x_mps) AS v_x, avg(d.omega_z_radps) AS omega_z, avg(d.body_height_m) AS h, count(*) AS n, "
+      "SELECT avg(d.v_x_mps) AS v_x, avg(d.omega_z_radps) AS omega_z, avg(d.body_height_m) AS h, "
+      "avg(d.swing_height_m) AS swing, avg(d.gait_period_s) AS period, avg(d.duty_factor) AS duty, count(*) AS n, "
       "count(DISTINCT d.episode_id) AS episodes FROM decision d JOIN episode e USING (episode_id) "
       "WHERE e.experiment_id = ? AND e.status = 'done'");
   s.Bind(1, experiment_id);
@@ -478,6 +479,14 @@ MeanAction ResultStore::MeanActionOfFinishedEpisodes(std::int64_t experiment_id)
   m.v_x_mps = s.Double("v_x");
   m.omega_z_radps = s.Double("omega_z");
   m.body_height_m = s.Double("h");
+  // avg() of a column that is NULL in every row is NULL.
+  auto optional = [&](const char* column) -> std::optional<double> {
+    if (s.ColumnType(s.Column(column)) == Statement::Type::kNull) return std::nullopt;
+    return s.Double(column);
+  };
+  m.swing_height_m = optional("swing");
+  m.gait_period_s = optional("period");
+  m.duty_factor = optional("duty");
   m.n_decisions = s.Int("n");
   m.n_episodes = s.Int("episodes");
   return m;

@@ -86,6 +86,9 @@ struct QueryResult {
 /// finished episodes (the Fixed baseline's command).
 struct MeanAction {
   double v_x_mps = 0.0, omega_z_radps = 0.0, body_height_m = 0.0;
+  /// Means of the gait components over the decisions that carry them; empty
+  /// when none does (a 3-D Strategy).
+  std::optional<double> swing_height_m, gait_period_s, duty_factor;
   std::int64_t n_decisions = 0, n_episodes = 0;
 };
 

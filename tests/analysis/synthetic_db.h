@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -61,6 +62,7 @@ struct Episode {
   double completion_time_s = 10, roll = 0.01, pitch = 0.01, attitude = 0.014, slip = 0.1, energy = 100;
   double c_m = 0.3, c_s = 0.1, c_e = 0.2, c_posture = 0.05, c_traction = 0.1;
   double v_x = 0.3, omega_z = 0.0, h = 0.28;
+  std::optional<double> swing, period, duty;  ///< Θ's gait components; unset: a 3-D Strategy
 };
 
 /// Writes `ep` with two decisions whose means are its costs and action.
@@ -93,6 +95,9 @@ inline void AddEpisode(ResultStore& store, const ExperimentIds& ids, const Episo
     d.theta.v_x_mps = ep.v_x;
     d.theta.omega_z_radps = ep.omega_z;
     d.theta.body_height_m = ep.h;
+    d.theta.swing_height_m = ep.swing;
+    d.theta.gait_period_s = ep.period;
+    d.theta.duty_factor = ep.duty;
     d.base_x_m = ep.v_x * 0.2 * (s + 1);
     r.decisions.push_back(d);
   }

@@ -81,5 +81,51 @@ TEST_F(ShippedArtifactsTest, FixedCommandWasComputedFromTheShippedPolicy) {
   EXPECT_EQ(fixed.at("provenance").at("failed_episodes"), 0);
 }
 
+// The heterogeneous study's policy (docs/training.md, "The heterogeneous
+// policy"): trained from experiments/hetero/train.json as committed, with
+// gait authority and the z of the shipped Interaction model; its Fixed
+// command derived from it; the validation and test splits run them.
+TEST_F(ShippedArtifactsTest, HeterogeneousPolicyWasTrainedFromItsSpecWithGaitAndZ) {
+  const fs::path hetero = kExperiments / "hetero";
+  const ExperimentSpec train = LoadSpec(hetero / "train.json", {}, registry_, SpecKind::kTraining);
+  const fs::path policy_file = kExperiments / "policies/go2_hetero.json";
+  const nlohmann::json policy = ReadJson(policy_file);
+  const nlohmann::json& meta = policy.at("metadata");
+  EXPECT_EQ(meta.at("training_spec_hash"), train.hash)
+      << "experiments/policies/go2_hetero.json was trained from another version of experiments/hetero/train.json";
+  EXPECT_EQ(meta.at("iterations_done"), train.effective.at("training").at("iterations"));
+  EXPECT_EQ(policy.at("action_bounds").at("components"),
+            nlohmann::json({"v_x_mps", "omega_z_radps", "body_height_m", "swing_height_m", "gait_period_s",
+                            "duty_factor"}));
+  EXPECT_EQ(policy.at("interaction").at("model_sha256"),
+            Sha256FileHex(kExperiments / "interaction/models/go2_interaction.json"));
+
+  const nlohmann::json fixed = ReadJson(kExperiments / "policies/go2_hetero_fixed.json");
+  EXPECT_EQ(fixed.at("provenance").at("policy_sha256"), Sha256FileHex(policy_file));
+  EXPECT_EQ(fixed.at("provenance").at("failed_episodes"), 0);
+  for (const char* k : {"swing_height_m", "gait_period_s", "duty_factor"}) EXPECT_TRUE(fixed.contains(k)) << k;
+
+  for (const char* split : {"validation.json", "test.json"}) {
+    const ExperimentSpec spec = LoadSpec(hetero / split, {}, registry_);
+    for (const ConditionSpec& c : spec.conditions) {
+      const std::string file = c.strategy.params.value("file", "");
+      EXPECT_EQ(file, c.name == "fixed" ? "../policies/go2_hetero_fixed.json" : "../policies/go2_hetero.json")
+          << split << " condition " << c.name;
+    }
+  }
+}
+
+TEST_F(ShippedArtifactsTest, HeterogeneousPolicyRefusesToRunWithoutItsInteractionModel) {
+  try {
+    LoadSpec(kExperiments / "hetero/test.json", {"condition_defaults.interaction={\"plugin\": \"none\"}"},
+             registry_);
+    FAIL() << "a policy trained with z ran without its Interaction model";
+  } catch (const ValidationError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("/conditions/1/strategy"), std::string::npos) << what;
+    EXPECT_NE(what.find("cannot run with this condition's Interaction layer"), std::string::npos) << what;
+  }
+}
+
 }  // namespace
 }  // namespace tracer

@@ -93,23 +93,29 @@ TEST_F(StudySplitsTest, SplitsAreDisjointAndEachCoversEveryFamily) {
   EXPECT_TRUE(Common(Seeds(splits.at("test")), Seeds(Load("train_hl.json", SpecKind::kTraining))).empty());
 }
 
+// The conditions of Table I (names, objective parameters, Strategy
+// plugins) over the heterogeneous contexts, and validation runs exactly the
+// files test runs (by content): what was chosen on one is what the other
+// reports.
 TEST_F(StudySplitsTest, TestSplitIsTheHeterogeneousStudyUnderTheConditionsOfTableOne) {
   const ExperimentSpec test = Load("hetero/test.json");
+  const ExperimentSpec validation = Load("hetero/validation.json");
   const ExperimentSpec table1 = Load("table1.json");
   EXPECT_GE(test.contexts.size(), 9u);
   ASSERT_EQ(test.conditions.size(), table1.conditions.size());
   for (std::size_t i = 0; i < test.conditions.size(); ++i) {
     EXPECT_EQ(test.conditions[i].name, table1.conditions[i].name);
-    // The same layers and parameters, files compared by content.
     EXPECT_EQ(test.conditions[i].objective.params, table1.conditions[i].objective.params) << test.conditions[i].name;
     EXPECT_EQ(test.conditions[i].strategy.plugin, table1.conditions[i].strategy.plugin) << test.conditions[i].name;
   }
-  std::map<std::string, std::string> test_files, table1_files;
-  for (const InputFile& f : test.input_files) test_files[f.pointer] = f.sha256;
-  for (const InputFile& f : table1.input_files) table1_files[f.pointer] = f.sha256;
-  test_files.erase("/robot");
-  table1_files.erase("/robot");
-  EXPECT_EQ(test_files, table1_files);
+  auto files = [](const ExperimentSpec& spec) {
+    std::map<std::string, std::string> f;
+    for (const InputFile& file : spec.input_files)
+      if (file.pointer.rfind("/conditions", 0) == 0) f[file.pointer] = file.sha256;
+    return f;
+  };
+  EXPECT_FALSE(files(test).empty());
+  EXPECT_EQ(files(test), files(validation));
 }
 
 }  // namespace

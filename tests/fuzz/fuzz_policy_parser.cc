@@ -21,11 +21,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const tracer::policy::PolicyNetwork p = tracer::policy::PolicyNetwork::FromJson(j, "fuzz_policy.json");
     const tracer::policy::PolicyNetwork again = tracer::policy::PolicyNetwork::FromJson(p.ToJson(), "round trip");
     if (again.Parameters() != p.Parameters()) std::abort();
-    const tracer::StrategyAction a = p.Act(Eigen::VectorXd::Zero(tracer::policy::kNumFeatures));
-    const auto& b = p.bounds();
-    const double theta[3] = {a.v_x_mps, a.omega_z_radps, a.body_height_m};
-    for (int i = 0; i < 3; ++i)
-      if (!(theta[i] >= b.lower(i) && theta[i] <= b.upper(i))) std::abort();
+    const tracer::StrategyAction a = p.Act(Eigen::VectorXd::Zero(p.num_inputs()));
+    for (const tracer::policy::ActionComponent& c : p.action_space().components) {
+      const std::optional<double> v = tracer::policy::ActionValue(a, c.name);
+      if (!v || !(*v >= c.lower && *v <= c.upper)) std::abort();
+    }
   } catch (const tracer::InputError&) {
   }
   return 0;

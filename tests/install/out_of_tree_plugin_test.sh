@@ -19,4 +19,10 @@ echo "$out" | grep -q '"name": "slow_walk"' || { echo "FAIL: slow_walk not liste
 echo "$out" | grep -q '"name": "top_speed_mps"' || { echo "FAIL: parameter not listed"; exit 1; }
 # The installed tracer also finds its own plugins in the install prefix.
 echo "$out" | grep -q '"name": "anchor"' || { echo "FAIL: installed plugins not found"; exit 1; }
+# Every shipped plugin loads from the install, including those linking the
+# project's shared libraries (nmpc: libtracer_nmpc_ipopt_clock, libtracer_core):
+# the installed plugins' run path must lead from lib/tracer/plugins to lib.
+for name in anchor identity none history no_history constant explore policy joint_pd nmpc; do
+  echo "$out" | grep -q "\"name\": \"$name\"" || { echo "FAIL: installed plugin $name not loaded"; exit 1; }
+done
 echo "out-of-tree plugin built against the installed package and loaded"

@@ -30,7 +30,7 @@ class PolicyZTest : public ::testing::Test {
   void TearDown() override { fs::remove_all(dir_); }
 
   fs::path WritePolicy(const policy::InteractionInput& in) {
-    policy::PolicyNetwork net({}, policy::ActionBounds{}, in);
+    policy::PolicyNetwork net({}, policy::ActionSpace::Paper(), in);
     const fs::path f = dir_ / ("policy_" + std::to_string(in.z_dim) + ".json");
     std::ofstream(f) << net.ToJson().dump();
     return f;
@@ -78,7 +78,7 @@ TEST_F(PolicyZTest, APolicyTrainedWithAModelRunsOnlyWithThatModelsZ) {
 
 TEST_F(PolicyZTest, ZIsPartOfThePolicysInputAndOfItsFile) {
   const policy::InteractionInput in{6, std::string(64, 'a')};
-  policy::PolicyNetwork net({}, policy::ActionBounds{}, in);
+  policy::PolicyNetwork net({}, policy::ActionSpace::Paper(), in);
   EXPECT_EQ(net.num_inputs(), policy::kNumFeatures + 6);
   // Weight on z_2 only: the output moves with z_2 and nothing else.
   Eigen::VectorXd p = net.Parameters();

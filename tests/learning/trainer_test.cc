@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/common/sha256.h"
 #include "core/learning/policy_network.h"
 #include "core/plugin/registry.h"
 #include "core/store/result_store.h"
@@ -195,11 +196,12 @@ class TrainerReproTest : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
 
-  ExperimentSpec Spec(const std::string& name) {
+  ExperimentSpec Spec(const std::string& name, const std::vector<std::string>& extra = {}) {
     const fs::path spec_file = fs::path(TRACER_SOURCE_DIR) / "tests/fixtures/specs/train_tiny.json";
-    const std::vector<std::string> overrides = {"training.output=\"" + (dir_ / (name + ".json")).string() + "\"",
-                                                "execution.plugin=\"nmpc\"", "training.hidden_width=0",
-                                                "task.timeout_s=1.0"};
+    std::vector<std::string> overrides = {"training.output=\"" + (dir_ / (name + ".json")).string() + "\"",
+                                          "execution.plugin=\"nmpc\"", "training.hidden_width=0",
+                                          "task.timeout_s=1.0"};
+    overrides.insert(overrides.end(), extra.begin(), extra.end());
     return LoadSpec(spec_file, overrides, registry_, SpecKind::kTraining);
   }
   TrainRunOptions Run(const std::string& name, int jobs) {
@@ -216,8 +218,8 @@ class TrainerReproTest : public ::testing::Test {
     j.erase("metadata");  // wall time differs; the rest must not
     return j;
   }
-  nlohmann::json Train(const std::string& name, int jobs) {
-    const ExperimentSpec spec = Spec(name);
+  nlohmann::json Train(const std::string& name, int jobs, const std::vector<std::string>& extra = {}) {
+    const ExperimentSpec spec = Spec(name, extra);
     learning::Train(spec, ParseTrainingOptions(spec), registry_, Run(name, jobs));
     return Policy(name);
   }
@@ -234,6 +236,37 @@ TEST_F(TrainerReproTest, SameSpecAndSeedGiveTheSamePolicy) {
   const QueryResult q = store->Query("SELECT min(step_norm), count(*) FROM training_iteration");
   EXPECT_GT(std::get<double>(q.rows[0][0]), 0.0) << "ARS never moved the policy: the comparison would be vacuous";
   EXPECT_EQ(std::get<std::int64_t>(q.rows[0][1]), 2);
+}
+
+// The heterogeneous policy's configuration: 6-D Θ (gait authority) and the z
+// of the shipped history model as input. Reproducible as the 3-D one is, and
+// the file says what it outputs and which model's z it reads.
+TEST_F(TrainerReproTest, GaitPolicyReadingZIsReproducibleAndDeclaresItsInputsAndOutputs) {
+  const fs::path model = fs::path(TRACER_SOURCE_DIR) / "experiments/interaction/models/go2_interaction.json";
+  const std::vector<std::string> gait_z = {
+      "training.action=gait",
+      "interaction={\"plugin\": \"history\", \"params\": {\"file\": \"" + model.string() + "\"}}"};
+  const nlohmann::json a = Train("gait_a", 2, gait_z);
+  const nlohmann::json b = Train("gait_b", 1, gait_z);
+  EXPECT_EQ(a.dump(), b.dump());
+  EXPECT_EQ(a["action_bounds"]["components"].size(), 6u);
+  EXPECT_EQ(a["interaction"]["z_dim"], 6);
+  EXPECT_EQ(a["interaction"]["model_sha256"], Sha256FileHex(model));
+  const policy::PolicyNetwork p = policy::PolicyNetwork::FromJson(a, "gait_a.json");
+  EXPECT_EQ(p.action_space(), policy::ActionSpace::Gait());
+  EXPECT_EQ(p.num_inputs(), policy::kNumFeatures + 6);
+  auto store = ResultStore::Open(dir_ / "gait_a.sqlite", ResultStore::Access::kReadOnly);
+  const QueryResult q = store->Query("SELECT min(step_norm) FROM training_iteration");
+  EXPECT_GT(std::get<double>(q.rows[0][0]), 0.0) << "ARS never moved the policy: the comparison would be vacuous";
+  // The weights of the gait outputs and of the z inputs moved too.
+  const Eigen::VectorXd theta = p.Parameters();  // W (6 × 33, column-major), then b
+  double gait_rows = 0.0, z_columns = 0.0;
+  for (int c = 0; c < p.num_inputs(); ++c)
+    for (int r = 3; r < 6; ++r) gait_rows += std::abs(theta(c * 6 + r));
+  for (int c = policy::kNumFeatures; c < p.num_inputs(); ++c)
+    for (int r = 0; r < 6; ++r) z_columns += std::abs(theta(c * 6 + r));
+  EXPECT_GT(gait_rows, 0.0);
+  EXPECT_GT(z_columns, 0.0);
 }
 
 TEST_F(TrainerReproTest, ShardedPopulationEvaluationGivesTheSamePolicyAsOneProcess) {

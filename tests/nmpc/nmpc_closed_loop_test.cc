@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "closed_loop_cases.h"
 
 namespace tracer::nmpc {
@@ -75,6 +77,40 @@ TEST_P(NmpcFamilyWalkTest, WalksModerateDifficulty) { ExpectWalksOnRoughTerrain(
 INSTANTIATE_TEST_SUITE_P(EveryFamily, NmpcFamilyWalkTest,
                          ::testing::Values("perlin", "slope", "stairs", "blocks", "friction", "compliance", "payload",
                                            "ice_patch", "mud_patch"));
+
+// Θ's gait components reach the physics: a constant command with a
+// non-nominal period and duty factor gives, in the simulator's foot contacts
+// (not the controller's plan), touchdowns one period apart and a contact
+// fraction near the duty factor. Both ends of the gait action space
+// (policy::ActionSpace::Gait) are walked.
+TEST(NmpcClosedLoopTest, ThetaGaitPeriodAndDutyFactorSetTheSimulatedStanceSchedule) {
+  struct Case {
+    double period_s, duty;
+  };
+  for (const Case& k : {Case{0.35, 0.55}, Case{0.65, 0.75}}) {
+    WalkOptions w;
+    w.command.v_x_mps = 0.2;
+    w.command.body_height_m = 0.27;
+    w.command.gait_period_s = k.period_s;
+    w.command.duty_factor = k.duty;
+    w.command.swing_height_m = 0.08;
+    w.duration_s = 4.0;
+    const WalkResult r = RunWalk(Robot("go2"), Flat(), {}, w);
+    ASSERT_FALSE(r.fell) << r.fall_reason;
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      const std::vector<double>& t = r.touchdowns_s[static_cast<std::size_t>(leg)];
+      // Skip the first second (start from standing); the rest is periodic.
+      std::vector<double> intervals;
+      for (std::size_t i = 1; i < t.size(); ++i)
+        if (t[i - 1] > 1.0) intervals.push_back(t[i] - t[i - 1]);
+      ASSERT_GE(intervals.size(), 3u) << "leg " << leg << ", period " << k.period_s;
+      std::sort(intervals.begin(), intervals.end());
+      EXPECT_NEAR(intervals[intervals.size() / 2], k.period_s, 0.02) << "leg " << leg;
+      const double contact_fraction = static_cast<double>(r.contact_steps[static_cast<std::size_t>(leg)]) / r.steps;
+      EXPECT_NEAR(contact_fraction, k.duty, 0.08) << "leg " << leg << ", period " << k.period_s;
+    }
+  }
+}
 
 TEST(NmpcClosedLoopTest, AliengoWalksWithTheSameParameters) { ExpectWalksOnRoughTerrain("aliengo", Rough(4), 1.5); }
 

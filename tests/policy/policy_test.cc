@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <random>
 
 #include "core/common/error.h"
 #include "core/common/json_params.h"
@@ -76,26 +77,91 @@ TEST(PolicyPluginTest, BetaReachesTheOutput) {
     for (std::size_t j = i + 1; j < out.size(); ++j) EXPECT_GT((out[i] - out[j]).norm(), 1e-6) << i << " vs " << j;
 }
 
-TEST(PolicyNetworkTest, OutputStaysInsideTheActionBounds) {
-  PolicyNetwork p = PolicyNetwork::FromFile(kTiny);
-  p.SetParameters(p.Parameters() * 50.0);  // saturate
-  Observation o = SampleObservation();
-  o.goal_distance_m = 1e6;
-  for (const auto& beta : {Conditioning({1, 0, 0}), Conditioning({0, 0, 1})}) {
-    const StrategyAction a = p.Act(policy::Features(o, beta));
-    EXPECT_GE(a.v_x_mps, p.bounds().lower(0));
-    EXPECT_LE(a.v_x_mps, p.bounds().upper(0));
-    EXPECT_GE(a.body_height_m, p.bounds().lower(2));
-    EXPECT_LE(a.body_height_m, p.bounds().upper(2));
+TEST(PolicyNetworkTest, OutputStaysInsideTheActionBoundsOfEveryComponent) {
+  for (const policy::ActionSpace& space : {policy::ActionSpace::Paper(), policy::ActionSpace::Gait()}) {
+    PolicyNetwork p({8}, space);
+    // Large random weights saturate the squashing in both directions.
+    std::mt19937 rng(3);
+    std::normal_distribution<double> normal(0.0, 50.0);
+    Eigen::VectorXd theta(p.num_parameters());
+    for (int i = 0; i < theta.size(); ++i) theta(i) = normal(rng);
+    p.SetParameters(theta);
+    Observation o = SampleObservation();
+    int saturated_low = 0, saturated_high = 0;
+    for (double goal : {-1e3, -2.0, 0.5, 3.0, 1e3}) {
+      o.goal_B_m = {goal, -goal};
+      for (const auto& beta : {Conditioning({1, 0, 0}), Conditioning({0, 1, 0}), Conditioning({0, 0, 1})}) {
+        const StrategyAction a = p.Act(policy::Features(o, beta));
+        for (const policy::ActionComponent& c : space.components) {
+          const std::optional<double> v = policy::ActionValue(a, c.name);
+          ASSERT_TRUE(v.has_value()) << c.name << " is output but unset";
+          EXPECT_GE(*v, c.lower) << c.name;
+          EXPECT_LE(*v, c.upper) << c.name;
+          saturated_low += *v < c.lower + 1e-3 * (c.upper - c.lower);
+          saturated_high += *v > c.upper - 1e-3 * (c.upper - c.lower);
+        }
+      }
+    }
+    // The bounds were reached, not merely never approached.
+    EXPECT_GT(saturated_low, 0);
+    EXPECT_GT(saturated_high, 0);
   }
 }
 
 TEST(PolicyNetworkTest, ZeroWeightsGiveTheMiddleOfTheBounds) {
-  const PolicyNetwork p({8}, policy::ActionBounds{});
+  const PolicyNetwork p({8}, policy::ActionSpace::Paper());
   const StrategyAction a = p.Act(policy::Features(SampleObservation(), Conditioning::Balanced()));
   EXPECT_DOUBLE_EQ(a.v_x_mps, 0.25);
   EXPECT_DOUBLE_EQ(a.omega_z_radps, 0.0);
   EXPECT_DOUBLE_EQ(a.body_height_m, 0.27);
+  // A 3-D policy leaves the gait to the Execution.
+  EXPECT_FALSE(a.swing_height_m.has_value());
+  EXPECT_FALSE(a.gait_period_s.has_value());
+  EXPECT_FALSE(a.duty_factor.has_value());
+  const PolicyNetwork g({}, policy::ActionSpace::Gait());
+  const StrategyAction b = g.Act(policy::Features(SampleObservation(), Conditioning::Balanced()));
+  EXPECT_DOUBLE_EQ(b.v_x_mps, 0.25);
+  EXPECT_DOUBLE_EQ(b.swing_height_m.value(), 0.10);
+  EXPECT_DOUBLE_EQ(b.gait_period_s.value(), 0.5);
+  EXPECT_DOUBLE_EQ(b.duty_factor.value(), 0.65);
+}
+
+TEST(PolicyNetworkTest, AGaitPolicyFileDeclaresItsComponentsAndRoundTrips) {
+  PolicyNetwork p({}, policy::ActionSpace::Gait());
+  Eigen::VectorXd theta = Eigen::VectorXd::LinSpaced(p.num_parameters(), -0.3, 0.3);
+  p.SetParameters(theta);
+  const nlohmann::json j = p.ToJson();
+  EXPECT_EQ(j["action_bounds"]["components"],
+            nlohmann::json({"v_x_mps", "omega_z_radps", "body_height_m", "swing_height_m", "gait_period_s",
+                            "duty_factor"}));
+  const PolicyNetwork q = PolicyNetwork::FromJson(j, "memory");
+  EXPECT_EQ(q.action_space(), policy::ActionSpace::Gait());
+  const Eigen::VectorXd f = policy::Features(SampleObservation(), Conditioning({0.15, 0.7, 0.15}));
+  EXPECT_EQ(p.Act(f).duty_factor, q.Act(f).duty_factor);
+  EXPECT_EQ(p.Act(f).swing_height_m, q.Act(f).swing_height_m);
+  EXPECT_EQ(p.num_parameters(), 27 * 6 + 6);
+}
+
+TEST(PolicyNetworkTest, AFileWithoutComponentsIsThePaperAction) {
+  nlohmann::json j = PolicyNetwork::FromFile(kTiny).ToJson();
+  j["action_bounds"].erase("components");
+  EXPECT_EQ(PolicyNetwork::FromJson(j, "memory").action_space().names(), policy::ActionSpace::Paper().names());
+}
+
+TEST(PolicyNetworkTest, ActionSpacesAreKnownByName) {
+  EXPECT_EQ(policy::ActionSpace::Named("paper"), policy::ActionSpace::Paper());
+  EXPECT_EQ(policy::ActionSpace::Named("gait"), policy::ActionSpace::Gait());
+  EXPECT_THROW(policy::ActionSpace::Named("gaits"), InputError);
+  // The shipped spaces lie inside what the nmpc Execution accepts without
+  // clamping (nmpc_controller.cc: period [0.2, 2] s, duty [0.3, 0.95]).
+  for (const policy::ActionComponent& c : policy::ActionSpace::Gait().components) {
+    if (c.name == "gait_period_s") {
+      EXPECT_TRUE(c.lower >= 0.2 && c.upper <= 2.0);
+    }
+    if (c.name == "duty_factor") {
+      EXPECT_TRUE(c.lower >= 0.3 && c.upper <= 0.95);
+    }
+  }
 }
 
 TEST(PolicyNetworkTest, FileRoundTripPreservesBehaviourAndParameters) {
@@ -105,6 +171,32 @@ TEST(PolicyNetworkTest, FileRoundTripPreservesBehaviourAndParameters) {
   const Eigen::VectorXd f = policy::Features(SampleObservation(), Conditioning::Balanced());
   EXPECT_EQ(p.Act(f).v_x_mps, q.Act(f).v_x_mps);
   EXPECT_EQ(p.num_parameters(), 27 * 4 + 4 + 4 * 3 + 3);
+}
+
+std::string ErrorOf(nlohmann::json j);
+
+TEST(PolicyNetworkTest, BadActionComponentsAreRefusedWithThePath) {
+  const nlohmann::json good = PolicyNetwork({}, policy::ActionSpace::Gait()).ToJson();
+  nlohmann::json j = good;
+  j["action_bounds"]["components"][4] = "stride_length_m";
+  EXPECT_NE(ErrorOf(j).find("broken.json: /action_bounds/components: expected the Θ fields"), std::string::npos)
+      << ErrorOf(j);
+  EXPECT_NE(ErrorOf(j).find("'stride_length_m' is not a field of Θ"), std::string::npos) << ErrorOf(j);
+  j = good;
+  std::swap(j["action_bounds"]["components"][3], j["action_bounds"]["components"][5]);
+  EXPECT_NE(ErrorOf(j).find("out of the order"), std::string::npos) << ErrorOf(j);
+  j = good;
+  j["action_bounds"]["components"] = {"v_x_mps", "body_height_m", "omega_z_radps"};
+  j["action_bounds"]["lower"] = {0.0, 0.2, -0.5};
+  j["action_bounds"]["upper"] = {0.5, 0.3, 0.5};
+  EXPECT_NE(ErrorOf(j).find("component 1 must be omega_z_radps"), std::string::npos) << ErrorOf(j);
+  j = good;
+  j["action_bounds"]["lower"].erase(5);
+  EXPECT_NE(ErrorOf(j).find("/action_bounds/lower: expected an array of 6 numbers"), std::string::npos) << ErrorOf(j);
+  j = good;
+  j["action_bounds"]["components"] = "gait";
+  EXPECT_NE(ErrorOf(j).find("/action_bounds/components: expected an array of 3 to 6 names"), std::string::npos)
+      << ErrorOf(j);
 }
 
 std::string ErrorOf(nlohmann::json j) {

@@ -58,7 +58,15 @@ WalkResult RunWalk(const RobotModel& model, const TerrainContext& context, const
   const Clock::time_point t0 = Clock::now();
   for (long i = 0; i < steps; ++i) {
     const RobotState x = world.State();
+    const std::array<FootSensing, 4> before = world.Feet();
     world.Step(controller.Control(x, options.command));
+    ++r.steps;
+    for (int leg = 0; leg < 4; ++leg) {
+      const FootSensing& foot = world.Feet()[static_cast<std::size_t>(leg)];
+      if (foot.established && !before[static_cast<std::size_t>(leg)].established)
+        r.touchdowns_s[static_cast<std::size_t>(leg)].push_back(world.time_s());
+      r.contact_steps[static_cast<std::size_t>(leg)] += foot.contact ? 1 : 0;
+    }
     const RobotState xt = world.TrueState();
     const Eigen::Vector3d rpy = RollPitchYaw(xt.q_WB);
     const double ground = world.terrain().HeightAt(xt.p_W_base_m.x(), xt.p_W_base_m.y());

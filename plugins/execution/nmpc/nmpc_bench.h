@@ -3,6 +3,7 @@
 // benchmarks the CLI prints (`tracer bench nmpc`, `tracer bench closed-loop`).
 // Library `tracer_nmpc_bench` (links the simulator; the plugin itself does not).
 
+#include <array>
 #include <functional>
 #include <string>
 #include <vector>
@@ -35,6 +36,13 @@ struct WalkResult {
   double mean_abs_height_error_m = 0.0;   ///< base height above the terrain under it vs command
   double max_abs_roll_rad = 0.0, max_abs_pitch_rad = 0.0;
   std::vector<SolveRecord> solves;
+  /// Per foot (FL, FR, RL, RR): simulated times at which a contact became
+  /// established (FootSensing::established turning true), and the number of
+  /// physics steps the foot was in contact: the stance schedule as realised
+  /// in the simulator, not as planned.
+  std::array<std::vector<double>, 4> touchdowns_s;
+  std::array<long, 4> contact_steps{};
+  long steps = 0;
 };
 
 /// Runs one walk. `params` are the plugin's parameters; `on_solve`, if set,

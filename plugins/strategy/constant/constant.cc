@@ -33,8 +33,8 @@ class ConstantStrategy final : public StrategyLayer {
              .description = "stance fraction; 0 = Execution's nominal", .min = 0.0, .max = 0.95},
             duty_factor_);
     v.Visit({.name = "file", .unit = "",
-             .description = "JSON with v_x_mps, omega_z_radps, body_height_m (e.g. `tracer baseline fixed`); "
-                            "overrides those three params when set",
+             .description = "JSON with v_x_mps, omega_z_radps, body_height_m and optionally swing_height_m, "
+                            "gait_period_s, duty_factor (e.g. `tracer baseline fixed`); overrides those params when set",
              .file = true},
             file_, {});
   }
@@ -55,6 +55,11 @@ class ConstantStrategy final : public StrategyLayer {
     read("v_x_mps", v_x_mps_);
     read("omega_z_radps", omega_z_radps_);
     read("body_height_m", body_height_m_);
+    // The gait variables are in the file when the policy it was derived from
+    // commands them (a Fixed command of a 6-D policy).
+    for (auto [key, field] : {std::pair{"swing_height_m", &swing_height_m_}, std::pair{"gait_period_s", &gait_period_s_},
+                              std::pair{"duty_factor", &duty_factor_}})
+      if (j.contains(key)) read(key, *field);
   }
 
   StrategyAction DoAct(const Observation&, const Task&, const Conditioning&, const InteractionLatent&) override {

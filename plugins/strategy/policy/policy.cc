@@ -1,6 +1,7 @@
 // Strategy plugin `policy`: the learned, β-conditioned high-level policy
-// π_HL(o, g, β, z_int) → Θ = [v_x, ω_z, h_body] (paper III-B), read from a
-// policy file (policy_network.h). A pure function of its inputs: no state
+// π_HL(o, g, β, z_int) → Θ (paper III-B), read from a policy file
+// (policy_network.h) that declares which components of Θ it outputs: the
+// paper's [v_x, ω_z, h_body] or those and the gait variables of Eq. (1). A pure function of its inputs: no state
 // carries between calls except what the observation holds (Θ_{t−1}).
 // Trainable by `tracer train` (core/learning/trainable_strategy.h).
 
@@ -12,9 +13,9 @@ namespace tracer::plugins {
 
 class PolicyStrategy final : public StrategyLayer, public learning::TrainableStrategy {
  public:
-  policy::PolicyNetwork UntrainedNetwork(const std::vector<int>& hidden,
-                                         const policy::InteractionInput& interaction) const override {
-    return policy::PolicyNetwork(hidden, policy::ActionBounds{}, interaction);
+  policy::PolicyNetwork UntrainedNetwork(const std::vector<int>& hidden, const policy::InteractionInput& interaction,
+                                         const policy::ActionSpace& action) const override {
+    return policy::PolicyNetwork(hidden, action, interaction);
   }
   void UseNetwork(const policy::PolicyNetwork& net) override {
     network_ = std::make_unique<policy::PolicyNetwork>(net);

@@ -1,0 +1,103 @@
+// Strategy authority over every commanded component of Θ, against closed
+// forms on a database built by hand.
+#include "analysis/strategy.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "analysis/cells.h"
+#include "core/common/error.h"
+#include "synthetic_db.h"
+
+namespace tracer::analysis {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::AddEpisode;
+using testing::AddExperiment;
+using testing::Episode;
+using testing::FlatContext;
+using testing::kTable1Conditions;
+
+// Raw value of a gait-space component whose normalised value is `n`.
+double Raw(double lower, double upper, double n) { return lower + (n + 1.0) / 2.0 * (upper - lower); }
+
+class StrategyAuthorityTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("tracer_strategy_test_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    store_ = ResultStore::Open(dir_ / "s.sqlite", ResultStore::Access::kReadWrite);
+  }
+  void TearDown() override {
+    store_.reset();
+    fs::remove_all(dir_);
+  }
+  fs::path dir_;
+  std::unique_ptr<ResultStore> store_;
+};
+
+// In both contexts every component sits mid-range except: Motion raises the
+// swing apex by +0.5 (normalised), Energy lowers it by 0.5, Stability raises
+// the duty factor by 0.5; Fixed commands the swing apex's upper bound.
+TEST_F(StrategyAuthorityTest, GaitDirectionsPcaAndSaturationMatchTheirClosedForms) {
+  const auto ids = AddExperiment(*store_, "gait", "g", kTable1Conditions, {FlatContext("A"), FlatContext("B")});
+  for (const char* ctx : {"A", "B"})
+    for (const std::string& k : kTable1Conditions) {
+      Episode ep;
+      ep.condition = k;
+      ep.context = ctx;
+      ep.v_x = 0.25, ep.omega_z = 0.0, ep.h = 0.27, ep.period = 0.5, ep.duty = 0.65, ep.swing = 0.10;
+      if (k == "motion") ep.swing = Raw(0.04, 0.16, 0.5);
+      if (k == "energy") ep.swing = Raw(0.04, 0.16, -0.5);
+      if (k == "stability") ep.duty = Raw(0.55, 0.75, 0.5);
+      if (k == "fixed") ep.swing = 0.16;
+      AddEpisode(*store_, ids, ep);
+    }
+  const StrategyAuthority s = ComputeStrategyAuthority(*store_, LoadStudy(*store_, SelectExperiment(*store_, {})));
+  ASSERT_EQ(s.components.size(), 6u);
+  EXPECT_EQ(s.components[3], "swing_height_m");
+  EXPECT_EQ(s.n_points, 8);
+  const Eigen::VectorXd e_swing = Eigen::VectorXd::Unit(6, 3), e_duty = Eigen::VectorXd::Unit(6, 5);
+  EXPECT_NEAR((s.directions.at("motion") - 0.5 * e_swing).norm(), 0.0, 1e-9);
+  EXPECT_NEAR((s.directions.at("energy") + 0.5 * e_swing).norm(), 0.0, 1e-9);
+  EXPECT_NEAR((s.directions.at("stability") - 0.5 * e_duty).norm(), 0.0, 1e-9);
+  EXPECT_NEAR(s.cos_m_e, -1.0, 1e-9);
+  EXPECT_NEAR(s.cos_m_s, 0.0, 1e-9);
+  // Sums of squares about the mean: swing 2 (0.25 + 0.25) = 1, duty
+  // 2 (3 · 0.125² + 0.375²) = 0.375, uncorrelated.
+  EXPECT_NEAR(s.explained_ratio(0), 1.0 / 1.375, 1e-9);
+  EXPECT_NEAR(s.explained_ratio(1), 0.375 / 1.375, 1e-9);
+  EXPECT_NEAR(std::abs(s.pc1(3)), 1.0, 1e-9);
+  // Fixed sits on the swing apex's upper bound in every decision; nobody else does.
+  for (const auto& u : s.use) {
+    EXPECT_EQ(u.n_decisions, 4);
+    EXPECT_DOUBLE_EQ(u.at_bound[3], u.condition == "fixed" ? 1.0 : 0.0) << u.condition;
+    EXPECT_DOUBLE_EQ(u.at_bound[0], 0.0) << u.condition;
+  }
+  EXPECT_NE(RenderStrategyMarkdown(s).find("| motion | +0.000 | +0.000 | +0.000 | +0.500 | +0.000 | +0.000 |"),
+            std::string::npos)
+      << RenderStrategyMarkdown(s);
+}
+
+TEST_F(StrategyAuthorityTest, AThreeComponentStrategyIsAnalysedOverItsThreeComponents) {
+  const auto ids = AddExperiment(*store_, "paper", "p", kTable1Conditions, {FlatContext("A")});
+  for (const std::string& k : kTable1Conditions) {
+    Episode ep;
+    ep.condition = k;
+    ep.context = "A";
+    ep.v_x = k == "motion" ? 0.4 : 0.25;
+    ep.h = 0.27;
+    AddEpisode(*store_, ids, ep);
+  }
+  const StrategyAuthority s = ComputeStrategyAuthority(*store_, LoadStudy(*store_, SelectExperiment(*store_, {})));
+  EXPECT_EQ(s.components, (std::vector<std::string>{"v_x_mps", "omega_z_radps", "body_height_m"}));
+  // Normalised over [0, 0.5]: 0.4 → 0.6, 0.25 → 0.
+  EXPECT_NEAR(s.directions.at("motion")(0), 0.6, 1e-9);
+  EXPECT_NEAR(s.explained_ratio(0), 1.0, 1e-9);
+}
+
+}  // namespace
+}  // namespace tracer::analysis
