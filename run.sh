@@ -5,8 +5,9 @@
 #   ./run.sh build  install deps and build only
 #   ./run.sh hetero the heterogeneous benchmark (docs/heterogeneous.md)
 #   ./run.sh interaction  data, fit and held-out evaluation of the Interaction layer
-#   ./run.sh strategy     train the heterogeneous policy and its ablations from
-#                         scratch, evaluate every stage on validation (≈ 1 h)
+#   ./run.sh strategy     train the heterogeneous policy's candidates and its
+#                         ablations from scratch, evaluate every stage on
+#                         validation (≈ 1.5 h on two cores)
 set -euo pipefail
 cd "$(dirname "$0")"
 
@@ -67,7 +68,23 @@ case "${1:-main}" in
     done
     "$BUILD_DIR/bin/tracer" report capability --db results/hetero_capability.sqlite
     "$BUILD_DIR/bin/tracer" report table1 --db results/hetero_test.sqlite
-    "$BUILD_DIR/bin/tracer" report strategy --db results/hetero_test.sqlite ;;
+    "$BUILD_DIR/bin/tracer" report strategy --db results/hetero_test.sqlite
+    # The ablations of the Strategy study on the same test contexts: the
+    # shipped 6-D policy without z and the 3-D policy with z, each with its
+    # Fixed command (docs/training.md, "Ablations").
+    for NAME in no_z 3d_z; do
+      POLICY=$(pwd)/experiments/policies/ablations/go2_hetero_$NAME
+      DB=results/hetero_test_$NAME.sqlite
+      rm -f "$DB" "$DB-wal" "$DB-shm"
+      SET_FILES=(--set "conditions.0.strategy.params.file=${POLICY}_fixed.json")
+      for I in 1 2 3 4; do SET_FILES+=(--set "conditions.$I.strategy.params.file=$POLICY.json"); done
+      rc=0
+      "$BUILD_DIR/bin/tracer" run experiments/hetero/test.json "${SET_FILES[@]}" --db "$DB" -q || rc=$?
+      [ "$rc" -le 1 ] || exit "$rc"
+      echo "== ablation $NAME on the test split"
+      "$BUILD_DIR/bin/tracer" report table1 --db "$DB"
+      "$BUILD_DIR/bin/tracer" report strategy --db "$DB"
+    done ;;
   interaction)
     # The Interaction layer (docs/interaction.md): collect the training and
     # validation data, fit and choose the model, evaluate it on the test
@@ -97,7 +114,8 @@ case "${1:-main}" in
     #                             6-D without z, 3-D Θ + z
     # After each stage the policy and its Fixed command are copied to
     # results/strategy/candidates/ and run on experiments/hetero/validation.json
-    # (docs/study_protocol.md says which figure chooses). Training is
+    # (docs/study_protocol.md says which figure chooses); the ablations get
+    # the stages up to the chosen main's 60 iterations. Training is
     # deterministic: a stage's policy equals `tracer train` of the same spec
     # and overrides with training.iterations=N run from scratch.
     # TRACER_STUDY_BIN: a frozen install (cmake --install build --prefix DIR)
@@ -107,18 +125,19 @@ case "${1:-main}" in
     mkdir -p results/strategy/candidates
     for VARIANT in ${TRACER_STRATEGY_VARIANTS:-gait_z gait_z_timeout10 gait_no_z paper_z}; do
       case $VARIANT in
-        gait_z) SETS=(); POLICY=experiments/policies/go2_hetero.json ;;
-        gait_z_timeout10) SETS=(--set metrics.timeout_penalty=10); POLICY=experiments/policies/go2_hetero.json ;;
+        gait_z) SETS=(); POLICY=experiments/policies/go2_hetero.json; STAGES="30 60 90" ;;
+        gait_z_timeout10) SETS=(--set metrics.timeout_penalty=10); POLICY=experiments/policies/go2_hetero.json
+                          STAGES="30 60 90" ;;
         gait_no_z) SETS=(--set 'interaction={"plugin":"none"}'
                          --set training.output=../policies/ablations/go2_hetero_no_z.json)
-                   POLICY=experiments/policies/ablations/go2_hetero_no_z.json ;;
+                   POLICY=experiments/policies/ablations/go2_hetero_no_z.json; STAGES="30 60" ;;
         paper_z) SETS=(--set training.action=paper
                        --set training.output=../policies/ablations/go2_hetero_3d_z.json)
-                 POLICY=experiments/policies/ablations/go2_hetero_3d_z.json ;;
+                 POLICY=experiments/policies/ablations/go2_hetero_3d_z.json; STAGES="30 60" ;;
         *) echo "unknown variant $VARIANT" >&2; exit 2 ;;
       esac
       OUT=results/strategy/train_$VARIANT
-      for N in ${TRACER_STRATEGY_STAGES:-30 60 90}; do
+      for N in ${TRACER_STRATEGY_STAGES:-$STAGES}; do
         "$TRACER" train experiments/hetero/train.json "${SETS[@]}" --set training.iterations="$N" \
           --db "$OUT.sqlite" --checkpoints "$OUT" --resume -j "$JOBS" -q
         CAND=results/strategy/candidates/${VARIANT}_it$N

@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <fstream>
 #include <set>
+#include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -112,6 +114,38 @@ TEST_F(ShippedArtifactsTest, HeterogeneousPolicyWasTrainedFromItsSpecWithGaitAnd
       EXPECT_EQ(file, c.name == "fixed" ? "../policies/go2_hetero_fixed.json" : "../policies/go2_hetero.json")
           << split << " condition " << c.name;
     }
+  }
+}
+
+// The ablations of the Strategy study (docs/training.md, "Ablations"): the
+// training spec with the overrides `./run.sh strategy` gives each, trained to
+// the same 60 iterations, each with its own Fixed command.
+TEST_F(ShippedArtifactsTest, AblationPoliciesWereTrainedFromTheSpecWithTheirOverrides) {
+  struct Ablation {
+    const char* name;
+    std::vector<std::string> overrides;
+    std::size_t components;
+    bool reads_z;
+  };
+  const std::vector<Ablation> ablations = {
+      {"go2_hetero_no_z",
+       {"interaction={\"plugin\":\"none\"}", "training.output=../policies/ablations/go2_hetero_no_z.json"},
+       6,
+       false},
+      {"go2_hetero_3d_z", {"training.action=paper", "training.output=../policies/ablations/go2_hetero_3d_z.json"}, 3,
+       true}};
+  for (const Ablation& a : ablations) {
+    std::vector<std::string> overrides = a.overrides;
+    overrides.push_back("training.iterations=60");
+    const ExperimentSpec train = LoadSpec(kExperiments / "hetero/train.json", overrides, registry_, SpecKind::kTraining);
+    const fs::path file = kExperiments / "policies/ablations" / (std::string(a.name) + ".json");
+    const nlohmann::json policy = ReadJson(file);
+    EXPECT_EQ(policy.at("metadata").at("training_spec_hash"), train.hash) << a.name;
+    EXPECT_EQ(policy.at("metadata").at("iterations_done"), 60) << a.name;
+    EXPECT_EQ(policy.at("action_bounds").at("components").size(), a.components) << a.name;
+    EXPECT_EQ(policy.contains("interaction"), a.reads_z) << a.name;
+    const nlohmann::json fixed = ReadJson(kExperiments / "policies/ablations" / (std::string(a.name) + "_fixed.json"));
+    EXPECT_EQ(fixed.at("provenance").at("policy_sha256"), Sha256FileHex(file)) << a.name;
   }
 }
 
