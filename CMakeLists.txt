@@ -70,6 +70,9 @@ if(NOT TRACER_GIT_COMMIT)
 endif()
 
 set(TRACER_INSTALL_PLUGIN_DIR ${CMAKE_INSTALL_LIBDIR}/tracer/plugins)
+# Robot files shipped with tracer, found by name ("robot": "go2"; spec.h).
+set(TRACER_INSTALL_ROBOT_DIR ${CMAKE_INSTALL_DATADIR}/tracer/robots)
+install(DIRECTORY experiments/robots/ DESTINATION ${TRACER_INSTALL_ROBOT_DIR} FILES_MATCHING PATTERN "*.urdf")
 include(cmake/TracerPlugin.cmake)
 include(cmake/EmbedText.cmake)
 

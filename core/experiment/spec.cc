@@ -1,6 +1,7 @@
 #include "core/experiment/spec.h"
 
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <regex>
 #include <set>
@@ -20,7 +21,34 @@ namespace tracer {
 using nlohmann::json;
 namespace fs = std::filesystem;
 
+std::vector<fs::path> RobotSearchPath() {
+  std::vector<fs::path> path;
+  if (const char* env = std::getenv("TRACER_ROBOT_PATH")) {
+    std::stringstream ss(env);
+    std::string item;
+    while (std::getline(ss, item, ':'))
+      if (!item.empty()) path.emplace_back(item);
+  }
+  // As for plugins (PluginRegistry::DefaultSearchPath): an installed tracer
+  // uses its own robot files, never a source tree's.
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  const fs::path installed = exe.parent_path().parent_path() / TRACER_INSTALL_ROBOT_DIR;
+  if (!ec && fs::is_directory(installed, ec)) {
+    path.push_back(installed);
+    return path;
+  }
+  path.emplace_back(TRACER_SOURCE_ROBOT_DIR);
+  return path;
+}
+
 namespace {
+
+// "go2": a robot named, to be looked up in RobotSearchPath(); "robots/go2.urdf"
+// or "go2.urdf": a path relative to the spec.
+bool IsRobotName(const std::string& robot) {
+  return robot.find('/') == std::string::npos && !(robot.size() >= 5 && robot.substr(robot.size() - 5) == ".urdf");
+}
 
 const std::regex kNamePattern("[A-Za-z0-9][A-Za-z0-9_.-]*");
 
@@ -175,7 +203,7 @@ void SpecParser::Parse(const json& doc, ExperimentSpec& spec) {
   top.Visit({.name = "name", .description = "experiment name", .required = true}, spec.name, {});
   top.Visit({.name = "description", .description = "free text"}, spec.description, {});
   top.Visit({"seed", "", "experiment seed; every episode seed derives from it", 0, 9.0e15}, spec.seed);
-  top.Visit({.name = "robot", .description = "robot URDF, relative to the spec", .required = true}, robot, {});
+  top.Visit({.name = "robot", .description = "robot URDF, relative to the spec, or a robot name (go2, aliengo) found in the robot folders", .required = true}, robot, {});
   top.Visit({"repeats", "", "episodes per (condition, context)", 1, 1000}, spec.repeats);
   top.BeginGroup("task", "the point-goal task");
   spec.task.VisitParams(top);
@@ -199,8 +227,26 @@ void SpecParser::Parse(const json& doc, ExperimentSpec& spec) {
     Issue("/metrics/v_unsafe_mps", "a value above metrics.v_db_mps", FormatReal(spec.metrics.v_unsafe_mps));
 
   // Robot first: plugins are configured against it.
-  if (!robot.empty()) {
+  std::string robot_search;
+  if (!robot.empty() && IsRobotName(robot)) {
+    const std::vector<fs::path> folders = RobotSearchPath();
+    for (const fs::path& folder : folders) {
+      robot_search += (robot_search.empty() ? "" : ", ") + folder.string();
+      std::error_code ec;
+      if (spec.robot.empty() && fs::is_regular_file(folder / (robot + ".urdf"), ec)) spec.robot = folder / (robot + ".urdf");
+    }
+    if (spec.robot.empty()) {
+      Issue("/robot",
+            "a robot URDF path relative to the spec, or the name of a robot file (<name>.urdf) in " +
+                (robot_search.empty() ? std::string("no robot folder") : robot_search) +
+                " (TRACER_ROBOT_PATH, colon-separated, is searched first)",
+            "'" + robot + "'");
+      robot.clear();
+    }
+  } else if (!robot.empty()) {
     spec.robot = dir_ / robot;
+  }
+  if (!robot.empty()) {
     if (const std::string problem = InputFileProblem(spec.robot); !problem.empty()) {
       Issue("/robot", "a robot URDF: a regular file of at most " + std::to_string(kMaxInputFileBytes >> 20) + " MiB",
             "'" + robot + "' (" + spec.robot.string() + "): " + problem);

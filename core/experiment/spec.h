@@ -89,6 +89,15 @@ struct ExperimentSpec {
 void ApplyOverrides(nlohmann::json& doc, const std::vector<std::string>& overrides, const std::string& file,
                     std::vector<ValidationIssue>* issues);
 
+/// Where a spec's `robot` given as a bare name (no '/' and no ".urdf", e.g.
+/// "go2") is looked up as <name>.urdf, in order: the folders of
+/// TRACER_ROBOT_PATH (colon-separated); then the robot files installed with
+/// this tracer (<prefix>/share/tracer/robots, found from the running
+/// executable) or, for a tracer that is not installed (a build tree's), the
+/// source tree's experiments/robots. Any other `robot` is a path relative to
+/// the spec.
+std::vector<std::filesystem::path> RobotSearchPath();
+
 /// Reads, overrides and validates a spec, including every plugin's params
 /// (plugins are resolved and instantiated through `registry`, and configured
 /// with the robot model so that e.g. a broken policy file is found now).

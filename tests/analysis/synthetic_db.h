@@ -62,7 +62,7 @@ struct Episode {
   double completion_time_s = 10, roll = 0.01, pitch = 0.01, attitude = 0.014, slip = 0.1, energy = 100;
   double c_m = 0.3, c_s = 0.1, c_e = 0.2, c_posture = 0.05, c_traction = 0.1;
   double v_x = 0.3, omega_z = 0.0, h = 0.28;
-  std::optional<double> swing, period, duty;  ///< Θ's gait components; unset: a 3-D Strategy
+  std::optional<double> swing{}, period{}, duty{};  ///< Θ's gait components; unset: a 3-D Strategy
 };
 
 /// Writes `ep` with two decisions whose means are its costs and action.

@@ -51,6 +51,36 @@ TEST_F(SpecTest, LoadsValidSpecWithContextDefaultsMerged) {
   EXPECT_TRUE(fs::exists(spec.robot));
 }
 
+// "robot": "go2" names a shipped robot file: the build tree's tracer finds
+// it in the source tree's experiments/robots (an installed one in its
+// share/tracer/robots, tests/install), TRACER_ROBOT_PATH first.
+TEST_F(SpecTest, ARobotGivenByNameIsFoundInTheRobotFolders) {
+  const fs::path go2 = fs::path(TRACER_SOURCE_DIR) / "experiments/robots/go2.urdf";
+  const ExperimentSpec by_name = LoadSpec(kSpecs / "valid_minimal.json", {"robot=go2"}, registry_);
+  EXPECT_EQ(fs::canonical(by_name.robot), fs::canonical(go2));
+  const ExperimentSpec by_path = LoadSpec(kSpecs / "valid_minimal.json", {}, registry_);
+  ASSERT_EQ(by_name.input_files.front().pointer, "/robot");
+  EXPECT_EQ(by_name.input_files.front().sha256, by_path.input_files.front().sha256);
+
+  const std::vector<ValidationIssue> issues = IssuesOf(registry_, kSpecs / "valid_minimal.json", {"robot=go3"});
+  ASSERT_FALSE(issues.empty());
+  EXPECT_EQ(issues[0].pointer, "/robot");
+  EXPECT_EQ(issues[0].found, "'go3'");
+  EXPECT_NE(issues[0].expected.find("experiments/robots"), std::string::npos) << issues[0].expected;
+  EXPECT_NE(issues[0].expected.find("TRACER_ROBOT_PATH"), std::string::npos) << issues[0].expected;
+
+  // A folder on TRACER_ROBOT_PATH comes first.
+  const fs::path dir = fs::temp_directory_path() / ("tracer_robot_path_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  fs::copy_file(fs::path(TRACER_SOURCE_DIR) / "experiments/robots/aliengo.urdf", dir / "go2.urdf",
+                fs::copy_options::overwrite_existing);
+  ::setenv("TRACER_ROBOT_PATH", dir.string().c_str(), 1);
+  const ExperimentSpec first = LoadSpec(kSpecs / "valid_minimal.json", {"robot=go2"}, registry_);
+  ::unsetenv("TRACER_ROBOT_PATH");
+  EXPECT_EQ(first.robot, dir / "go2.urdf");
+  fs::remove_all(dir);
+}
+
 TEST_F(SpecTest, HashIsStableAndChangesWithOverrides) {
   const auto a = LoadSpec(kSpecs / "valid_minimal.json", {}, registry_).hash;
   const auto b = LoadSpec(kSpecs / "valid_minimal.json", {}, registry_).hash;

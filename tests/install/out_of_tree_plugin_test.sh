@@ -25,4 +25,11 @@ echo "$out" | grep -q '"name": "anchor"' || { echo "FAIL: installed plugins not 
 for name in anchor identity none history no_history constant explore policy joint_pd nmpc; do
   echo "$out" | grep -q "\"name\": \"$name\"" || { echo "FAIL: installed plugin $name not loaded"; exit 1; }
 done
-echo "out-of-tree plugin built against the installed package and loaded"
+# Robot files are installed and found by name by the installed tracer, from
+# a spec in a folder holding no robot file.
+test -f "$WORK/prefix/share/tracer/robots/go2.urdf" || { echo "FAIL: robot files not installed"; exit 1; }
+mkdir -p "$WORK/spec"
+sed 's#"robot": *"[^"]*"#"robot": "go2"#' "$SRC/tests/fixtures/specs/valid_minimal.json" > "$WORK/spec/by_name.json"
+grep -q '"robot": "go2"' "$WORK/spec/by_name.json" || { echo "FAIL: test spec not rewritten"; exit 1; }
+"$WORK/prefix/bin/tracer" validate "$WORK/spec/by_name.json" >/dev/null || { echo "FAIL: robot by name not found"; exit 1; }
+echo "out-of-tree plugin built against the installed package and loaded; robots found by name"
