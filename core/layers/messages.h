@@ -104,7 +104,7 @@ struct Observation {
   double roll_rad = 0.0;
   double pitch_rad = 0.0;
   double base_height_m = 0.0;                 ///< trunk height above the terrain under it
-  std::vector<double> height_scan_m;          ///< terrain heights relative to the base, see runner docs
+  std::vector<double> height_scan_m;          ///< terrain heights relative to the base: docs/writing_a_plugin.md
   StrategyAction previous_action;             ///< Θ_{t-1}
 };
 
