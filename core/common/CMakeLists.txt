@@ -7,6 +7,7 @@ add_library(tracer_core SHARED
   param_list.cc
   json_params.cc
   input_file.cc
+  search_path.cc
   ../layers/layer.cc
   ../layers/messages.cc)
 add_library(tracer::core ALIAS tracer_core)

@@ -10,6 +10,7 @@
 #include "core/common/error.h"
 #include "core/common/input_file.h"
 #include "core/common/param_list.h"
+#include "core/common/search_path.h"
 #include "core/common/sha256.h"
 #include "core/common/json_params.h"
 #include "core/model/robot_model.h"
@@ -22,23 +23,10 @@ using nlohmann::json;
 namespace fs = std::filesystem;
 
 std::vector<fs::path> RobotSearchPath() {
-  std::vector<fs::path> path;
-  if (const char* env = std::getenv("TRACER_ROBOT_PATH")) {
-    std::stringstream ss(env);
-    std::string item;
-    while (std::getline(ss, item, ':'))
-      if (!item.empty()) path.emplace_back(item);
-  }
+  std::vector<fs::path> path = PathsFromEnvironment("TRACER_ROBOT_PATH");
   // As for plugins (PluginRegistry::DefaultSearchPath): an installed tracer
   // uses its own robot files, never a source tree's.
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  const fs::path installed = exe.parent_path().parent_path() / TRACER_INSTALL_ROBOT_DIR;
-  if (!ec && fs::is_directory(installed, ec)) {
-    path.push_back(installed);
-    return path;
-  }
-  path.emplace_back(TRACER_SOURCE_ROBOT_DIR);
+  path.push_back(InstalledFolder(TRACER_INSTALL_ROBOT_DIR).value_or(fs::path(TRACER_SOURCE_ROBOT_DIR)));
   return path;
 }
 

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "core/common/error.h"
+#include "core/common/search_path.h"
 #include "core/common/sha256.h"
 #include "core/plugin/plugin_abi.h"
 
@@ -39,25 +40,16 @@ bool IsLayer(std::uint32_t v) { return v >= 1 && v <= 4; }
 }  // namespace
 
 std::vector<fs::path> PluginRegistry::DefaultSearchPath() {
-  std::vector<fs::path> path;
-  if (const char* env = std::getenv("TRACER_PLUGIN_PATH")) {
-    std::stringstream ss(env);
-    std::string item;
-    while (std::getline(ss, item, ':'))
-      if (!item.empty()) path.emplace_back(item);
-  }
+  std::vector<fs::path> path = PathsFromEnvironment("TRACER_PLUGIN_PATH");
   // Then the executable's own plugin folder, one of two: an installed tracer
   // (<prefix>/bin/tracer, found from the running executable so an installed
   // tree stays relocatable) uses <prefix>/lib/tracer/plugins; only a tracer
   // without one (the build tree's) uses the build folder. So an installed
   // tracer never picks up a source tree's build, and the two never both
   // offer the same plugin.
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
 #ifdef TRACER_INSTALL_PLUGIN_DIR
-  const fs::path installed = exe.parent_path().parent_path() / TRACER_INSTALL_PLUGIN_DIR;
-  if (!ec && fs::is_directory(installed, ec)) {
-    path.push_back(installed);
+  if (const std::optional<fs::path> installed = InstalledFolder(TRACER_INSTALL_PLUGIN_DIR)) {
+    path.push_back(*installed);
     return path;
   }
 #endif
