@@ -22,6 +22,14 @@ if [ "${TRACER_NO_BUILD:-0}" != 1 ]; then
   cmake --build "$BUILD_DIR" -j "$JOBS"
 fi
 
+# The --set overrides that run a sweep of the five Table I conditions with
+# another policy: condition 0 (fixed) takes the Fixed command $2, conditions
+# 1-4 (the anchors) the policy $1. Sets the array SET_FILES.
+policy_overrides() {
+  SET_FILES=(--set "conditions.0.strategy.params.file=$2")
+  for I in 1 2 3 4; do SET_FILES+=(--set "conditions.$I.strategy.params.file=$1"); done
+}
+
 case "${1:-main}" in
   build) ;;
   test)
@@ -76,8 +84,7 @@ case "${1:-main}" in
       POLICY=$(pwd)/experiments/policies/ablations/go2_hetero_$NAME
       DB=results/hetero_test_$NAME.sqlite
       rm -f "$DB" "$DB-wal" "$DB-shm"
-      SET_FILES=(--set "conditions.0.strategy.params.file=${POLICY}_fixed.json")
-      for I in 1 2 3 4; do SET_FILES+=(--set "conditions.$I.strategy.params.file=$POLICY.json"); done
+      policy_overrides "$POLICY.json" "${POLICY}_fixed.json"
       rc=0
       "$BUILD_DIR/bin/tracer" run experiments/hetero/test.json "${SET_FILES[@]}" --db "$DB" -q || rc=$?
       [ "$rc" -le 1 ] || exit "$rc"
@@ -146,8 +153,7 @@ case "${1:-main}" in
           --db "results/strategy/fixed_${VARIANT}_it$N.sqlite" -j "$JOBS"
         DB=results/strategy/validation_${VARIANT}_it$N.sqlite
         rm -f "$DB" "$DB-wal" "$DB-shm"
-        SET_FILES=(--set "conditions.0.strategy.params.file=$(pwd)/${CAND}_fixed.json")
-        for I in 1 2 3 4; do SET_FILES+=(--set "conditions.$I.strategy.params.file=$(pwd)/$CAND.json"); done
+        policy_overrides "$(pwd)/$CAND.json" "$(pwd)/${CAND}_fixed.json"
         rc=0
         "$TRACER" run experiments/hetero/validation.json "${SET_FILES[@]}" --db "$DB" -q -j "$JOBS" || rc=$?
         [ "$rc" -le 1 ] || exit "$rc"

@@ -215,18 +215,20 @@ void SpecParser::Parse(const json& doc, ExperimentSpec& spec) {
     Issue("/metrics/v_unsafe_mps", "a value above metrics.v_db_mps", FormatReal(spec.metrics.v_unsafe_mps));
 
   // Robot first: plugins are configured against it.
-  std::string robot_search;
   if (!robot.empty() && IsRobotName(robot)) {
     const std::vector<fs::path> folders = RobotSearchPath();
     for (const fs::path& folder : folders) {
-      robot_search += (robot_search.empty() ? "" : ", ") + folder.string();
       std::error_code ec;
-      if (spec.robot.empty() && fs::is_regular_file(folder / (robot + ".urdf"), ec)) spec.robot = folder / (robot + ".urdf");
+      if (fs::is_regular_file(folder / (robot + ".urdf"), ec)) {
+        spec.robot = folder / (robot + ".urdf");
+        break;
+      }
     }
     if (spec.robot.empty()) {
+      std::string searched;
+      for (const fs::path& folder : folders) searched += (searched.empty() ? "" : ", ") + folder.string();
       Issue("/robot",
-            "a robot URDF path relative to the spec, or the name of a robot file (<name>.urdf) in " +
-                (robot_search.empty() ? std::string("no robot folder") : robot_search) +
+            "a robot URDF path relative to the spec, or the name of a robot file (<name>.urdf) in " + searched +
                 " (TRACER_ROBOT_PATH, colon-separated, is searched first)",
             "'" + robot + "'");
       robot.clear();

@@ -55,17 +55,17 @@ WalkResult RunWalk(const RobotModel& model, const TerrainContext& context, const
   double sum_vx = 0.0, sum_wz = 0.0, sum_h = 0.0;
   long n_avg = 0;
   const long steps = std::lround(options.duration_s / options.dt_sim_s);
+  std::array<bool, 4> was_established{};  // per foot, after the previous step
   const Clock::time_point t0 = Clock::now();
   for (long i = 0; i < steps; ++i) {
     const RobotState x = world.State();
-    const std::array<FootSensing, 4> before = world.Feet();
     world.Step(controller.Control(x, options.command));
     ++r.steps;
-    for (int leg = 0; leg < 4; ++leg) {
-      const FootSensing& foot = world.Feet()[static_cast<std::size_t>(leg)];
-      if (foot.established && !before[static_cast<std::size_t>(leg)].established)
-        r.touchdowns_s[static_cast<std::size_t>(leg)].push_back(world.time_s());
-      r.contact_steps[static_cast<std::size_t>(leg)] += foot.contact ? 1 : 0;
+    for (std::size_t leg = 0; leg < 4; ++leg) {
+      const FootSensing& foot = world.Feet()[leg];
+      if (foot.established && !was_established[leg]) r.touchdowns_s[leg].push_back(world.time_s());
+      was_established[leg] = foot.established;
+      r.contact_steps[leg] += foot.contact ? 1 : 0;
     }
     const RobotState xt = world.TrueState();
     const Eigen::Vector3d rpy = RollPitchYaw(xt.q_WB);
