@@ -5,6 +5,7 @@
 #   ./run.sh build  install deps and build only
 #   ./run.sh hetero the heterogeneous benchmark (docs/heterogeneous.md)
 #   ./run.sh interaction  data, fit and held-out evaluation of the Interaction layer
+#   ./run.sh calibration  sweeps, regret model and held-out study of the calibrated Objective
 #   ./run.sh strategy     train the heterogeneous policy's candidates and its
 #                         ablations from scratch, evaluate every stage on
 #                         validation (≈ 1.5 h on two cores)
@@ -91,6 +92,32 @@ case "${1:-main}" in
       echo "== ablation $NAME on the test split"
       "$BUILD_DIR/bin/tracer" report table1 --db "$DB"
       "$BUILD_DIR/bin/tracer" report strategy --db "$DB"
+    done ;;
+  calibration)
+    # The Objective calibration (docs/calibration.md): the calibration
+    # sweeps of the training, validation and test splits (25 candidate β
+    # each), the regret model fitted on training and chosen on validation
+    # (rewrites experiments/calibration/models/go2_regret.json with the same
+    # numbers; only provenance hashes change), then the study on validation
+    # and once on test, each reported against its split's oracle, with the
+    # diagnosis of every lost preference. ≈ 13 min on two cores.
+    for NAME in train validation test; do
+      DB=results/calibration/sweep_$NAME.sqlite
+      mkdir -p results/calibration
+      rm -f "$DB" "$DB-wal" "$DB-shm"
+      "$BUILD_DIR/bin/tracer" run "experiments/calibration/sweep_$NAME.json" --db "$DB" -q
+    done
+    "$BUILD_DIR/bin/tracer" fit objective experiments/calibration/fit.json
+    for NAME in validation test; do
+      SPEC=experiments/calibration.json
+      [ "$NAME" = validation ] && SPEC=experiments/calibration/validation.json
+      DB=results/calibration_$NAME.sqlite
+      rm -f "$DB" "$DB-wal" "$DB-shm"
+      "$BUILD_DIR/bin/tracer" run "$SPEC" --db "$DB" -q
+      echo "== calibration study on the $NAME split"
+      "$BUILD_DIR/bin/tracer" report calibration --db "$DB" --oracle "results/calibration/sweep_$NAME.sqlite"
+      "$BUILD_DIR/bin/tracer" report diagnose --db "$DB"
+      "$BUILD_DIR/bin/tracer" report all --db "$DB" --out "results/report_calibration_$NAME"
     done ;;
   interaction)
     # The Interaction layer (docs/interaction.md): collect the training and

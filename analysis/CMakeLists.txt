@@ -16,11 +16,11 @@ target_include_directories(tracer_svg PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(tracer_svg PRIVATE tracer_core fmt::fmt)
 
 add_library(tracer_analysis STATIC
-  rows.cc text.cc experiment.cc cells.cc compare.cc stats.cc table1.cc pca.cc context_spec.cc capability.cc interaction.cc strategy.cc
+  rows.cc text.cc experiment.cc cells.cc compare.cc stats.cc table1.cc pca.cc context_spec.cc capability.cc interaction.cc strategy.cc diagnose.cc calibration.cc
   figure_kit.cc fig_table1.cc fig_pca.cc fig_costs.cc fig_trajectory.cc fig_capability.cc figures.cc
   html_kit.cc report_data.cc report_html.cc report_sections.cc report.cc commands.cc)
 add_library(tracer::analysis ALIAS tracer_analysis)
 target_include_directories(tracer_analysis PUBLIC ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(tracer_analysis PUBLIC tracer_core tracer_store tracer_model
-  nlohmann_json::nlohmann_json tracer_svg PRIVATE tracer_experiment tracer_learning fmt::fmt)
+  nlohmann_json::nlohmann_json tracer_svg PRIVATE tracer_experiment tracer_learning tracer_calibration_fit fmt::fmt)
 add_subdirectory(replay)

@@ -1,6 +1,9 @@
 #include "analysis/commands.h"
 
+#include "analysis/calibration.h"
 #include "analysis/capability.h"
+#include "analysis/diagnose.h"
+#include "analysis/html_kit.h"
 #include "analysis/interaction.h"
 #include "analysis/pca.h"
 #include "analysis/report.h"
@@ -59,6 +62,26 @@ ReportText StrategyReportText(ResultStore& store, const ExperimentSelector& sele
   const StrategyAuthority s = ComputeStrategyAuthority(store, LoadStudy(store, SelectExperiment(store, selector)));
   if (format == "json") return {"strategy.json", RenderStrategyJson(s) + "\n"};
   return {"strategy.md", RenderStrategyMarkdown(s)};
+}
+
+ReportText DiagnoseReportText(ResultStore& store, const ExperimentSelector& selector, const std::string& format,
+                              const std::string& database_label) {
+  const Diagnosis d = ComputeDiagnosis(store, LoadStudy(store, SelectExperiment(store, selector)));
+  if (format == "json") return {"diagnose.json", RenderDiagnosisJson(d) + "\n"};
+  if (format == "html") {
+    std::string o = html::PageStart("TRACER diagnosis: " + d.experiment.name);
+    html::DiagnoseSection(o, d);
+    return {"diagnose.html", o + html::PageEnd(d.experiment.tracer_version, database_label)};
+  }
+  return {"diagnose.md", RenderDiagnosisMarkdown(d)};
+}
+
+ReportText CalibrationReportText(ResultStore& store, const ExperimentSelector& selector,
+                                 const std::filesystem::path& oracle_db, const std::string& format) {
+  const CalibrationReport r =
+      ComputeCalibrationReport(store, LoadStudy(store, SelectExperiment(store, selector)), oracle_db);
+  if (format == "json") return {"calibration.json", RenderCalibrationJson(r) + "\n"};
+  return {"calibration.md", RenderCalibrationMarkdown(r)};
 }
 
 WrittenReport WriteFullReport(ResultStore& store, const ExperimentSelector& selector,

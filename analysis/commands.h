@@ -45,6 +45,16 @@ ReportText InteractionReportText(ResultStore& store, const ExperimentSelector& s
 /// the components' use per condition; format md | json.
 ReportText StrategyReportText(ResultStore& store, const ExperimentSelector& selector, const std::string& format);
 
+/// `tracer report diagnose`: where each lost preference belongs; format md |
+/// json | html.
+ReportText DiagnoseReportText(ResultStore& store, const ExperimentSelector& selector, const std::string& format,
+                              const std::string& database_label);
+
+/// `tracer report calibration`: outcomes against Balanced and regret against
+/// the oracle of the calibration sweep in `oracle_db`; format md | json.
+ReportText CalibrationReportText(ResultStore& store, const ExperimentSelector& selector,
+                                 const std::filesystem::path& oracle_db, const std::string& format);
+
 /// `tracer report all`: writes the page and every file behind it into
 /// `out_dir` (empty: DefaultReportDir of the experiment's name).
 struct WrittenReport {

@@ -1,19 +1,14 @@
 #pragma once
-// A context as stored (context.spec_json: the effective JSON it was run
-// with) read back through the same parameter visitor that parsed the spec,
-// and the terrain family and difficulty a capability sweep varies.
+// The terrain family and difficulty a capability sweep varies, of a context
+// as stored (ParseStoredContext, core/model/stored_context.h).
 
 #include <limits>
 #include <string>
 
+#include "core/model/stored_context.h"  // ParseStoredContext
 #include "core/model/terrain.h"
 
 namespace tracer::analysis {
-
-/// Parses `spec_json` into `ctx` with TerrainContext::VisitParams (defaults
-/// filled in as when the spec was read). Returns "" on success, else why it
-/// could not (not JSON, a parameter out of range, an unknown key).
-std::string ParseStoredContext(const std::string& name, const std::string& spec_json, TerrainContext& ctx);
 
 /// Which difficulty a context sets, for sweeps that vary one difficulty per
 /// family. The rule (docs/analysis.md):

@@ -38,5 +38,7 @@ void CapabilitySection(std::string& out, const CapabilityReport& r, const Figure
 void InteractionSection(std::string& out, const InteractionReport& r);
 /// PCA over every commanded component of Θ and each component's use.
 void StrategySection(std::string& out, const StrategyAuthority& s);
+/// Where a preference is lost: each lost outcome's interface and evidence.
+void DiagnoseSection(std::string& out, const Diagnosis& d);
 
 }  // namespace tracer::analysis::html

@@ -67,6 +67,10 @@ std::vector<std::filesystem::path> WriteReport(const ReportData& data, const std
     put("strategy.md", RenderStrategyMarkdown(*data.strategy));
     put("strategy.json", RenderStrategyJson(*data.strategy) + "\n");
   }
+  if (data.diagnosis) {
+    put("diagnose.md", RenderDiagnosisMarkdown(*data.diagnosis));
+    put("diagnose.json", RenderDiagnosisJson(*data.diagnosis) + "\n");
+  }
   for (const Figure& f : figs) put(f.file, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n" + f.svg);
   return written;
 }

@@ -18,6 +18,7 @@
 #include "analysis/capability.h"
 #include "analysis/interaction.h"
 #include "analysis/compare.h"
+#include "analysis/diagnose.h"
 #include "analysis/pca.h"
 #include "analysis/strategy.h"
 #include "analysis/table1.h"
@@ -66,6 +67,9 @@ struct ReportData {
   std::optional<InteractionReport> interaction;
   /// When the anchors' Strategy commands gait components (analysis/strategy.h).
   std::optional<StrategyAuthority> strategy;
+  /// Where a preference is lost, when a `balanced` condition and a condition
+  /// with another preference exist (analysis/diagnose.h).
+  std::optional<Diagnosis> diagnosis;
   std::vector<std::string> conditions;   ///< every condition, in spec order
   std::map<std::string, std::vector<Trajectory>> trajectories;  ///< by context
   std::map<std::string, TerrainContext> context_specs;          ///< by context, parsed from context.spec_json

@@ -112,6 +112,11 @@ ReportData LoadReportData(ResultStore& store, const ExperimentSelector& selector
   } catch (const InputError&) {
     // No anchor condition completed an episode: nothing to analyse.
   }
+  try {
+    d.diagnosis = ComputeDiagnosis(store, study);
+  } catch (const InputError&) {
+    // No Balanced reference or nothing but Balanced: nothing to attribute.
+  }
   LoadTrajectories(store, d);
   LoadTerrains(study, d);
   LoadTask(store, d);

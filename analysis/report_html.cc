@@ -74,6 +74,7 @@ void HeaderSection(std::string& o, const ReportData& d, const std::string& datab
        "<a href=\"#pca\">PCA</a><a href=\"#costs\">Per-context values</a><a href=\"#capability\">Capability</a>" +
        std::string(d.interaction ? "<a href=\"#interaction\">Interaction</a>" : "") +
        std::string(d.strategy ? " <a href=\"#strategy\">Strategy authority</a>" : "") +
+       std::string(d.diagnosis ? "<a href=\"#diagnose\">Where a preference is lost</a>" : "") +
        "<a href=\"#trajectories\">Trajectories</a><a href=\"#reproduce\">Reproduce</a></nav>\n</header>\n";
   if (!d.table1.missing.empty()) {
     o += "<p class=\"note\">Cells without a completed episode (left out of every count):";
@@ -244,6 +245,7 @@ std::string RenderReportHtml(const ReportData& d, const std::vector<Figure>& fig
   html::CapabilitySection(o, d.capability, FindFigure(figs, "fig-capability"));
   if (d.interaction) html::InteractionSection(o, *d.interaction);
   if (d.strategy) html::StrategySection(o, *d.strategy);
+  if (d.diagnosis) html::DiagnoseSection(o, *d.diagnosis);
   html::TrajectoriesSection(o, figs);
   ReproduceSection(o, d, database_label);
   return o + html::PageEnd(d.meta.tracer_version, database_label);

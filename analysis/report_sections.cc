@@ -193,6 +193,30 @@ void StrategySection(std::string& o, const StrategyAuthority& s) {
   o += "</table>\n</section>\n";
 }
 
+void DiagnoseSection(std::string& o, const Diagnosis& d) {
+  o += "<section id=\"diagnose\">\n<h2>Where a preference is lost (paper V-D)</h2>\n";
+  o += fmt::format("<p>{} (context, condition) pairs examined against Balanced: the outcome followed the "
+                   "condition's preference τ in {}, was lost in {}. Each lost one is attributed to the first "
+                   "interface whose rule holds (<code>docs/analysis.md</code>, “Where a preference is lost”).</p>\n",
+                   d.examined, d.preserved, d.entries.size());
+  if (d.entries.empty()) {
+    o += "</section>\n";
+    return;
+  }
+  o += "<table><tr><th>context</th><th>condition</th><th>interface</th><th>Ω<sub>τ</sub></th><th>Θ shift</th>"
+       "<th>at bound</th><th>tracking error (m/s)</th><th>response error</th><th>NMPC failures</th><th>reason</th></tr>\n";
+  for (const DiagnosisEntry& e : d.entries) {
+    const DiagnosisEvidence& v = e.evidence;
+    o += fmt::format("<tr><td>{}</td><td>{}</td><td><b>{}</b></td><td>{:.3f}</td><td>{:.3f}</td><td>{:.0f} %</td>"
+                     "<td>{:.3f}</td><td>{}</td><td>{:.1f} %</td><td>{}</td></tr>\n",
+                     Escape(e.context), Escape(e.objective), Escape(e.interface), v.omega, v.theta_shift,
+                     100 * v.at_bound_share, v.tracking_error_mps,
+                     v.response_error ? fmt::format("{:.3f}", *v.response_error) : std::string("—"),
+                     100 * v.solver_failure_share, Escape(e.reason));
+  }
+  o += "</table>\n</section>\n";
+}
+
 void InteractionSection(std::string& o, const InteractionReport& r) {
   auto num = [](double v, int d) { return std::isfinite(v) ? fmt::format("{:.{}f}", v, d) : std::string("—"); };
   o += "<section id=\"interaction\">\n<h2>Interaction: how well the response is predicted</h2>\n";

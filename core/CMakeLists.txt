@@ -5,9 +5,10 @@
 #   tracer_sim    -> tracer_model         (the only Bullet code)
 #   tracer_store  -> tracer_core          (the only sqlite3.h code)
 #   tracer_interaction -> tracer_core     (Interaction model; its fitting -> tracer_store)
+#   tracer_calibration -> tracer_model    (regret model of the Objective; its fitting -> tracer_store)
 #   tracer_experiment -> all of the above (specs, episode loop, runner)
 #   tracer (CLI)  -> tracer_experiment, tracer_analysis
-foreach(dir common model plugin sim trial store interaction experiment learning submit)
+foreach(dir common model plugin sim trial store interaction calibration experiment learning submit)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -1,8 +1,10 @@
-// `tracer fit interaction FIT_SPEC`: the Interaction model from stored
-// sweeps, chosen on validation (core/interaction/fit.h).
+// `tracer fit interaction|objective FIT_SPEC`: the Interaction model and the
+// calibrated Objective's regret model from stored sweeps, each chosen on
+// validation (core/interaction/fit.h, core/calibration/fit.h).
 #include <fmt/core.h>
 
 #include "core/cli/commands.h"
+#include "core/calibration/fit.h"
 #include "core/common/error.h"
 #include "core/interaction/fit.h"
 
@@ -25,6 +27,29 @@ void AddFitCommand(CLI::App& app, Action& action) {
                    c.ridge_lambda, e.history, e.no_history, i == s.chosen ? "  <- chosen" : "");
       }
       fmt::print("{} training decisions; wrote {}\n", s.train_rows, s.output.string());
+      return 0;
+    };
+  });
+
+  auto* obj = fit->add_subcommand("objective", "The calibrated Objective's regret model, chosen on validation");
+  auto obj_file = std::make_shared<std::string>();
+  obj->add_option("FIT_SPEC", *obj_file, "Fit spec (JSON): train_db, validation_db, output, preferences, candidates")
+      ->required();
+  obj->callback([&action, obj_file] {
+    action = [obj_file]() -> int {
+      const calibration::ObjectiveFitSummary s = calibration::FitObjective(calibration::LoadObjectiveFitSpec(*obj_file));
+      fmt::print("mean regret on validation ({} contexts x {} candidates of beta):\n", s.validation_contexts,
+                 s.n_candidates);
+      auto row = [](const calibration::MethodRegret& r, const char* mark) {
+        fmt::print("  {:<32} {:>8.4f}  [", r.method, r.mean);
+        for (double x : r.per_preference) fmt::print(" {:.4f}", x);
+        fmt::print(" ]{}\n", mark);
+      };
+      for (std::size_t i = 0; i < s.validation.size(); ++i) row(s.validation[i].second, i == s.chosen ? "  <- chosen" : "");
+      row(s.anchor, "");
+      row(s.direct, "");
+      row(s.oracle, "");
+      fmt::print("{} training contexts; wrote {}\n", s.train_contexts, s.output.string());
       return 0;
     };
   });

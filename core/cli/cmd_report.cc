@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 
 #include "analysis/commands.h"
 #include "core/cli/commands.h"
@@ -50,44 +51,60 @@ std::unique_ptr<ResultStore> Open(const ReportArgs& a) {
   return ResultStore::Open(a.db, ResultStore::Access::kReadOnly);
 }
 
+// A report subcommand of the usual shape: the experiment selector, --format
+// and --out, and a library call that returns the text.
+using ReportFn = std::function<analysis::ReportText(ResultStore&, const ReportArgs&)>;
+CLI::App* AddReport(CLI::App* report, Action& action, const char* name, const char* description,
+                    const std::vector<std::string>& formats, const std::shared_ptr<ReportArgs>& a, ReportFn fn) {
+  auto* cmd = report->add_subcommand(name, description);
+  AddSelector(cmd, a);
+  AddFormat(cmd, a, formats);
+  cmd->callback([&action, a, fn] {
+    action = [a, fn]() -> int {
+      Emit(*a, fn(*Open(*a), *a));
+      return 0;
+    };
+  });
+  return cmd;
+}
+
 }  // namespace
 
 void AddReportCommand(CLI::App& app, Action& action) {
   auto* report = app.add_subcommand("report", "Regenerate the paper's analysis from a result database");
   report->require_subcommand(1);
+  auto args = [] { return std::make_shared<ReportArgs>(); };
 
-  auto* t1 = report->add_subcommand("table1", "Table I: interface-level comparison, sign tests, per-context values");
-  auto a = std::make_shared<ReportArgs>();
-  AddSelector(t1, a);
-  AddFormat(t1, a, {"md", "html", "csv", "json"});
-  t1->callback([&action, a] {
-    action = [a]() -> int {
-      Emit(*a, analysis::Table1Report(*Open(*a), a->selector, a->format, a->db));
-      return 0;
-    };
-  });
-
-  auto* pca = report->add_subcommand("pca", "PCA of mean normalised actions and objective-direction cosines");
-  auto b = std::make_shared<ReportArgs>();
-  AddSelector(pca, b);
-  AddFormat(pca, b, {"md", "json"});
-  pca->callback([&action, b] {
-    action = [b]() -> int {
-      Emit(*b, analysis::PcaReportText(*Open(*b), b->selector, b->format));
-      return 0;
-    };
-  });
-
-  auto* st = report->add_subcommand("strategy", "PCA over every commanded component of Theta, and each one's use");
-  auto g = std::make_shared<ReportArgs>();
-  AddSelector(st, g);
-  AddFormat(st, g, {"md", "json"});
-  st->callback([&action, g] {
-    action = [g]() -> int {
-      Emit(*g, analysis::StrategyReportText(*Open(*g), g->selector, g->format));
-      return 0;
-    };
-  });
+  AddReport(report, action, "table1", "Table I: interface-level comparison, sign tests, per-context values",
+            {"md", "html", "csv", "json"}, args(), [](ResultStore& s, const ReportArgs& a) {
+              return analysis::Table1Report(s, a.selector, a.format, a.db);
+            });
+  AddReport(report, action, "pca", "PCA of mean normalised actions and objective-direction cosines", {"md", "json"},
+            args(), [](ResultStore& s, const ReportArgs& a) { return analysis::PcaReportText(s, a.selector, a.format); });
+  AddReport(report, action, "strategy", "PCA over every commanded component of Theta, and each one's use",
+            {"md", "json"}, args(),
+            [](ResultStore& s, const ReportArgs& a) { return analysis::StrategyReportText(s, a.selector, a.format); });
+  AddReport(report, action, "diagnose",
+            "Where each lost preference belongs: objective, interaction, strategy or execution, with the evidence",
+            {"md", "json", "html"}, args(), [](ResultStore& s, const ReportArgs& a) {
+              return analysis::DiagnoseReportText(s, a.selector, a.format, a.db);
+            });
+  auto oracle = std::make_shared<std::string>();
+  AddReport(report, action, "calibration",
+            "Outcomes against Balanced and regret against a calibration sweep's per-context oracle", {"md", "json"},
+            args(), [oracle](ResultStore& s, const ReportArgs& a) {
+              return analysis::CalibrationReportText(s, a.selector, *oracle, a.format);
+            })
+      ->add_option("--oracle", *oracle, "The calibration sweep over the same contexts (tracer run of its spec)")
+      ->required();
+  AddReport(report, action, "capability", "Success rate and C̄ against each terrain family's difficulty, per condition",
+            {"md", "json", "html", "svg"}, args(), [](ResultStore& s, const ReportArgs& a) {
+              return analysis::CapabilityReportText(s, a.selector, a.format, a.db);
+            });
+  AddReport(report, action, "interaction",
+            "Response-prediction error per condition and context, around patch boundaries, probe of z",
+            {"md", "json", "svg"}, args(),
+            [](ResultStore& s, const ReportArgs& a) { return analysis::InteractionReportText(s, a.selector, a.format); });
 
   auto* cmp = report->add_subcommand(
       "compare", "Any conditions against a reference: better/worse/ties, excluded contexts, exact sign test");
@@ -106,30 +123,6 @@ void AddReportCommand(CLI::App& app, Action& action) {
   cmp->callback([&action, e, request] {
     action = [e, request]() -> int {
       Emit(*e, analysis::CompareReportText(*Open(*e), e->selector, *request, e->format));
-      return 0;
-    };
-  });
-
-  auto* cap = report->add_subcommand(
-      "capability", "Success rate and C̄ against each terrain family's difficulty, per condition");
-  auto f = std::make_shared<ReportArgs>();
-  AddSelector(cap, f);
-  AddFormat(cap, f, {"md", "json", "html", "svg"});
-  cap->callback([&action, f] {
-    action = [f]() -> int {
-      Emit(*f, analysis::CapabilityReportText(*Open(*f), f->selector, f->format, f->db));
-      return 0;
-    };
-  });
-
-  auto* inter = report->add_subcommand(
-      "interaction", "Response-prediction error per condition and context, around patch boundaries, probe of z");
-  auto in = std::make_shared<ReportArgs>();
-  AddSelector(inter, in);
-  AddFormat(inter, in, {"md", "json", "svg"});
-  inter->callback([&action, in] {
-    action = [in]() -> int {
-      Emit(*in, analysis::InteractionReportText(*Open(*in), in->selector, in->format));
       return 0;
     };
   });

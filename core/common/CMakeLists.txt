@@ -6,6 +6,7 @@ add_library(tracer_core SHARED
   sha256.cc
   param_list.cc
   json_params.cc
+  json_file.cc
   input_file.cc
   search_path.cc
   ../layers/layer.cc

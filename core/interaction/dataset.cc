@@ -9,23 +9,10 @@
 
 #include "core/common/error.h"
 #include "core/store/result_store.h"
+#include "core/store/sql_value.h"
 #include "core/trial/records.h"
 
 namespace tracer {
-
-namespace {
-
-double Real(const SqlValue& v) {
-  if (const double* d = std::get_if<double>(&v)) return *d;
-  if (const std::int64_t* i = std::get_if<std::int64_t>(&v)) return static_cast<double>(*i);
-  return std::numeric_limits<double>::quiet_NaN();
-}
-std::string Text(const SqlValue& v) {
-  const std::string* s = std::get_if<std::string>(&v);
-  return s ? *s : std::string();
-}
-
-}  // namespace
 
 std::size_t ResponseDataset::rows() const {
   std::size_t n = 0;
@@ -52,15 +39,15 @@ ResponseDataset LoadResponseDataset(const std::filesystem::path& db, const std::
       "SELECT experiment_id, name, coalesce(identity_hash, spec_hash) FROM experiment ORDER BY experiment_id");
   std::vector<std::vector<SqlValue>> picked;
   for (const auto& row : experiments.rows)
-    if (experiment.empty() || Text(row[1]) == experiment) picked.push_back(row);
+    if (experiment.empty() || SqlText(row[1]) == experiment) picked.push_back(row);
   if (picked.size() != 1)
     throw InputError(db.string() + ": expected exactly one experiment" +
                      (experiment.empty() ? std::string() : " named '" + experiment + "'") + ", found " +
                      std::to_string(picked.size()));
   ResponseDataset data;
   data.db = db;
-  data.experiment = Text(picked[0][1]);
-  data.identity_hash = Text(picked[0][2]);
+  data.experiment = SqlText(picked[0][1]);
+  data.identity_hash = SqlText(picked[0][2]);
   // Decisions with their response and observation, episode by episode.
   const QueryResult rows = store->Query(
       "SELECT d.episode_id, d.step, c.name, d.v_x_mps, d.omega_z_radps, d.body_height_m, d.swing_height_m, "
@@ -74,18 +61,18 @@ ResponseDataset LoadResponseDataset(const std::filesystem::path& db, const std::
     ResponseSampleRow r;
     r.episode_id = std::get<std::int64_t>(v[0]);
     r.step = static_cast<int>(std::get<std::int64_t>(v[1]));
-    r.context = Text(v[2]);
-    r.theta.v_x_mps = Real(v[3]);
-    r.theta.omega_z_radps = Real(v[4]);
-    r.theta.body_height_m = Real(v[5]);
-    if (!std::holds_alternative<std::monostate>(v[6])) r.theta.swing_height_m = Real(v[6]);
-    if (!std::holds_alternative<std::monostate>(v[7])) r.theta.gait_period_s = Real(v[7]);
-    if (!std::holds_alternative<std::monostate>(v[8])) r.theta.duty_factor = Real(v[8]);
-    for (int c = 0; c < Response::kSize; ++c) r.response.values[c] = Real(v[9 + c]);
+    r.context = SqlText(v[2]);
+    r.theta.v_x_mps = SqlReal(v[3]);
+    r.theta.omega_z_radps = SqlReal(v[4]);
+    r.theta.body_height_m = SqlReal(v[5]);
+    if (!std::holds_alternative<std::monostate>(v[6])) r.theta.swing_height_m = SqlReal(v[6]);
+    if (!std::holds_alternative<std::monostate>(v[7])) r.theta.gait_period_s = SqlReal(v[7]);
+    if (!std::holds_alternative<std::monostate>(v[8])) r.theta.duty_factor = SqlReal(v[8]);
+    for (int c = 0; c < Response::kSize; ++c) r.response.values[c] = SqlReal(v[9 + c]);
     const std::string where = db.string() + ": decision_response episode " + std::to_string(r.episode_id) +
                               " step " + std::to_string(r.step) + ": o_json";
-    r.observation = ObservationFromJson(Text(v[15]), where);
-    for (const auto& z : nlohmann::json::parse(Text(v[16]), nullptr, false))
+    r.observation = ObservationFromJson(SqlText(v[15]), where);
+    for (const auto& z : nlohmann::json::parse(SqlText(v[16]), nullptr, false))
       if (z.is_number()) r.stored_z.push_back(z.get<double>());
     auto [it, inserted] = index.try_emplace(r.episode_id, data.episodes.size());
     if (inserted) data.episodes.emplace_back();

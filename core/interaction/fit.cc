@@ -10,8 +10,7 @@
 
 #include "core/common/check.h"
 #include "core/common/error.h"
-#include "core/common/sha256.h"
-#include "core/interaction/json_file.h"
+#include "core/common/json_file.h"
 
 namespace tracer {
 
@@ -83,7 +82,7 @@ Eigen::MatrixXd ZTheta(const Eigen::MatrixXd& z, const Eigen::MatrixXd& theta) {
   return out;
 }
 
-using interaction_io::Bad;
+using json_io::Bad;
 
 }  // namespace
 
@@ -157,29 +156,15 @@ ResponseErrors EvaluateResponseModel(const ResponseModel& model, const ResponseD
 
 InteractionFitSpec LoadInteractionFitSpec(const std::filesystem::path& path) {
   const std::string file = path.string();
-  const std::string text = interaction_io::ReadText(path, "the fit spec");
-  const json j = json::parse(text, nullptr, false);
-  if (j.is_discarded() || !j.is_object()) throw InputError(file + ": expected a JSON object (an interaction fit spec)");
+  const json_io::FitSpecHeader h = json_io::ReadFitSpecHeader(path, "an interaction fit spec", {"seed", "candidates"});
+  const json& j = h.json;
   InteractionFitSpec s;
   s.file = path;
-  s.sha256 = Sha256Hex(text);
-  for (const auto& [key, value] : j.items())
-    if (key != "name" && key != "description" && key != "train_db" && key != "validation_db" && key != "output" &&
-        key != "seed" && key != "candidates")
-      Bad(file, "/" + key, "one of name, description, train_db, validation_db, output, seed, candidates",
-          json("unknown key '" + key + "'"));
-  const std::filesystem::path dir = path.parent_path();
-  auto path_of = [&](const char* key) {
-    if (!j.contains(key) || !j[key].is_string() || j[key].get<std::string>().empty())
-      Bad(file, std::string("/") + key, "a path (relative to the spec)", j.value(key, json()));
-    const std::filesystem::path p = j[key].get<std::string>();
-    return p.is_absolute() ? p : dir / p;
-  };
-  if (!j.contains("name") || !j["name"].is_string()) Bad(file, "/name", "a string", j.value("name", json()));
-  s.name = j["name"].get<std::string>();
-  s.train_db = path_of("train_db");
-  s.validation_db = path_of("validation_db");
-  s.output = path_of("output");
+  s.sha256 = h.sha256;
+  s.name = h.name;
+  s.train_db = h.train_db;
+  s.validation_db = h.validation_db;
+  s.output = h.output;
   if (j.contains("seed")) {
     if (!j["seed"].is_number_integer()) Bad(file, "/seed", "an integer", j["seed"]);
     s.seed = j["seed"].get<std::int64_t>();

@@ -7,7 +7,7 @@
 
 #include "core/common/error.h"
 #include "core/common/sha256.h"
-#include "core/interaction/json_file.h"
+#include "core/common/json_file.h"
 
 namespace tracer {
 
@@ -36,7 +36,7 @@ Eigen::VectorXd ToVector(const std::vector<double>& x) {
   return Eigen::Map<const Eigen::VectorXd>(x.data(), static_cast<Eigen::Index>(x.size()));
 }
 
-using interaction_io::Bad;
+using json_io::Bad;
 
 std::vector<double> Numbers(const json& j, const std::string& file, const std::string& pointer,
                             std::size_t size) {
@@ -220,7 +220,7 @@ void SaveResponseModel(const ResponseModelFile& f, const std::filesystem::path& 
 
 ResponseModelFile LoadResponseModel(const std::filesystem::path& path) {
   const std::string file = path.string();
-  const std::string text = interaction_io::ReadText(path, "the interaction model file");
+  const std::string text = json_io::ReadText(path, "the interaction model file");
   const json j = json::parse(text, nullptr, false);
   if (j.is_discarded()) throw InputError(file + ": not JSON (an interaction model file written by tracer fit interaction)");
   if (!j.is_object() || j.value("format", "") != kFormat)

@@ -92,6 +92,11 @@ struct ContextFeatures {
   double friction = 1.0;
   double payload_kg = 0.0;
   bool compliant_ground = false;
+  /// Lowest μ of the ground anywhere: the base ground and every patch.
+  double min_friction = 1.0;
+  /// Largest contact compliance 1/k of the ground anywhere (base and
+  /// patches), in m/N; 0 when the ground is rigid everywhere.
+  double max_compliance_m_per_N = 0.0;
 };
 
 /// o_t: what the Strategy and Interaction layers observe at a decision step.

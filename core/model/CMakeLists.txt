@@ -10,6 +10,7 @@ add_library(tracer_model SHARED
   urdf_model_assembly.cc
   perlin_noise.cc
   terrain.cc
+  stored_context.cc
   rotation.cc)
 add_library(tracer::model ALIAS tracer_model)
 target_link_libraries(tracer_model

@@ -415,6 +415,13 @@ ContextFeatures TerrainContext::Features() const {
   f.friction = friction;
   f.payload_kg = payload_kg;
   f.compliant_ground = contact_stiffness_Npm > 0.0;
+  f.min_friction = friction;
+  f.max_compliance_m_per_N = contact_stiffness_Npm > 0.0 ? 1.0 / contact_stiffness_Npm : 0.0;
+  for (const GroundStrip& strip : GroundStrips()) {
+    f.min_friction = std::min(f.min_friction, strip.material.friction);
+    if (strip.material.contact_stiffness_Npm > 0.0)
+      f.max_compliance_m_per_N = std::max(f.max_compliance_m_per_N, 1.0 / strip.material.contact_stiffness_Npm);
+  }
   return f;
 }
 

@@ -18,7 +18,8 @@
 /// 2: optional benchmarks (`benches`, `n_benches`).
 /// 3: InteractionLayer::DoPredict (a new virtual: older plugins' vtables differ).
 /// 4: TrainableStrategy::UntrainedNetwork takes the action space.
-#define TRACER_PLUGIN_ABI_VERSION 4u
+/// 5: ContextFeatures carries the lowest friction and largest compliance.
+#define TRACER_PLUGIN_ABI_VERSION 5u
 
 namespace tracer {
 

@@ -237,12 +237,14 @@ TEST_F(ReportTest, WritesThePageAndEveryFileBehindIt) {
   for (const char* name :
        {"report.html", "table1.md", "table1.csv", "table1.json", "cells.csv", "compare.md", "pca.md", "pca.json",
         "capability.md", "capability.json", "fig_table1.svg", "fig_pca.svg", "fig_pca_centred.svg", "fig_costs.svg",
-        "fig_trajectory_c0.svg", "fig_trajectory_c1.svg"}) {
+        "fig_trajectory_c0.svg", "fig_trajectory_c1.svg", "diagnose.md", "diagnose.json"}) {
     SCOPED_TRACE(name);
     EXPECT_TRUE(fs::exists(dir_ / "out" / name));
     EXPECT_GT(fs::file_size(dir_ / "out" / name), 0u);
   }
-  EXPECT_EQ(files.size(), 16u);
+  EXPECT_EQ(files.size(), 18u);
+  // The anchors' preferences are diagnosed against Balanced, on the page too.
+  EXPECT_NE(ReadFile(dir_ / "out" / "report.html").find("<section id=\"diagnose\">"), std::string::npos);
   const std::string svg = ReadFile(dir_ / "out" / "fig_pca.svg");
   EXPECT_EQ(svg.rfind("<?xml", 0), 0u);
   EXPECT_NE(svg.find("xmlns=\"http://www.w3.org/2000/svg\""), std::string::npos);

@@ -40,7 +40,7 @@ add_dependencies(shipped_artifacts_test tracer_plugin_anchor tracer_plugin_none 
 # The heterogeneous study's splits: disjoint, every family in each.
 tracer_add_test(study_splits_test SOURCES study_splits_test.cc LIBS tracer_experiment tracer::analysis)
 add_dependencies(study_splits_test tracer_plugin_anchor tracer_plugin_none tracer_plugin_constant tracer_plugin_policy
-  tracer_plugin_identity tracer_plugin_nmpc)
+  tracer_plugin_identity tracer_plugin_nmpc tracer_plugin_history tracer_plugin_calibrated)
 
 tracer_add_test(golden_rows_test SOURCES golden_rows_test.cc LIBS tracer_experiment)
 add_dependencies(golden_rows_test tracer_plugin_anchor tracer_plugin_none tracer_plugin_constant tracer_plugin_policy tracer_plugin_identity

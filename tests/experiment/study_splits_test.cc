@@ -118,5 +118,43 @@ TEST_F(StudySplitsTest, TestSplitIsTheHeterogeneousStudyUnderTheConditionsOfTabl
   EXPECT_EQ(files(test), files(validation));
 }
 
+// The calibration data and study run exactly the contexts of the split they
+// belong to, with the shipped heterogeneous policy and Interaction model.
+TEST_F(StudySplitsTest, CalibrationSpecsRunTheirSplitsContextsAndTheShippedPolicy) {
+  auto contexts = [](const ExperimentSpec& s) {
+    std::vector<std::string> out;
+    for (const ContextSpec& c : s.contexts) out.push_back(c.json.dump());
+    return out;
+  };
+  auto policy_files = [](const ExperimentSpec& s) {
+    std::set<std::string> f;
+    for (const InputFile& file : s.input_files)
+      if (file.pointer.find("/strategy/") != std::string::npos || file.pointer.find("/interaction/") != std::string::npos)
+        f.insert(file.sha256);
+    return f;
+  };
+  const ExperimentSpec test = Load("hetero/test.json");
+  // The heterogeneous study's files but its Fixed command: the policy and
+  // the Interaction model.
+  std::set<std::string> shipped = policy_files(test);
+  for (const InputFile& file : test.input_files)
+    if (file.path.filename() == "go2_hetero_fixed.json") shipped.erase(file.sha256);
+  ASSERT_EQ(shipped.size(), 2u);
+  const std::map<std::string, std::vector<std::string>> split = {
+      {"train", contexts(Load("hetero/train.json", SpecKind::kTraining))},
+      {"validation", contexts(Load("hetero/validation.json"))},
+      {"test", contexts(test)}};
+  for (const auto& [name, want] : split) {
+    const ExperimentSpec sweep = Load("calibration/sweep_" + name + ".json");
+    EXPECT_EQ(contexts(sweep), want) << name;
+    EXPECT_EQ(sweep.conditions.size(), 25u) << name;
+    EXPECT_EQ(policy_files(sweep), shipped) << name;
+  }
+  EXPECT_EQ(contexts(Load("calibration/validation.json")), split.at("validation"));
+  EXPECT_EQ(contexts(Load("calibration.json")), split.at("test"));
+  EXPECT_EQ(policy_files(Load("calibration.json")), shipped);
+  EXPECT_EQ(policy_files(Load("calibration/validation.json")), shipped);
+}
+
 }  // namespace
 }  // namespace tracer

@@ -1,5 +1,5 @@
 #pragma once
-// Shared by the model file and the fit spec readers: a file's bytes, and
+// Shared by the model-file and fit-spec readers: a file's bytes, and
 // the error that names the file, the JSON pointer, what was expected and
 // what was found.
 
@@ -7,12 +7,13 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "core/common/error.h"
 
-namespace tracer::interaction_io {
+namespace tracer::json_io {
 
 /// The whole file; InputError "<file>: cannot read <what>" when it cannot be opened.
 inline std::string ReadText(const std::filesystem::path& path, const std::string& what) {
@@ -29,4 +30,16 @@ inline std::string ReadText(const std::filesystem::path& path, const std::string
                    (found.is_null() ? std::string("nothing") : found.dump()));
 }
 
-}  // namespace tracer::interaction_io
+/// What every fit spec (`tracer fit ...`) shares: a JSON object with a
+/// string "name", an optional "description", the paths "train_db",
+/// "validation_db" and "output" (relative to the spec's folder), and only
+/// the further keys `own_keys`, which the caller reads from `json`.
+struct FitSpecHeader {
+  nlohmann::json json;
+  std::string name, sha256;  ///< sha256 of the file's bytes
+  std::filesystem::path train_db, validation_db, output;
+};
+FitSpecHeader ReadFitSpecHeader(const std::filesystem::path& path, const std::string& kind,
+                                const std::vector<std::string>& own_keys);
+
+}  // namespace tracer::json_io

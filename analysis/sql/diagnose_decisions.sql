@@ -1,0 +1,22 @@
+-- Every decision of the completed episodes of one experiment with what the
+-- diagnosis (docs/analysis.md, "Where a preference is lost") compares: the
+-- conditioning β the Objective chose, the commanded Θ (NULL where the
+-- Strategy left a component to the Execution), the response measured over
+-- the interval that followed (forward velocity) and the Interaction layer's
+-- normalised prediction error (NULL without a predictor).
+-- Parameter :experiment_id = experiment id (experiments.sql lists them).
+SELECT d.condition,
+       d.context,
+       d.beta_m, d.beta_s, d.beta_e,
+       d.v_x_mps,
+       d.omega_z_radps,
+       d.body_height_m,
+       d.swing_height_m,
+       d.gait_period_s,
+       d.duty_factor,
+       d.r_v_forward_mps,
+       d.response_error
+FROM v_decision d
+JOIN episode e ON e.episode_id = d.episode_id
+WHERE d.experiment_id = :experiment_id AND e.status = 'done'
+ORDER BY d.condition, d.context, d.episode_id, d.step;

@@ -1,0 +1,48 @@
+// Objective plugin `calibrated`: β* = argmin over the candidate set B of the
+// regret model R̂(c, β; η) (the paper's section V-A; docs/calibration.md).
+// η is the condition's `preference`; c is read before the episode starts —
+// the terrain along the path to the goal on the height map the physics
+// uses, and the designer-known ground and payload descriptors. One β per
+// episode; deterministic (no randomness: ties go to the first candidate).
+
+#include <filesystem>
+
+#include "core/calibration/context_descriptor.h"
+#include "core/calibration/regret_model.h"
+#include "core/plugin/plugin_abi.h"
+
+namespace tracer::plugins {
+
+class CalibratedObjective final : public ObjectiveLayer {
+ private:
+  void DoVisitParams(ParamVisitor& v) override {
+    v.Visit({.name = "file", .unit = "",
+             .description = "regret model file (tracer fit objective), relative to the spec",
+             .required = true, .file = true},
+            file_, {});
+  }
+
+  void DoConfigure(const LayerConfig& config) override {
+    const std::filesystem::path p = std::filesystem::path(file_).is_absolute() ? std::filesystem::path(file_)
+                                                                               : config.spec_dir / file_;
+    model_ = calibration::LoadRegretModel(p).model;
+  }
+
+  void DoReset(const EpisodeSetup& episode) override {
+    // Every episode starts at the world origin (the episode loop's reset).
+    features_ = calibration::ContextDescriptor(*episode.terrain, episode.context, Eigen::Vector2d::Zero(),
+                                               episode.task.p_W_goal_m);
+  }
+
+  Conditioning DoSelect(const Task&, const Preference& eta, const ContextFeatures&) override {
+    return Conditioning(model_.candidates[model_.Select(features_, eta.weights())].beta);
+  }
+
+  std::string file_;
+  calibration::RegretModel model_;
+  std::vector<double> features_;
+};
+
+}  // namespace tracer::plugins
+
+TRACER_REGISTER_PLUGIN(tracer::plugins::CalibratedObjective, "calibrated", "1.0.0")

@@ -1,0 +1,2 @@
+tracer_add_test(calibration_test SOURCES calibration_test.cc LIBS tracer_calibration_fit tracer_plugin tracer_model)
+add_dependencies(calibration_test tracer_plugin_calibrated)
