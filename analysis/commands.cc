@@ -85,8 +85,11 @@ ReportText CalibrationReportText(ResultStore& store, const ExperimentSelector& s
 }
 
 WrittenReport WriteFullReport(ResultStore& store, const ExperimentSelector& selector,
-                              const std::filesystem::path& out_dir, const std::string& database_label) {
-  const ReportData data = LoadReportData(store, selector);
+                              const std::filesystem::path& out_dir, const std::string& database_label,
+                              const std::vector<ReplayLink>& replays, const std::string& replays_note) {
+  ReportData data = LoadReportData(store, selector);
+  data.replays = replays;
+  data.replays_note = replays_note;
   WrittenReport w;
   w.dir = out_dir.empty() ? DefaultReportDir(data.meta.name) : out_dir;
   w.files = WriteReport(data, w.dir, database_label);

@@ -9,6 +9,7 @@
 
 #include "analysis/compare.h"
 #include "analysis/experiment.h"
+#include "analysis/report.h"
 
 namespace tracer {
 class ResultStore;
@@ -62,6 +63,7 @@ struct WrittenReport {
   std::vector<std::filesystem::path> files;  ///< report.html first
 };
 WrittenReport WriteFullReport(ResultStore& store, const ExperimentSelector& selector,
-                              const std::filesystem::path& out_dir, const std::string& database_label);
+                              const std::filesystem::path& out_dir, const std::string& database_label,
+                              const std::vector<ReplayLink>& replays = {}, const std::string& replays_note = "");
 
 }  // namespace tracer::analysis

@@ -40,5 +40,7 @@ void InteractionSection(std::string& out, const InteractionReport& r);
 void StrategySection(std::string& out, const StrategyAuthority& s);
 /// Where a preference is lost: each lost outcome's interface and evidence.
 void DiagnoseSection(std::string& out, const Diagnosis& d);
+/// Links to the replay pages written beside the report (or why none were).
+void ReplaysSection(std::string& out, const ReportData& d);
 
 }  // namespace tracer::analysis::html

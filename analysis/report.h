@@ -50,6 +50,14 @@ struct TaskGeometry {
   double success_radius_m = 0.25;
 };
 
+/// A replay page of one episode (analysis/replay/replay_episode.h) the
+/// report links.
+struct ReplayLink {
+  std::string condition, context, outcome;
+  std::int64_t episode_id = 0;
+  std::filesystem::path page;  ///< relative to the report folder: replay/<condition>_<context>/index.html
+};
+
 /// Everything the report shows, loaded once from the database.
 struct ReportData {
   ExperimentSummary meta;                ///< the experiment, shown at the top of the page
@@ -70,6 +78,9 @@ struct ReportData {
   /// Where a preference is lost, when a `balanced` condition and a condition
   /// with another preference exist (analysis/diagnose.h).
   std::optional<Diagnosis> diagnosis;
+  /// Replay pages written beside the report, or why there are none.
+  std::vector<ReplayLink> replays;
+  std::string replays_note;
   std::vector<std::string> conditions;   ///< every condition, in spec order
   std::map<std::string, std::vector<Trajectory>> trajectories;  ///< by context
   std::map<std::string, TerrainContext> context_specs;          ///< by context, parsed from context.spec_json

@@ -246,6 +246,7 @@ std::string RenderReportHtml(const ReportData& d, const std::vector<Figure>& fig
   if (d.interaction) html::InteractionSection(o, *d.interaction);
   if (d.strategy) html::StrategySection(o, *d.strategy);
   if (d.diagnosis) html::DiagnoseSection(o, *d.diagnosis);
+  html::ReplaysSection(o, d);
   html::TrajectoriesSection(o, figs);
   ReproduceSection(o, d, database_label);
   return o + html::PageEnd(d.meta.tracer_version, database_label);

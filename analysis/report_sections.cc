@@ -193,6 +193,21 @@ void StrategySection(std::string& o, const StrategyAuthority& s) {
   o += "</table>\n</section>\n";
 }
 
+void ReplaysSection(std::string& o, const ReportData& d) {
+  if (d.replays.empty() && d.replays_note.empty()) return;
+  o += "<section id=\"replays\">\n<h2>Replays</h2>\n";
+  if (d.replays.empty()) {
+    o += "<p class=\"note\">No replay pages: " + Escape(d.replays_note) + "</p>\n</section>\n";
+    return;
+  }
+  o += "<p>Each condition's episode in one context, re-simulated from the database's seed and checked against its "
+       "stored decisions, in 3-D with Θ and the costs against time (<code>docs/replay.md</code>).</p>\n<ul>\n";
+  for (const ReplayLink& l : d.replays)
+    o += fmt::format("<li><a href=\"{}\">{} on {}</a> (episode {}, {})</li>\n", Escape(l.page.generic_string()),
+                     Escape(l.condition), Escape(l.context), l.episode_id, Escape(l.outcome));
+  o += "</ul>\n</section>\n";
+}
+
 void DiagnoseSection(std::string& o, const Diagnosis& d) {
   o += "<section id=\"diagnose\">\n<h2>Where a preference is lost (paper V-D)</h2>\n";
   o += fmt::format("<p>{} (context, condition) pairs examined against Balanced: the outcome followed the "

@@ -56,3 +56,10 @@ add_custom_command(
 add_library(tracer_replay STATIC replay_page.cc ${_bundle_cc})
 add_library(tracer::replay ALIAS tracer_replay)
 target_link_libraries(tracer_replay PUBLIC tracer_core PRIVATE tracer_svg nlohmann_json::nlohmann_json)
+
+# A stored episode re-simulated into a page (`tracer replay`, the report's
+# replay links): above the experiment engine and the analysis, which it
+# joins; the page writer itself stays free of both.
+add_library(tracer_replay_episode STATIC replay_episode.cc)
+target_link_libraries(tracer_replay_episode PUBLIC tracer_replay tracer_analysis
+  PRIVATE tracer_experiment tracer_sim tracer_store fmt::fmt)

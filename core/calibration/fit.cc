@@ -314,4 +314,19 @@ ObjectiveFitSummary FitObjective(const ObjectiveFitSpec& spec) {
   return summary;
 }
 
+std::string FormatObjectiveFit(const ObjectiveFitSummary& s) {
+  std::string o = fmt::format("mean regret on validation ({} contexts x {} candidates of beta):\n", s.validation_contexts,
+                              s.n_candidates);
+  auto row = [&o](const MethodRegret& r, const char* mark) {
+    o += fmt::format("  {:<32} {:>8.4f}  [", r.method, r.mean);
+    for (double x : r.per_preference) o += fmt::format(" {:.4f}", x);
+    o += fmt::format(" ]{}\n", mark);
+  };
+  for (std::size_t i = 0; i < s.validation.size(); ++i) row(s.validation[i].second, i == s.chosen ? "  <- chosen" : "");
+  row(s.anchor, "");
+  row(s.direct, "");
+  row(s.oracle, "");
+  return o + fmt::format("{} training contexts; wrote {}\n", s.train_contexts, s.output.string());
+}
+
 }  // namespace tracer::calibration

@@ -77,4 +77,8 @@ struct ObjectiveFitSummary {
 /// validation and writes it to the spec's output with provenance.
 ObjectiveFitSummary FitObjective(const ObjectiveFitSpec& spec);
 
+/// What `tracer fit objective` prints: every candidate's and baseline's
+/// validation regret (mean and per preference), the chosen one marked.
+std::string FormatObjectiveFit(const ObjectiveFitSummary& s);
+
 }  // namespace tracer::calibration

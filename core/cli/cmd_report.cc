@@ -5,8 +5,11 @@
 #include <functional>
 
 #include "analysis/commands.h"
+#include "analysis/replay/replay_episode.h"
+#include "analysis/replay/replay_page.h"
 #include "core/cli/commands.h"
 #include "core/common/error.h"
+#include "core/plugin/registry.h"
 #include "core/store/result_store.h"
 
 namespace tracer::cli {
@@ -134,10 +137,35 @@ void AddReportCommand(CLI::App& app, Action& action) {
   all->add_option("--out", c->out, "Output folder (default: results/report_<experiment>)");
   all->callback([&action, c] {
     action = [c]() -> int {
-      const analysis::WrittenReport w = analysis::WriteFullReport(*Open(*c), c->selector, c->out, c->db);
+      PluginRegistry registry;
+      const analysis::WrittenReport w =
+          analysis::WriteFullReportWithReplays(*Open(*c), c->selector, c->out, c->db, registry);
       fmt::print("wrote {} files into {}/\n", w.files.size(), w.dir.string());
-      for (std::size_t i = 1; i < w.files.size(); ++i) fmt::print("  {}\n", w.files[i].filename().string());
+      for (std::size_t i = 1; i < w.files.size(); ++i)
+        fmt::print("  {}\n", w.files[i].lexically_relative(w.dir).string());
       fmt::print("HTML report: {}\n", w.files.front().string());
+      return 0;
+    };
+  });
+}
+
+void AddReplayCommand(CLI::App& app, Action& action) {
+  auto* cmd = app.add_subcommand("replay", "One episode re-simulated into an offline 3-D page (docs/replay.md)");
+  auto a = std::make_shared<ReportArgs>();
+  auto id = std::make_shared<std::int64_t>(0);
+  auto spec = std::make_shared<std::string>();
+  cmd->add_option("--db", a->db, "Result database")->required();
+  cmd->add_option("--episode", *id, "Episode id (v_episode.episode_id)")->required();
+  cmd->add_option("--out", a->out, "Output folder: writes OUT/index.html")->required();
+  cmd->add_option("--spec", *spec, "The experiment's spec, when not where the run found it");
+  cmd->callback([&action, a, id, spec] {
+    action = [a, id, spec]() -> int {
+      PluginRegistry registry;
+      const analysis::EpisodeReplay r = analysis::ReplayStoredEpisode(
+          *Open(*a), a->db, *id, spec->empty() ? std::nullopt : std::optional<std::filesystem::path>(*spec), registry);
+      analysis::WriteReplayPage(r.data, a->out);
+      fmt::print("wrote {}/index.html: {} frames at 50 Hz, {} decisions re-simulated equal to the stored ones\n",
+                 a->out, r.data.frames.t_s.size(), r.check.decisions);
       return 0;
     };
   });

@@ -21,11 +21,6 @@ std::vector<std::string> SplitCommas(const std::string& s) {
   return out;
 }
 
-std::string Duration(double s) {
-  const int t = static_cast<int>(s + 0.5);
-  return fmt::format("{}:{:02}:{:02}", t / 3600, (t / 60) % 60, t % 60);
-}
-
 }  // namespace
 
 void AddRunCommand(CLI::App& app, Action& action) {
@@ -67,34 +62,16 @@ void AddRunCommand(CLI::App& app, Action& action) {
       opt.task_index = a->task_index;
       opt.task_count = a->task_count;
       if (a->dry_run) {
-        const std::vector<Trial> trials =
-            ShardOf(ExpandTrials(spec, opt.conditions, opt.contexts), opt.task_index, opt.task_count);
-        fmt::print("{} trials of experiment '{}' (spec {}):\n", trials.size(), spec.name, spec.hash.substr(0, 12));
-        fmt::print("{:>5}  {:<16} {:<16} {:>6}  {}\n", "trial", "condition", "context", "repeat", "seed");
-        for (const Trial& t : trials)
-          fmt::print("{:>5}  {:<16} {:<16} {:>6}  {}\n", t.index, spec.conditions[t.condition].name,
-                     spec.contexts[t.context].name, t.repeat, t.seed);
+        fmt::print("{}", FormatTrialList(spec, ShardOf(ExpandTrials(spec, opt.conditions, opt.contexts),
+                                                       opt.task_index, opt.task_count)));
         return 0;
       }
-      if (!a->quiet) {
-        opt.on_progress = [](const RunProgress& p) {
-          fmt::print(stderr, "[{}/{}] {}  elapsed {}  eta {}{}\n", p.finished, p.to_run, p.last,
-                     Duration(p.elapsed_s), Duration(p.eta_s),
-                     p.failed ? fmt::format("  ({} failed)", p.failed) : std::string());
-        };
-      }
+      if (!a->quiet) opt.on_progress = [](const RunProgress& p) { fmt::print(stderr, "{}", FormatProgress(p)); };
       const RunSummary s = RunSweep(spec, registry, opt);
-      fmt::print("{}: experiment {} '{}': {} trials, {} already stored, {} run{}, {} failed\n", opt.db.string(),
-                 s.experiment_id, spec.name, s.trials, s.skipped, s.ran,
-                 s.rerun ? fmt::format(" ({} of them failed before)", s.rerun) : std::string(), s.failed);
+      fmt::print("{}", FormatRunSummary(spec, opt, s));
       if (s.unfinished > 0)
         fmt::print(stderr, "{} of the {} trials are stored failed or timed out (tracer run --resume reruns them)\n",
                    s.unfinished, s.trials);
-      if (s.ran > 0)
-        fmt::print("  wall {:.2f} s with {} workers; episodes {:.2f} s in total; writing records {:.3f} s "
-                   "({:.2f} % of episode time)\n",
-                   s.wall_time_s, opt.jobs, s.episode_wall_time_s, s.write_time_s,
-                   100.0 * s.write_time_s / std::max(1e-9, s.episode_wall_time_s));
       return s.unfinished > 0 ? 1 : 0;
     };
   });

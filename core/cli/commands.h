@@ -17,6 +17,7 @@ void AddValidateCommand(CLI::App& app, Action& action);
 void AddDbCommand(CLI::App& app, Action& action);
 void AddRunCommand(CLI::App& app, Action& action);
 void AddBenchCommand(CLI::App& app, Action& action);
+void AddReplayCommand(CLI::App& app, Action& action);
 void AddReportCommand(CLI::App& app, Action& action);
 void AddTrainCommand(CLI::App& app, Action& action);
 void AddBaselineCommand(CLI::App& app, Action& action);

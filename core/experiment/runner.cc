@@ -1,5 +1,8 @@
 #include "core/experiment/runner.h"
 
+#include <fmt/core.h>
+
+#include <algorithm>
 
 #include <chrono>
 #include <deque>
@@ -329,6 +332,39 @@ RunSummary RunSweep(const ExperimentSpec& spec, PluginRegistry& registry, const 
     if (it != after.end() && it->second != EpisodeStatus::kDone) ++summary.unfinished;
   }
   return summary;
+}
+
+namespace {
+std::string Duration(double s) {
+  const int t = static_cast<int>(s + 0.5);
+  return fmt::format("{}:{:02}:{:02}", t / 3600, (t / 60) % 60, t % 60);
+}
+}  // namespace
+
+std::string FormatTrialList(const ExperimentSpec& spec, const std::vector<Trial>& trials) {
+  std::string o = fmt::format("{} trials of experiment '{}' (spec {}):\n", trials.size(), spec.name, spec.hash.substr(0, 12));
+  o += fmt::format("{:>5}  {:<16} {:<16} {:>6}  {}\n", "trial", "condition", "context", "repeat", "seed");
+  for (const Trial& t : trials)
+    o += fmt::format("{:>5}  {:<16} {:<16} {:>6}  {}\n", t.index, spec.conditions[t.condition].name,
+                     spec.contexts[t.context].name, t.repeat, t.seed);
+  return o;
+}
+
+std::string FormatProgress(const RunProgress& p) {
+  return fmt::format("[{}/{}] {}  elapsed {}  eta {}{}\n", p.finished, p.to_run, p.last, Duration(p.elapsed_s),
+                     Duration(p.eta_s), p.failed ? fmt::format("  ({} failed)", p.failed) : std::string());
+}
+
+std::string FormatRunSummary(const ExperimentSpec& spec, const RunOptions& options, const RunSummary& s) {
+  std::string o = fmt::format("{}: experiment {} '{}': {} trials, {} already stored, {} run{}, {} failed\n",
+                              options.db.string(), s.experiment_id, spec.name, s.trials, s.skipped, s.ran,
+                              s.rerun ? fmt::format(" ({} of them failed before)", s.rerun) : std::string(), s.failed);
+  if (s.ran > 0)
+    o += fmt::format("  wall {:.2f} s with {} workers; episodes {:.2f} s in total; writing records {:.3f} s "
+                     "({:.2f} % of episode time)\n",
+                     s.wall_time_s, options.jobs, s.episode_wall_time_s, s.write_time_s,
+                     100.0 * s.write_time_s / std::max(1e-9, s.episode_wall_time_s));
+  return o;
 }
 
 }  // namespace tracer

@@ -74,6 +74,12 @@ struct RunSummary {
 /// already holds this experiment and resume is off, or on storage errors.
 RunSummary RunSweep(const ExperimentSpec& spec, PluginRegistry& registry, const RunOptions& options);
 
+/// What `tracer run` prints: the trial list of --dry-run, one progress line,
+/// and the run's summary (with the wall-clock split when episodes ran).
+std::string FormatTrialList(const ExperimentSpec& spec, const std::vector<Trial>& trials);
+std::string FormatProgress(const RunProgress& p);
+std::string FormatRunSummary(const ExperimentSpec& spec, const RunOptions& options, const RunSummary& s);
+
 /// The fixed constants in force for a spec, as stored in experiment.constants_json.
 std::string ConstantsJson(const ExperimentSpec& spec);
 

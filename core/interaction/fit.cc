@@ -1,5 +1,7 @@
 #include "core/interaction/fit.h"
 
+#include <fmt/core.h>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -244,6 +246,16 @@ InteractionFitSummary FitInteraction(const InteractionFitSpec& spec) {
                     {"chosen", summary.chosen}};
   SaveResponseModel(out, spec.output);
   return summary;
+}
+
+std::string FormatInteractionFit(const InteractionFitSummary& s) {
+  std::string o = fmt::format("{:<10} {:>3} {:>9}  {:>14} {:>14}\n", "class", "K", "lambda", "val. error", "no history");
+  for (std::size_t i = 0; i < s.validation.size(); ++i) {
+    const auto& [c, e] = s.validation[i];
+    o += fmt::format("{:<10} {:>3} {:>9.3g}  {:>14.4f} {:>14.4f}{}\n", c.model_class, c.history_intervals, c.ridge_lambda,
+                     e.history, e.no_history, i == s.chosen ? "  <- chosen" : "");
+  }
+  return o + fmt::format("{} training decisions; wrote {}\n", s.train_rows, s.output.string());
 }
 
 }  // namespace tracer

@@ -56,4 +56,8 @@ struct InteractionFitSummary {
 /// and writes it to the spec's output with provenance.
 InteractionFitSummary FitInteraction(const InteractionFitSpec& spec);
 
+/// What `tracer fit interaction` prints: every candidate's validation error
+/// with and without history, the chosen one marked.
+std::string FormatInteractionFit(const InteractionFitSummary& s);
+
 }  // namespace tracer

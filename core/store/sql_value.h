@@ -1,7 +1,7 @@
 #pragma once
 // A query result's value read leniently, for code below the analysis layer
-// (which has analysis::QueryRows): numbers as double, NULL as NaN, text as
-// text or empty.
+// (which has analysis::QueryRows): numbers as double or exact integers, NULL
+// as NaN, text as text or empty.
 
 #include <limits>
 #include <string>
@@ -16,6 +16,13 @@ inline double SqlReal(const SqlValue& v) {
   if (const double* d = std::get_if<double>(&v)) return *d;
   if (const std::int64_t* i = std::get_if<std::int64_t>(&v)) return static_cast<double>(*i);
   return std::numeric_limits<double>::quiet_NaN();
+}
+
+/// INTEGER exactly (seeds use all 63 bits; a double would round them);
+/// anything else is 0.
+inline std::int64_t SqlInt(const SqlValue& v) {
+  const std::int64_t* i = std::get_if<std::int64_t>(&v);
+  return i ? *i : 0;
 }
 
 /// TEXT as a string; anything else is "".

@@ -108,6 +108,7 @@ class EpisodeLoop {
 
   void Run() {
     world_.Reset(Eigen::Vector3d::Zero(), 0.0, in_.robot->home_q_rad());
+    if (in_.observer != nullptr) in_.observer->OnPhysicsStep(world_);
     const EpisodeSetup setup = MakeSetup();
     ResetLayers(setup);
     stage_ = "objective layer";
@@ -203,6 +204,7 @@ class EpisodeLoop {
       const JointTorques u = layers_.execution->Control(x, theta);
       stage_ = "simulation";
       world_.Step(u);
+      if (in_.observer != nullptr) in_.observer->OnPhysicsStep(world_);
       if (SimulationFault()) return aux_event;
       const StepState now = CurrentStep();
       Meter(now, meter, response_meter);

@@ -50,6 +50,15 @@ struct EpisodeLayers {
 
 class World;
 
+/// Watches the simulation of one episode without touching it: called once
+/// after the world is reset and after every physics step (the replay's
+/// frames, docs/replay.md). Must not throw.
+class StepObserver {
+ public:
+  virtual ~StepObserver() = default;
+  virtual void OnPhysicsStep(const World& world) = 0;
+};
+
 struct EpisodeInputs {
   const RobotModel* robot = nullptr;
   TerrainContext context;
@@ -63,6 +72,7 @@ struct EpisodeInputs {
   /// code running now ("strategy layer", "simulation", ...), so a parent
   /// process can say which layer a crashed worker was in.
   char* stage_slot = nullptr;
+  StepObserver* observer = nullptr;  ///< optional, not owned
 };
 
 /// Generous bounds on the physical state, checked after every physics step.

@@ -111,6 +111,7 @@ TrialResult RunTrial(PluginRegistry& registry, const TrialSetting& setting, cons
     in.seed = trial.seed;
     in.wall_budget_s = setting.episode_budget_s;
     in.stage_slot = stage_slot;
+    in.observer = hooks ? hooks->Observer(index) : nullptr;
     result.record = RunEpisode(in, layers.view());
     if (hooks) result.payload = hooks->AfterEpisode(index, layers.view(), result.record);
   } catch (const std::exception& e) {

@@ -92,6 +92,12 @@ class TrialHooks {
   virtual ~TrialHooks() = default;
   /// After the layers are built, before the episode starts.
   virtual void BeforeEpisode(int trial, const EpisodeLayers& layers) { (void)trial, (void)layers; }
+  /// Watches trial `trial`'s physics steps (EpisodeInputs::observer), or
+  /// none. Only in the process that runs the trial.
+  virtual StepObserver* Observer(int trial) {
+    (void)trial;
+    return nullptr;
+  }
   /// After the episode; the returned text travels back with the record.
   virtual std::string AfterEpisode(int trial, const EpisodeLayers& layers, const EpisodeRecord& record) {
     (void)trial, (void)layers, (void)record;

@@ -8,3 +8,11 @@ tracer_add_test(replay_test
 target_compile_definitions(replay_test PRIVATE
   TRACER_NODE="${TRACER_NODE}"
   TRACER_REPLAY_NODE_MODULES="${CMAKE_BINARY_DIR}/analysis/replay/web/node_modules")
+
+# `tracer replay` on a stored walk run with the CLI (and its page in
+# Chromium, skipped without it).
+tracer_add_test(replay_cli_test SOURCES replay_cli_test.cc LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(replay_cli_test PRIVATE
+  TRACER_NODE="${TRACER_NODE}"
+  TRACER_REPLAY_NODE_MODULES="${CMAKE_BINARY_DIR}/analysis/replay/web/node_modules")
+add_dependencies(replay_cli_test tracer tracer_plugin_nmpc tracer_plugin_anchor tracer_plugin_none tracer_plugin_constant)

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "analysis/replay/replay_page.h"
+#include "browser_support.h"
 #include "synthetic_replay.h"
 
 namespace tracer::analysis {
@@ -29,23 +30,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string ReadFile(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-/// The chromium on PATH, or "" when there is none.
-std::string FindChromium() {
-  const char* path = std::getenv("PATH");
-  std::stringstream dirs(path ? path : "");
-  for (std::string d; std::getline(dirs, d, ':');) {
-    const fs::path p = fs::path(d) / "chromium";
-    if (!d.empty() && fs::exists(p)) return p.string();
-  }
-  return "";
-}
+using tracer::testing::FindChromium;
+using tracer::testing::ReadFile;
 
 std::vector<double> Numbers(const std::string& csv) {
   std::vector<double> v;

@@ -1,0 +1,275 @@
+#include "analysis/replay/replay_episode.h"
+
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "analysis/replay/replay_page.h"
+#include "core/common/error.h"
+#include "core/experiment/runner.h"
+#include "core/experiment/spec.h"
+#include "core/model/robot_model.h"
+#include "core/model/terrain.h"
+#include "core/plugin/registry.h"
+#include "core/sim/world.h"
+#include "core/store/result_store.h"
+#include "core/store/sql_value.h"
+#include "core/trial/trial.h"
+
+namespace tracer::analysis {
+
+namespace {
+
+constexpr double kFramePeriod_s = 0.02;  // 50 Hz
+constexpr double kDecisionTolerance = 1e-9;
+
+// Frames every kFramePeriod_s of simulated time, from the true state.
+class FrameRecorder final : public StepObserver {
+ public:
+  explicit FrameRecorder(ReplayFrames& frames) : frames_(frames) { frames_.dt_s = kFramePeriod_s; }
+
+  void OnPhysicsStep(const World& world) override {
+    const double t = world.time_s();
+    if (!frames_.t_s.empty() && t < next_t_ - 1e-9) return;
+    next_t_ = t + kFramePeriod_s;
+    const RobotState x = world.TrueState();
+    frames_.t_s.push_back(t);
+    frames_.base_p_W.push_back({x.p_W_base_m.x(), x.p_W_base_m.y(), x.p_W_base_m.z()});
+    frames_.base_q_WB.push_back({x.q_WB.x(), x.q_WB.y(), x.q_WB.z(), x.q_WB.w()});
+    frames_.q_rad.emplace_back(x.q_rad.data(), x.q_rad.data() + x.q_rad.size());
+    std::array<ReplayFoot, 4> feet;
+    for (int leg = 0; leg < 4; ++leg) {
+      const FootSensing& f = world.Feet()[static_cast<std::size_t>(leg)];
+      feet[static_cast<std::size_t>(leg)] = {
+          {f.p_W_foot_m.x(), f.p_W_foot_m.y(), f.p_W_foot_m.z()}, f.contact, {f.f_W_N.x(), f.f_W_N.y(), f.f_W_N.z()}};
+    }
+    frames_.feet.push_back(feet);
+  }
+
+ private:
+  ReplayFrames& frames_;
+  double next_t_ = 0.0;
+};
+
+class ObserveOne final : public TrialHooks {
+ public:
+  explicit ObserveOne(StepObserver* o) : observer_(o) {}
+  StepObserver* Observer(int) override { return observer_; }
+
+ private:
+  StepObserver* observer_;
+};
+
+std::string ReadFile(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) throw InputError(p.string() + ": cannot read the robot file");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// The terrain as the page draws it: the map's grid (every k-th node when
+// larger than kReplayMaxTerrainNodes), or for flat ground a 5 cm grid over
+// the walk, so that patches show; each node coloured by its material.
+ReplayTerrain TerrainOf(const TerrainContext& ctx, const Eigen::Vector2d& goal) {
+  const TerrainMap map = TerrainMap::FromContext(ctx);
+  ReplayTerrain t;
+  std::vector<GroundMaterial> materials = {ctx.BaseGround()};
+  for (const GroundStrip& s : ctx.GroundStrips())
+    if (std::find(materials.begin(), materials.end(), s.material) == materials.end()) materials.push_back(s.material);
+  for (std::size_t i = 0; i < materials.size(); ++i)
+    t.materials.push_back({i == 0 ? "ground" : fmt::format("patch {}", i), materials[i].friction,
+                           materials[i].contact_stiffness_Npm, ""});
+  int stride = 1;
+  if (map.is_flat()) {
+    t.spacing_m = 0.05;
+    t.origin_x_m = std::min(0.0, goal.x()) - 1.0;
+    t.origin_y_m = std::min(0.0, goal.y()) - 1.0;
+    t.nx = static_cast<int>(std::ceil((std::abs(goal.x()) + 2.0) / t.spacing_m)) + 1;
+    t.ny = static_cast<int>(std::ceil((std::abs(goal.y()) + 2.0) / t.spacing_m)) + 1;
+  } else {
+    while (static_cast<std::int64_t>(map.nx() / stride) * (map.ny() / stride) > kReplayMaxTerrainNodes) ++stride;
+    t.spacing_m = map.spacing_m() * stride;
+    t.origin_x_m = map.origin_W_m().x();
+    t.origin_y_m = map.origin_W_m().y();
+    t.nx = (map.nx() - 1) / stride + 1;
+    t.ny = (map.ny() - 1) / stride + 1;
+  }
+  for (int iy = 0; iy < t.ny; ++iy)
+    for (int ix = 0; ix < t.nx; ++ix) {
+      const double x = t.origin_x_m + ix * t.spacing_m, y = t.origin_y_m + iy * t.spacing_m;
+      t.heights_m.push_back(map.is_flat() ? 0.0 : map.NodeHeight(ix * stride, iy * stride));
+      const GroundMaterial g = ctx.GroundAt(x, y);
+      t.material_id.push_back(
+          static_cast<int>(std::find(materials.begin(), materials.end(), g) - materials.begin()));
+    }
+  return t;
+}
+
+struct StoredEpisode {
+  std::int64_t experiment_id = 0;
+  std::string experiment, condition, context, outcome, spec_file, spec_hash, identity_hash;
+  std::vector<std::string> overrides;
+  int repeat = 0;
+  std::int64_t seed = 0;
+};
+
+StoredEpisode LoadStored(ResultStore& store, const std::string& db, std::int64_t episode_id) {
+  const QueryResult q = store.Query(
+      "SELECT e.experiment_id, e.experiment, e.condition, e.context, e.outcome, e.repeat_index, e.seed, "
+      "x.spec_file, x.spec_hash, coalesce(x.identity_hash, ''), x.overrides_json "
+      "FROM v_episode e JOIN experiment x ON x.experiment_id = e.experiment_id WHERE e.episode_id = :id",
+      {{":id", episode_id}});
+  if (q.rows.empty()) throw InputError(fmt::format("{}: no episode {} (tracer db info lists the experiments)", db, episode_id));
+  const auto& r = q.rows.front();
+  StoredEpisode s{SqlInt(r[0]), SqlText(r[1]), SqlText(r[2]), SqlText(r[3]), SqlText(r[4]), SqlText(r[7]),
+                  SqlText(r[8]), SqlText(r[9]), {}, static_cast<int>(SqlInt(r[5])), SqlInt(r[6])};
+  for (const auto& o : nlohmann::json::parse(SqlText(r[10]))) s.overrides.push_back(o.get<std::string>());
+  return s;
+}
+
+// The spec must be the run's: same text and input files. Plugin builds may
+// differ (a rebuild changes their hashes); the decision check then decides.
+void CheckSameInputs(ResultStore& store, const std::string& db, const StoredEpisode& e, const ExperimentSpec& spec) {
+  if (spec.hash != e.spec_hash)
+    throw InputError(fmt::format("{}: the spec {} is not the one episode's experiment ran (spec hash {}, stored {}); "
+                                 "give the run's spec with --spec",
+                                 db, spec.file, spec.hash, e.spec_hash));
+  for (const auto& row :
+       store.Query("SELECT pointer, sha256 FROM input_file WHERE experiment_id = :x", {{":x", e.experiment_id}}).rows) {
+    const auto it = std::find_if(spec.input_files.begin(), spec.input_files.end(),
+                                 [&](const InputFile& f) { return f.pointer == SqlText(row[0]); });
+    if (it == spec.input_files.end() || it->sha256 != SqlText(row[1]))
+      throw InputError(fmt::format("{}: the input file at {} changed since the run (stored SHA-256 {}, now {})", db,
+                                   SqlText(row[0]), SqlText(row[1]),
+                                   it == spec.input_files.end() ? std::string("absent") : it->sha256));
+  }
+}
+
+}  // namespace
+
+EpisodeReplay ReplayStoredEpisode(ResultStore& store, const std::string& db_label, std::int64_t episode_id,
+                                  const std::optional<std::filesystem::path>& spec_file, PluginRegistry& registry) {
+  const StoredEpisode e = LoadStored(store, db_label, episode_id);
+  const ExperimentSpec spec = LoadSpec(spec_file.value_or(e.spec_file), e.overrides, registry);
+  CheckSameInputs(store, db_label, e, spec);
+  const std::vector<Trial> trials = ExpandTrials(spec, {e.condition}, {e.context});
+  const auto trial = std::find_if(trials.begin(), trials.end(), [&](const Trial& t) { return t.repeat == e.repeat; });
+  if (trial == trials.end() || trial->seed != e.seed)
+    throw InputError(fmt::format("{}: episode {} (repeat {}, seed {}) is not a trial of {}", db_label, episode_id,
+                                 e.repeat, e.seed, spec.file));
+
+  EpisodeReplay out;
+  ReplayData& d = out.data;
+  d.experiment = e.experiment;
+  d.condition = e.condition;
+  d.context = e.context;
+  d.episode_id = episode_id;
+  d.outcome = e.outcome;
+  d.urdf_text = ReadFile(spec.robot);
+  const RobotModel robot = RobotModel::FromUrdfFile(spec.robot);
+  for (const JointData& j : robot.joints()) d.joint_names.push_back(j.name);
+  const TerrainContext& ctx = spec.contexts[static_cast<std::size_t>(trial->context)].terrain;
+  const Eigen::Vector2d goal =
+      spec.task.goal_distance_m * Eigen::Vector2d(std::cos(spec.task.goal_bearing_rad), std::sin(spec.task.goal_bearing_rad));
+  d.goal_xy_m = {goal.x(), goal.y()};
+  d.success_radius_m = spec.task.success_radius_m;
+  d.terrain = TerrainOf(ctx, goal);
+
+  // Run the trial again in this process, watching the physics.
+  const ConditionSpec& cond = spec.conditions[static_cast<std::size_t>(trial->condition)];
+  const TrialSetting setting{&robot, spec.task, spec.timing, spec.metrics, spec.dir, 1800.0};
+  const TrialInputs inputs{spec.LayersOf(cond), ctx, Preference(cond.preference), static_cast<std::uint64_t>(e.seed)};
+  FrameRecorder recorder(d.frames);
+  ObserveOne hooks(&recorder);
+  const EpisodeRecord again = RunTrial(registry, setting, inputs, 0, &hooks, nullptr).record;
+
+  // The stored decisions: the page's series, and the check.
+  const QueryResult rows = store.Query(
+      "SELECT t_s, v_x_mps, omega_z_radps, body_height_m, swing_height_m, gait_period_s, duty_factor, c_m, c_s, c_e, "
+      "response_error, base_x_m, base_y_m FROM v_decision WHERE episode_id = :id ORDER BY step",
+      {{":id", episode_id}});
+  const std::vector<std::pair<std::string, std::string>> series = {
+      {"v_x_mps", "m/s"},      {"omega_z_radps", "rad/s"}, {"body_height_m", "m"}, {"swing_height_m", "m"},
+      {"gait_period_s", "s"},  {"duty_factor", ""},        {"c_m", ""},            {"c_s", ""},
+      {"c_e", ""},             {"response_error", ""}};
+  for (const auto& [name, unit] : series) d.decisions.series.push_back({name, unit, {}});
+  for (const auto& r : rows.rows) {
+    d.decisions.t_s.push_back(SqlReal(r[0]));
+    for (std::size_t k = 0; k < series.size(); ++k) {
+      const double v = SqlReal(r[k + 1]);
+      d.decisions.series[k].values.push_back(std::isfinite(v) ? std::optional<double>(v) : std::nullopt);
+    }
+  }
+  // Leave out what the episode never set (a 3-D Strategy's gait, no predictor).
+  std::erase_if(d.decisions.series, [](const ReplaySeries& s) {
+    return std::none_of(s.values.begin(), s.values.end(), [](const auto& v) { return v.has_value(); });
+  });
+
+  ReplayCheck& c = out.check;
+  if (again.decisions.size() != rows.rows.size())
+    throw InputError(fmt::format("{}: re-simulating episode {} gave {} decisions, the database holds {}: the replay "
+                                 "would show another episode",
+                                 db_label, episode_id, again.decisions.size(), rows.rows.size()));
+  for (std::size_t i = 0; i < rows.rows.size(); ++i) {
+    const auto& r = rows.rows[i];
+    const StrategyAction& th = again.decisions[i].theta;
+    const double dtheta = std::max({std::abs(th.v_x_mps - SqlReal(r[1])), std::abs(th.omega_z_radps - SqlReal(r[2])),
+                                    std::abs(th.body_height_m - SqlReal(r[3]))});
+    const double dbase = std::hypot(again.decisions[i].base_x_m - SqlReal(r[11]), again.decisions[i].base_y_m - SqlReal(r[12]));
+    c.max_theta_difference = std::max(c.max_theta_difference, dtheta);
+    c.max_base_difference_m = std::max(c.max_base_difference_m, dbase);
+    if (dtheta > kDecisionTolerance || dbase > kDecisionTolerance)
+      throw InputError(fmt::format("{}: re-simulating episode {} differs from the database at decision {} (Θ by {:.3g}, "
+                                   "base by {:.3g} m): the replay would show another episode",
+                                   db_label, episode_id, i, dtheta, dbase));
+    ++c.decisions;
+  }
+  return out;
+}
+
+std::vector<ReplayLink> WriteReportReplays(ResultStore& store, const std::string& db_label,
+                                           std::int64_t experiment_id, const std::filesystem::path& out_dir,
+                                           PluginRegistry& registry, std::string* why_not) {
+  std::vector<ReplayLink> links;
+  const QueryResult q = store.Query(
+      "SELECT e.condition, e.context, e.outcome, min(e.episode_id) FROM v_episode e "
+      "JOIN context c ON c.experiment_id = e.experiment_id AND c.name = e.context "
+      "JOIN condition k ON k.experiment_id = e.experiment_id AND k.name = e.condition "
+      "WHERE e.experiment_id = :x AND c.context_id = (SELECT min(context_id) FROM context WHERE experiment_id = :x) "
+      "GROUP BY e.condition ORDER BY min(k.condition_id)",
+      {{":x", experiment_id}});
+  try {
+    for (const auto& r : q.rows) {
+      ReplayLink l{SqlText(r[0]), SqlText(r[1]), SqlText(r[2]), SqlInt(r[3]), {}};
+      l.page = std::filesystem::path("replay") / (l.condition + "_" + l.context) / "index.html";
+      const EpisodeReplay replay = ReplayStoredEpisode(store, db_label, l.episode_id, std::nullopt, registry);
+      WriteReplayPage(replay.data, out_dir / l.page.parent_path());
+      links.push_back(l);
+    }
+  } catch (const InputError& e) {
+    if (why_not != nullptr) *why_not = e.what();
+    links.clear();
+  }
+  return links;
+}
+
+WrittenReport WriteFullReportWithReplays(ResultStore& store, const ExperimentSelector& selector,
+                                         const std::filesystem::path& out_dir, const std::string& database_label,
+                                         PluginRegistry& registry) {
+  const ExperimentSummary x = SelectExperiment(store, selector);
+  const std::filesystem::path dir = out_dir.empty() ? DefaultReportDir(x.name) : out_dir;
+  std::string why_not;
+  const std::vector<ReplayLink> links = WriteReportReplays(store, database_label, x.id, dir, registry, &why_not);
+  WrittenReport w = WriteFullReport(store, selector, dir, database_label, links, why_not);
+  for (const ReplayLink& l : links) w.files.push_back(dir / l.page);
+  return w;
+}
+
+}  // namespace tracer::analysis
