@@ -6,6 +6,7 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <regex>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -154,6 +155,33 @@ void CheckSameInputs(ResultStore& store, const std::string& db, const StoredEpis
 
 }  // namespace
 
+std::map<std::string, std::string> ResolveMeshFiles(const std::string& urdf, const std::filesystem::path& urdf_file) {
+  std::map<std::string, std::string> out;
+  const std::regex mesh(R"re(<mesh[^>]*filename\s*=\s*"([^"]+)")re");
+  const std::filesystem::path dir = urdf_file.parent_path();
+  for (auto it = std::sregex_iterator(urdf.begin(), urdf.end(), mesh); it != std::sregex_iterator(); ++it) {
+    const std::string name = (*it)[1];
+    std::vector<std::filesystem::path> candidates;
+    if (name.rfind("package://", 0) == 0) {
+      const std::string rest = name.substr(10);
+      const std::size_t slash = rest.find('/');
+      if (slash == std::string::npos) continue;
+      const std::string pkg = rest.substr(0, slash), path = rest.substr(slash + 1);
+      candidates.push_back(dir / path);
+      for (std::filesystem::path up = dir; !up.empty() && up != up.parent_path(); up = up.parent_path())
+        if (up.filename() == pkg) candidates.push_back(up / path);
+    } else if (name.find("://") == std::string::npos) {
+      candidates.push_back(std::filesystem::path(name).is_absolute() ? std::filesystem::path(name) : dir / name);
+    }
+    for (const std::filesystem::path& c : candidates)
+      if (std::filesystem::is_regular_file(c)) {
+        out[name] = ReadFile(c);
+        break;
+      }
+  }
+  return out;
+}
+
 EpisodeReplay ReplayStoredEpisode(ResultStore& store, const std::string& db_label, std::int64_t episode_id,
                                   const std::optional<std::filesystem::path>& spec_file, PluginRegistry& registry) {
   const StoredEpisode e = LoadStored(store, db_label, episode_id);
@@ -173,6 +201,7 @@ EpisodeReplay ReplayStoredEpisode(ResultStore& store, const std::string& db_labe
   d.episode_id = episode_id;
   d.outcome = e.outcome;
   d.urdf_text = ReadFile(spec.robot);
+  d.mesh_files = ResolveMeshFiles(d.urdf_text, spec.robot);
   const RobotModel robot = RobotModel::FromUrdfFile(spec.robot);
   for (const JointData& j : robot.joints()) d.joint_names.push_back(j.name);
   const TerrainContext& ctx = spec.contexts[static_cast<std::size_t>(trial->context)].terrain;

@@ -14,6 +14,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -40,6 +41,15 @@ struct EpisodeReplay {
   ReplayData data;
   ReplayCheck check;
 };
+
+/// The mesh files `urdf_text` (read from `urdf_file`) names that can be
+/// found, keyed as written, holding their bytes: a relative filename next to
+/// the URDF; package://<pkg>/<path> as <path> under the URDF's folder or
+/// under any folder above it named <pkg> (the usual <pkg>/urdf/robot.urdf
+/// layout). The physics ignores meshes; the page draws the found ones and
+/// the collision shapes of the rest.
+std::map<std::string, std::string> ResolveMeshFiles(const std::string& urdf_text,
+                                                    const std::filesystem::path& urdf_file);
 
 /// Re-simulates stored episode `episode_id` of `store` (labelled `db_label`
 /// in messages). `spec`: the experiment's spec file; empty = the path the

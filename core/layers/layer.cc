@@ -19,7 +19,29 @@ const char* ToString(LayerKind k) {
 
 void Layer::Configure(const LayerConfig& config) { DoConfigure(config); }
 
-void Layer::Reset(const EpisodeSetup& episode) { DoReset(episode); }
+void Layer::Reset(const EpisodeSetup& episode) {
+  signals_.clear();
+  DoReset(episode);
+}
+
+void Layer::EmitSignal(const std::string& name, double value) {
+  const bool named = !name.empty() && name.size() <= 64 &&
+                     name.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_") == std::string::npos;
+  TRACER_CHECK_MSG(named, "signal name '" << name << "': expected 1-64 characters of [a-z0-9_]");
+  TRACER_CHECK_MSG(std::isfinite(value), "signal '" << name << "' is not finite: " << value);
+  for (LayerSignal& s : signals_)
+    if (s.name == name) {
+      s.value = value;
+      return;
+    }
+  signals_.push_back({name, value});
+}
+
+std::vector<LayerSignal> Layer::TakeSignals() {
+  std::vector<LayerSignal> out;
+  out.swap(signals_);
+  return out;
+}
 
 Conditioning ObjectiveLayer::Select(const Task& g, const Preference& eta, const ContextFeatures& c) {
   return DoSelect(g, eta, c);  // Conditioning validates itself on construction

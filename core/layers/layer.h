@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "core/common/param.h"
 #include "core/layers/messages.h"
@@ -43,6 +44,13 @@ struct EpisodeSetup {
   std::uint64_t seed = 0;               ///< per-episode seed for any randomness
 };
 
+/// A named number a layer records for the decision in progress (stored in
+/// `decision_signal`, docs/writing_a_plugin.md "Signals").
+struct LayerSignal {
+  std::string name;
+  double value = 0.0;
+};
+
 class Layer {
  public:
   virtual ~Layer() = default;
@@ -57,7 +65,20 @@ class Layer {
   void Configure(const LayerConfig& config);
   void Reset(const EpisodeSetup& episode);
 
+  /// The signals emitted since the last call, one per name (the last value
+  /// emitted), in the order first emitted; clears them. The episode loop
+  /// calls it once per decision, after the decision's physics.
+  std::vector<LayerSignal> TakeSignals();
+
+ protected:
+  /// Records `value` under `name` for the decision in progress. Names are
+  /// 1–64 characters of [a-z0-9_]; values finite (InvariantError, which
+  /// fails the episode naming the layer, otherwise).
+  void EmitSignal(const std::string& name, double value);
+
  private:
+  std::vector<LayerSignal> signals_;
+
   virtual void DoVisitParams(ParamVisitor& v) { (void)v; }
   virtual void DoConfigure(const LayerConfig& config) { (void)config; }
   virtual void DoReset(const EpisodeSetup& episode) { (void)episode; }

@@ -19,7 +19,8 @@
 /// 3: InteractionLayer::DoPredict (a new virtual: older plugins' vtables differ).
 /// 4: TrainableStrategy::UntrainedNetwork takes the action space.
 /// 5: ContextFeatures carries the lowest friction and largest compliance.
-#define TRACER_PLUGIN_ABI_VERSION 5u
+/// 6: Layer holds the signals a plugin emits (EmitSignal).
+#define TRACER_PLUGIN_ABI_VERSION 6u
 
 namespace tracer {
 

@@ -105,6 +105,8 @@ int MergeEpisodeRows(Connection& c) {
          "r.r_height_m, r.r_slip_mps, r.r_power_W, r.r_sinkage_m, r.rhat_v_forward_mps, r.rhat_yaw_rate_radps, "
          "r.rhat_height_m, r.rhat_slip_mps, r.rhat_power_W, r.rhat_sinkage_m, r.response_error, r.z_json, r.o_json "
          "FROM shard.decision_response r JOIN episode_map m ON m.old_id = r.episode_id");
+  c.Exec("INSERT INTO main.decision_signal SELECT m.new_id, x.step, x.layer, x.name, x.value FROM "
+         "shard.decision_signal x JOIN episode_map m ON m.old_id = x.episode_id");
   c.Exec("INSERT INTO main.solver_stat SELECT m.new_id, s.seq, s.t_s, s.status, s.converged, s.used_fallback, "
          "s.iterations, s.solve_time_ms, s.cost, s.constraint_violation FROM shard.solver_stat s JOIN episode_map m "
          "ON m.old_id = s.episode_id");

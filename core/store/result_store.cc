@@ -426,6 +426,14 @@ std::int64_t ResultStore::WriteEpisode(const EpisodeRecord& ep, IfStored if_stor
     }
   }
   {
+    Statement s = c_->Prepare("INSERT INTO decision_signal (episode_id, step, layer, name, value) VALUES (?,?,?,?,?)");
+    for (const auto& d : ep.decisions)
+      for (const DecisionSignal& x : d.signals) {
+        s.Bind(1, id).Bind(2, d.step).Bind(3, x.layer).Bind(4, x.name).Bind(5, x.value);
+        s.Run();
+      }
+  }
+  {
     Statement s = c_->Prepare(
         "INSERT INTO solver_stat (episode_id, seq, t_s, status, converged, used_fallback, iterations, solve_time_ms, "
         "cost, constraint_violation) VALUES (?,?,?,?,?,?,?,?,?,?)");

@@ -391,10 +391,43 @@ JOIN context c ON c.context_id = e.context_id
 LEFT JOIN decision_response r ON r.episode_id = d.episode_id AND r.step = d.step;
 )SQL";
 
+// Schema v7: named per-decision signals the layers emit (Layer::EmitSignal,
+// docs/writing_a_plugin.md "Signals"), long format, one row per (decision,
+// layer, name), written in the episode's transaction.
+constexpr std::string_view kV7 = R"SQL(
+CREATE TABLE decision_signal (
+  episode_id  INTEGER NOT NULL,
+  step        INTEGER NOT NULL,
+  layer       TEXT NOT NULL CHECK (layer IN ('objective', 'interaction', 'strategy', 'execution')),
+  name        TEXT NOT NULL,
+  value       REAL NOT NULL,
+  PRIMARY KEY (episode_id, step, layer, name),
+  FOREIGN KEY (episode_id, step) REFERENCES decision(episode_id, step) ON DELETE CASCADE
+) STRICT, WITHOUT ROWID;
+
+CREATE VIEW v_decision_signal AS
+SELECT s.episode_id,
+       e.experiment_id,
+       x.name AS experiment,
+       k.name AS condition,
+       c.name AS context,
+       s.step,
+       d.t_s,
+       s.layer,
+       s.name,
+       s.value
+FROM decision_signal s
+JOIN decision d ON d.episode_id = s.episode_id AND d.step = s.step
+JOIN episode e ON e.episode_id = s.episode_id
+JOIN experiment x ON x.experiment_id = e.experiment_id
+JOIN condition k ON k.condition_id = e.condition_id
+JOIN context c ON c.context_id = e.context_id;
+)SQL";
+
 }  // namespace
 
 const std::vector<Migration>& Migrations() {
-  static const std::vector<Migration> kAll = {{1, kV1}, {2, kV2}, {3, kV3}, {4, kV4}, {5, kV5}, {6, kV6}};
+  static const std::vector<Migration> kAll = {{1, kV1}, {2, kV2}, {3, kV3}, {4, kV4}, {5, kV5}, {6, kV6}, {7, kV7}};
   return kAll;
 }
 

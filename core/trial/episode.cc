@@ -182,6 +182,9 @@ class EpisodeLoop {
     if (prediction) d.response_error = ResponseError(*prediction, response);
     d.z = z.z;
     d.observation = o;
+    for (Layer* layer : std::initializer_list<Layer*>{layers_.objective, layers_.interaction, layers_.strategy,
+                                                      layers_.execution})
+      for (LayerSignal& s : layer->TakeSignals()) d.signals.push_back({ToString(layer->kind()), std::move(s.name), s.value});
     stage_ = "execution layer";
     for (SolveRecord& s : layers_.execution->TakeSolveRecords()) rec_.solves.push_back(s);
     history_.actions.push_back(theta);

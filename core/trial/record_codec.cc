@@ -17,6 +17,12 @@ namespace {
 json Num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 double Get(const json& j) { return j.is_null() ? std::numeric_limits<double>::quiet_NaN() : j.get<double>(); }
 json Opt(const std::optional<double>& v) { return v ? Num(*v) : json(nullptr); }
+json SignalsJson(const std::vector<DecisionSignal>& signals) {
+  json out = json::array();
+  for (const DecisionSignal& s : signals) out.push_back({s.layer, s.name, s.value});
+  return out;
+}
+
 std::optional<double> GetOpt(const json& j) {
   if (j.is_null()) return std::nullopt;
   return j.get<double>();
@@ -69,7 +75,7 @@ std::string EncodeEpisode(const EpisodeRecord& r) {
                  Num(x.base_x_m), Num(x.base_y_m), Num(x.base_yaw_rad), Num(x.roll_rad), Num(x.pitch_rad),
                  Num(x.goal_distance_m), NumArray(x.response.values),
                  x.prediction ? json::array({NumArray(x.prediction->r_hat), NumArray(x.prediction->sigma)}) : json(),
-                 Opt(x.response_error), NumArray(x.z), ObservationToJson(x.observation)});
+                 Opt(x.response_error), NumArray(x.z), ObservationToJson(x.observation), SignalsJson(x.signals)});
   }
   json& s = j["solves"] = json::array();
   for (const SolveRecord& v : r.solves)
@@ -125,6 +131,7 @@ EpisodeRecord DecodeEpisode(const std::string& text) {
     d.response_error = GetOpt(x[26]);
     for (const json& v : x[27]) d.z.push_back(Get(v));
     d.observation = ObservationFromJson(x[28].get<std::string>(), "worker record");
+    for (const json& s : x[29]) d.signals.push_back({s[0].get<std::string>(), s[1].get<std::string>(), Get(s[2])});
     r.decisions.push_back(d);
   }
   for (const json& x : j.at("solves"))

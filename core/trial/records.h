@@ -30,6 +30,13 @@ std::string ObservationToJson(const Observation& o);
 Observation ObservationFromJson(const std::string& text, const std::string& where);
 
 /// One decision step's row.
+/// A signal a layer emitted during one decision (Layer::EmitSignal).
+struct DecisionSignal {
+  std::string layer;  ///< objective | interaction | strategy | execution
+  std::string name;
+  double value = 0.0;
+};
+
 struct DecisionRecord {
   int step = 0;
   double t_s = 0.0;
@@ -45,6 +52,7 @@ struct DecisionRecord {
   /// o_t as the Strategy and Interaction layers saw it (goal, velocities,
   /// attitude, height, scan; previous_action is the previous row's Θ).
   Observation observation;
+  std::vector<DecisionSignal> signals;  ///< what the layers emitted for this decision
 };
 
 /// A named per-episode figure (long key/value rows: what varies by run).

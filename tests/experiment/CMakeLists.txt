@@ -48,3 +48,6 @@ add_dependencies(golden_rows_test tracer_plugin_anchor tracer_plugin_none tracer
 
 tracer_add_test(identity_test SOURCES identity_test.cc LIBS tracer_experiment)
 add_dependencies(identity_test tracer_plugin_anchor tracer_plugin_none tracer_plugin_constant tracer_plugin_joint_pd)
+tracer_add_test(signals_test SOURCES signals_test.cc LIBS tracer_experiment)
+target_compile_definitions(signals_test PRIVATE FIXTURE_PLUGIN_DIR="${CMAKE_BINARY_DIR}/tests/fixture_plugins")
+add_dependencies(signals_test fixture_signal_strategy tracer_plugin_anchor tracer_plugin_none tracer_plugin_joint_pd)

@@ -1,7 +1,7 @@
 # Deliberately broken plugins, built outside the registry's search path.
 set(FIXTURE_PLUGIN_DIR ${CMAKE_BINARY_DIR}/tests/fixture_plugins)
 set(_fixtures no_symbol abi_too_new size_mismatch wrong_layer old_interface duplicate_name throwing_ctor good_strategy
-  faulty_strategy wild_execution solver_stub_execution crashing_policy counting_interaction)
+  faulty_strategy wild_execution solver_stub_execution crashing_policy counting_interaction signal_strategy)
 foreach(f ${_fixtures})
   add_library(fixture_${f} MODULE ${CMAKE_SOURCE_DIR}/tests/fixtures/plugins/${f}.cc)
   target_link_libraries(fixture_${f} PRIVATE tracer_core)

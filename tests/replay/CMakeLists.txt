@@ -11,7 +11,7 @@ target_compile_definitions(replay_test PRIVATE
 
 # `tracer replay` on a stored walk run with the CLI (and its page in
 # Chromium, skipped without it).
-tracer_add_test(replay_cli_test SOURCES replay_cli_test.cc LIBS nlohmann_json::nlohmann_json)
+tracer_add_test(replay_cli_test SOURCES replay_cli_test.cc LIBS tracer_replay_episode nlohmann_json::nlohmann_json)
 target_compile_definitions(replay_cli_test PRIVATE
   TRACER_NODE="${TRACER_NODE}"
   TRACER_REPLAY_NODE_MODULES="${CMAKE_BINARY_DIR}/analysis/replay/web/node_modules")

@@ -35,7 +35,10 @@ class CalibratedObjective final : public ObjectiveLayer {
   }
 
   Conditioning DoSelect(const Task&, const Preference& eta, const ContextFeatures&) override {
-    return Conditioning(model_.candidates[model_.Select(features_, eta.weights())].beta);
+    const std::size_t pick = model_.Select(features_, eta.weights());
+    // What the model expects of its pick, to set beside the realised Ω_η.
+    EmitSignal("predicted_omega", calibration::Omega(eta.weights(), model_.Predict(features_, pick)));
+    return Conditioning(model_.candidates[pick].beta);
   }
 
   std::string file_;

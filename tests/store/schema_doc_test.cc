@@ -1,0 +1,120 @@
+// docs/schema.md against the schema a fresh database gets: every table and
+// view it documents has exactly the documented columns (PRAGMA table_info),
+// every table and view of the database is documented, and the version in
+// the title is the current one. The document's three shapes are read: a
+// "## name" section with a | column | type | meaning | table (a first cell
+// may list several columns, "a, b, c"), the | table | columns | table of
+// the training tables, and the view list "- `v_name(a, b, ...)`".
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <string>
+
+#include "core/store/result_store.h"
+#include "core/store/schema.h"
+
+namespace tracer {
+namespace {
+
+namespace fs = std::filesystem;
+using Columns = std::set<std::string>;
+
+std::vector<std::string> SplitNames(const std::string& cell) {
+  std::vector<std::string> out;
+  std::stringstream s(cell);
+  for (std::string x; std::getline(s, x, ',');) {
+    x.erase(0, x.find_first_not_of(" `"));
+    x.erase(x.find_last_not_of(" `") + 1);
+    if (!x.empty()) out.push_back(x);
+  }
+  return out;
+}
+
+std::string Cell(const std::string& row, int k) {
+  std::stringstream s(row);
+  std::string cell;
+  std::getline(s, cell, '|');  // before the first bar
+  for (int i = 0; i <= k; ++i) std::getline(s, cell, '|');
+  return cell;
+}
+
+std::map<std::string, Columns> Documented(const std::string& text, int* version) {
+  std::map<std::string, Columns> doc;
+  std::smatch m;
+  if (std::regex_search(text, m, std::regex(R"(\(version (\d+)\))"))) *version = std::stoi(m[1]);
+  std::stringstream lines(text);
+  std::string section, line, table_kind;
+  std::string view_text;
+  bool in_views = false;
+  while (std::getline(lines, line)) {
+    if (line.rfind("## ", 0) == 0) {
+      section = line.substr(3);
+      in_views = section.rfind("Views", 0) == 0;
+      table_kind.clear();
+      continue;
+    }
+    if (in_views) {
+      view_text += line + " ";
+      continue;
+    }
+    if (line.rfind("| column |", 0) == 0) table_kind = "columns";
+    else if (line.rfind("| table | columns |", 0) == 0) table_kind = "tables";
+    else if (line.rfind("|---", 0) == 0 || line.rfind("|", 0) != 0) {
+      if (line.rfind("|", 0) != 0) table_kind.clear();
+    } else if (table_kind == "columns") {
+      for (const std::string& c : SplitNames(Cell(line, 0))) doc[section].insert(c);
+    } else if (table_kind == "tables") {
+      const std::string name = SplitNames(Cell(line, 0)).at(0);
+      for (const std::string& c : SplitNames(Cell(line, 1))) doc[name].insert(c);
+    }
+  }
+  const std::regex view(R"(`(v_\w+)\(([^)]*)\)`)");
+  for (auto it = std::sregex_iterator(view_text.begin(), view_text.end(), view); it != std::sregex_iterator(); ++it)
+    for (const std::string& c : SplitNames((*it)[2])) doc[(*it)[1]].insert(c);
+  return doc;
+}
+
+TEST(SchemaDocTest, EveryDocumentedTableAndViewHasExactlyTheDatabasesColumns) {
+  std::ifstream in(fs::path(TRACER_SOURCE_DIR) / "docs/schema.md");
+  std::stringstream text;
+  text << in.rdbuf();
+  int version = 0;
+  const std::map<std::string, Columns> doc = Documented(text.str(), &version);
+  EXPECT_EQ(version, store::CurrentSchemaVersion()) << "docs/schema.md's title names another version";
+
+  const fs::path db = fs::temp_directory_path() / ("schema_doc_" + std::to_string(::getpid()) + ".sqlite");
+  fs::remove(db);
+  auto store = ResultStore::Open(db, ResultStore::Access::kReadWrite);
+  std::map<std::string, Columns> actual;
+  for (const auto& row : store->Query("SELECT name FROM sqlite_master WHERE type IN ('table', 'view') AND name NOT "
+                                      "LIKE 'sqlite_%'").rows) {
+    const std::string name = std::get<std::string>(row[0]);
+    for (const auto& col : store->Query("SELECT name FROM pragma_table_info(:t)", {{":t", name}}).rows)
+      actual[name].insert(std::get<std::string>(col[0]));
+  }
+  store.reset();
+  fs::remove(db);
+
+  for (const auto& [name, columns] : actual) {
+    SCOPED_TRACE(name);
+    const auto it = doc.find(name);
+    ASSERT_NE(it, doc.end()) << "docs/schema.md does not document " << name;
+    Columns missing, extra;
+    for (const std::string& c : columns)
+      if (!it->second.count(c)) missing.insert(c);
+    for (const std::string& c : it->second)
+      if (!columns.count(c)) extra.insert(c);
+    EXPECT_TRUE(missing.empty()) << "undocumented columns: " << ::testing::PrintToString(missing);
+    EXPECT_TRUE(extra.empty()) << "documented but absent: " << ::testing::PrintToString(extra);
+  }
+  for (const auto& [name, columns] : doc) EXPECT_TRUE(actual.count(name)) << "documented but absent: " << name;
+}
+
+}  // namespace
+}  // namespace tracer
