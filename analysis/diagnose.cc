@@ -150,7 +150,12 @@ Diagnosis ComputeDiagnosis(ResultStore& store, const Study& study, const Diagnos
       const Key key{condition, context};
       const auto d = decisions.find(key);
       const auto bal_d = decisions.find({"balanced", context});
-      if (d == decisions.end() || !eta.count(key)) continue;
+      if (!eta.count(key)) continue;  // no stored episode of this cell
+      if (d == decisions.end()) {
+        out.skipped.push_back(condition + " on " + context +
+                              ": no completed episode (a layer failed: v_episode.failure_reason says why)");
+        continue;
+      }
       DiagnosisEvidence e;
       for (int k = 0; k < 3; ++k) e.beta[k] = d->second.beta_sum[k] / static_cast<double>(d->second.n);
       if (!IsBalanced(eta[key])) e.target = eta[key];

@@ -78,7 +78,8 @@ struct Diagnosis {
   ExperimentSummary experiment;
   DiagnosisThresholds thresholds;
   int examined = 0, preserved = 0;
-  /// (context, condition) pairs not examined and why (no Balanced reference).
+  /// (context, condition) pairs not examined and why (no Balanced reference,
+  /// or no completed episode of the condition).
   std::vector<std::string> skipped;
   std::vector<DiagnosisEntry> entries;  ///< the lost ones, by condition then context
 };

@@ -28,6 +28,7 @@ struct Cell {
   double v_x = 0.3, realised_v_x = 0.3;
   std::optional<double> response_error = 0.2;
   int not_converged = 0;  // of 10 solves
+  bool layer_failed = false;  // stored failed before its first decision
 };
 
 void Write(ResultStore& store, const ExperimentIds& ids, const std::string& condition, const std::string& context,
@@ -42,6 +43,11 @@ void Write(ResultStore& store, const ExperimentIds& ids, const std::string& cond
   r.result.attitude_rms_rad = c.attitude;
   r.result.roll_rms_rad = r.result.pitch_rms_rad = c.attitude / std::sqrt(2.0);
   r.result.energy_J = c.energy;
+  if (c.layer_failed) {
+    r.Fail(EpisodeStatus::kFailed, "strategy layer: configure: test");
+    store.WriteEpisode(r);
+    return;
+  }
   for (int s = 0; s < 4; ++s) {
     DecisionRecord d;
     d.step = s;
@@ -98,6 +104,8 @@ std::map<std::string, Cell> MotionCells() {
   m["objective_no_predictor"] = moved();
   m["objective_no_predictor"].response_error.reset();
   m["no_reference"] = moved();
+  m["layer_failed"] = moved();
+  m["layer_failed"].layer_failed = true;
   return m;
 }
 
@@ -128,10 +136,11 @@ TEST(DiagnoseTest, EachRuleFiresOnItsContextAndNowhereElse) {
       {"bound", "strategy"},     {"tracking", "execution"},        {"interaction", "interaction"},
       {"objective", "objective"}, {"objective_no_predictor", "objective"}};
   EXPECT_EQ(got, want);
-  EXPECT_EQ(d.examined, 9);  // every context but no_reference
+  EXPECT_EQ(d.examined, 9);  // every context but no_reference and layer_failed
   EXPECT_EQ(d.preserved, 1);
-  ASSERT_EQ(d.skipped.size(), 1u);
-  EXPECT_NE(d.skipped[0].find("no_reference"), std::string::npos);
+  ASSERT_EQ(d.skipped.size(), 2u);
+  EXPECT_NE(d.skipped[0].find("motion on layer_failed: no completed episode"), std::string::npos) << d.skipped[0];
+  EXPECT_NE(d.skipped[1].find("no_reference"), std::string::npos) << d.skipped[1];
 }
 
 TEST(DiagnoseTest, EvidenceCarriesTheFiguresTheRulesRead) {
