@@ -17,12 +17,6 @@ namespace tracer::analysis {
 
 namespace {
 
-std::string Triple(const std::array<double, 3>& w) { return fmt::format("({:.2f}, {:.2f}, {:.2f})", w[0], w[1], w[2]); }
-
-calibration::PhysicalOutcome OutcomeOf(const CellMeans& c) {
-  return {c.AllReachedGoal(), c.completion_time_s, c.attitude_rms_rad, c.energy_J};
-}
-
 double Mean(const std::map<std::string, double>& m) {
   double s = 0;
   for (const auto& [k, v] : m) s += v;
@@ -30,6 +24,14 @@ double Mean(const std::map<std::string, double>& m) {
 }
 
 }  // namespace
+
+calibration::PhysicalOutcome PhysicalOutcomeOf(const CellMeans& c) {
+  return {c.AllReachedGoal(), c.completion_time_s, c.attitude_rms_rad, c.energy_J};
+}
+
+std::string FormatTriple(const std::array<double, 3>& w) {
+  return fmt::format("({:.2f}, {:.2f}, {:.2f})", w[0], w[1], w[2]);
+}
 
 CalibrationReport ComputeCalibrationReport(ResultStore& store, const Study& study,
                                            const std::filesystem::path& oracle_db) {
@@ -54,14 +56,15 @@ CalibrationReport ComputeCalibrationReport(ResultStore& store, const Study& stud
       "SELECT condition, context, avg(beta_m), avg(beta_s), avg(beta_e) FROM v_decision WHERE experiment_id = :x "
       "GROUP BY condition, context",
       {{":x", study.experiment.id}});
+  std::map<std::string, std::map<std::string, std::array<double, 3>>> beta_of;  // [condition][context]
+  for (const auto& b : betas.rows)
+    beta_of[std::get<std::string>(b[0])][std::get<std::string>(b[1])] = {AsDouble(b[2]), AsDouble(b[3]), AsDouble(b[4])};
   for (const auto& row : conditions.rows) {
     CalibrationReport::Condition k;
     k.name = std::get<std::string>(row[0]);
     k.objective_plugin = std::get<std::string>(row[1]);
     k.eta = {AsDouble(row[2]), AsDouble(row[3]), AsDouble(row[4])};
-    for (const auto& b : betas.rows)
-      if (std::get<std::string>(b[0]) == k.name)
-        k.beta[std::get<std::string>(b[1])] = {AsDouble(b[2]), AsDouble(b[3]), AsDouble(b[4])};
+    k.beta = std::move(beta_of[k.name]);
     for (const std::string& context : study.contexts) {
       const auto& row_cells = study.cells.at(context);
       const auto mine = row_cells.find(k.name);
@@ -78,7 +81,7 @@ CalibrationReport ComputeCalibrationReport(ResultStore& store, const Study& stud
       const auto s = in_sweep.find(context);
       if (s == in_sweep.end()) continue;
       const std::size_t c = s->second;
-      const calibration::NormalisedOutcome j = calibration::Normalise(OutcomeOf(mine->second), sweep.reference[c]);
+      const calibration::NormalisedOutcome j = calibration::Normalise(PhysicalOutcomeOf(mine->second), sweep.reference[c]);
       k.regret[context] = calibration::Omega(k.eta, j) - calibration::Omega(k.eta, sweep.outcome[c][sweep.Oracle(c, k.eta)]);
     }
     k.mean_regret = Mean(k.regret);
@@ -112,11 +115,11 @@ std::string RenderCalibrationMarkdown(const CalibrationReport& r) {
   o += "| condition | Objective | η | goals | compared | time lower | attitude lower | energy lower | mean regret |\n"
        "|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& k : r.conditions)
-    o += fmt::format("| {} | {} | {} | {}/{} | {} | {} | {} | {} | {:.4f} |\n", k.name, k.objective_plugin, Triple(k.eta),
+    o += fmt::format("| {} | {} | {} | {}/{} | {} | {} | {} | {} | {:.4f} |\n", k.name, k.objective_plugin, FormatTriple(k.eta),
                      k.goals, k.episodes, k.compared, k.time_lower, k.attitude_lower, k.energy_lower, k.mean_regret);
   o += "\nβ = η read off the sweep (the candidate nearest to η):\n\n| η | candidate | mean regret |\n|---|---|---|\n";
   for (const auto& p : r.beta_equals_eta)
-    o += fmt::format("| {} | {} | {:.4f} |\n", Triple(p.eta), p.candidate, p.mean_regret);
+    o += fmt::format("| {} | {} | {:.4f} |\n", FormatTriple(p.eta), p.candidate, p.mean_regret);
   // One row per context, one column per condition.
   auto per_context = [&](const std::string& title, auto cell) {
     o += "\n" + title + ":\n\n| context |";
@@ -137,7 +140,7 @@ std::string RenderCalibrationMarkdown(const CalibrationReport& r) {
               });
   per_context("Chosen β per context (mean over decisions)", [](const CalibrationReport::Condition& k, const std::string& c) {
     const auto it = k.beta.find(c);
-    return it == k.beta.end() ? std::string("—") : Triple(it->second);
+    return it == k.beta.end() ? std::string("—") : FormatTriple(it->second);
   });
   return o;
 }

@@ -16,12 +16,20 @@
 #include <vector>
 
 #include "analysis/cells.h"
+#include "core/calibration/outcome.h"
 
 namespace tracer {
 class ResultStore;
 }
 
 namespace tracer::analysis {
+
+/// A cell's physical outcome as Ω_η reads it: reached the goal when every
+/// episode did, J the means over the goal-reaching episodes.
+calibration::PhysicalOutcome PhysicalOutcomeOf(const CellMeans& cell);
+
+/// "(0.70, 0.15, 0.15)": a preference, a conditioning or Ĵ in tables.
+std::string FormatTriple(const std::array<double, 3>& w);
 
 struct CalibrationReport {
   ExperimentSummary experiment;

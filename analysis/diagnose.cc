@@ -8,8 +8,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "analysis/calibration.h"
 #include "analysis/rows.h"
 #include "analysis/sql_sources.h"
+#include "analysis/strategy.h"
 #include "analysis/text.h"
 #include "core/calibration/outcome.h"
 #include "core/common/error.h"
@@ -20,7 +22,6 @@ namespace tracer::analysis {
 namespace {
 
 using Key = std::pair<std::string, std::string>;  // (condition, context)
-constexpr double kAtBoundShare = 0.02;  // of a component's range, from either bound (as analysis/strategy.h)
 
 struct CellDecisions {
   std::array<double, 3> beta_sum{};
@@ -48,14 +49,6 @@ std::array<double, 3> Corner(const std::array<double, 3>& w) {
   std::array<double, 3> c{0, 0, 0};
   c[static_cast<std::size_t>(k)] = 1.0;
   return c;
-}
-
-calibration::PhysicalOutcome OutcomeOf(const CellMeans& c) {
-  return {c.AllReachedGoal(), c.completion_time_s, c.attitude_rms_rad, c.energy_J};
-}
-
-std::string Triple(const std::array<double, 3>& w) {
-  return fmt::format("({:.2f}, {:.2f}, {:.2f})", w[0], w[1], w[2]);
 }
 
 // The interface and the reason, by the rules of diagnose.h in order.
@@ -109,7 +102,7 @@ Diagnosis ComputeDiagnosis(ResultStore& store, const Study& study, const Diagnos
   const std::vector<std::string>& fields = policy::StrategyActionFieldNames();
   const policy::ActionSpace bounds = policy::ActionSpace::Gait();
   std::map<Key, CellDecisions> decisions;
-  for (const QueryRows::Row row : RunQuery(store, sql::k_diagnose_decisions_sql, id)) {
+  for (const QueryRows::Row row : RunQuery(store, sql::k_strategy_actions_sql, id)) {
     CellDecisions& c = decisions[{row.Text("condition"), row.Text("context")}];
     ++c.n;
     c.beta_sum[0] += row.Double("beta_m");
@@ -121,8 +114,7 @@ Diagnosis ComputeDiagnosis(ResultStore& store, const Study& study, const Diagnos
       if (!std::isfinite(v)) continue;
       c.theta_sum[k] += v;
       ++c.theta_n[k];
-      const double lo = bounds.components[k].lower, hi = bounds.components[k].upper;
-      at_bound = at_bound || v <= lo + kAtBoundShare * (hi - lo) || v >= hi - kAtBoundShare * (hi - lo);
+      at_bound = at_bound || AtBound(v, bounds.components[k].lower, bounds.components[k].upper);
     }
     c.at_bound += at_bound ? 1 : 0;
     if (const double r = row.Double("r_v_forward_mps"); std::isfinite(r)) {
@@ -169,10 +161,10 @@ Diagnosis ComputeDiagnosis(ResultStore& store, const Study& study, const Diagnos
         continue;
       }
       ++out.examined;
-      const calibration::PhysicalOutcome ref = OutcomeOf(bal->second);
+      const calibration::PhysicalOutcome ref = PhysicalOutcomeOf(bal->second);
       e.reached_goal = cell.AllReachedGoal();
       e.n_fall = cell.n_fall;
-      const calibration::NormalisedOutcome j = calibration::Normalise(OutcomeOf(cell), ref);
+      const calibration::NormalisedOutcome j = calibration::Normalise(PhysicalOutcomeOf(cell), ref);
       if (e.reached_goal) e.normalised = j;
       e.omega = calibration::Omega(e.target, j);
       if (e.reached_goal && e.omega < 1.0) {
@@ -221,8 +213,8 @@ std::string RenderDiagnosisMarkdown(const Diagnosis& d) {
     for (const DiagnosisEntry& e : d.entries) {
       const DiagnosisEvidence& v = e.evidence;
       o += fmt::format("| {} | {} | {} | **{}** | {:.3f} | {} | {:.3f} | {:.0f} % | {:.3f} | {} | {:.1f} % | {} |\n",
-                       e.context, e.objective, Triple(v.target), e.interface, v.omega,
-                       v.normalised ? Triple(*v.normalised) : "did not reach the goal", v.theta_shift,
+                       e.context, e.objective, FormatTriple(v.target), e.interface, v.omega,
+                       v.normalised ? FormatTriple(*v.normalised) : "did not reach the goal", v.theta_shift,
                        100 * v.at_bound_share, v.tracking_error_mps,
                        v.response_error ? FixedOrDash(*v.response_error, 3) : "—", 100 * v.solver_failure_share,
                        e.reason);

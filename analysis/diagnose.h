@@ -2,7 +2,9 @@
 // Where a preference is lost (the paper's section V-D): for every
 // (context, condition) whose physical outcome does not follow the
 // condition's preference relative to Balanced, the interface the mismatch
-// belongs to, with the evidence rows. Rules and thresholds:
+// belongs to, with the evidence rows (the decisions of
+// analysis/sql/strategy_actions.sql, the solves of diagnose_conditions.sql).
+// Rules and thresholds:
 // docs/analysis.md, "Where a preference is lost".
 //
 // A condition's target preference τ is its η when η is not Balanced (the

@@ -18,8 +18,6 @@ namespace tracer::analysis {
 
 namespace {
 
-constexpr double kAtBoundShare = 0.02;  ///< of the component's range, from either bound
-
 struct Decision {
   std::string condition, context;
   std::vector<double> theta;  ///< all six fields, NaN where unset
@@ -30,6 +28,11 @@ bool IsAnchor(const std::string& condition) {
 }
 
 }  // namespace
+
+bool AtBound(double value, double lower, double upper) {
+  const double band = 0.02 * (upper - lower);
+  return value <= lower + band || value >= upper - band;
+}
 
 StrategyAuthority ComputeStrategyAuthority(ResultStore& store, const Study& study) {
   StrategyAuthority s;
@@ -80,9 +83,8 @@ StrategyAuthority ComputeStrategyAuthority(ResultStore& store, const Study& stud
       ++u.n_decisions;
       for (int i = 0; i < n; ++i) {
         const double v = d.theta[static_cast<std::size_t>(used[static_cast<std::size_t>(i)])];
-        const double band = kAtBoundShare * (s.upper[i] - s.lower[i]);
         u.mean[i] += v;
-        u.at_bound[i] += (v <= s.lower[i] + band || v >= s.upper[i] - band) ? 1.0 : 0.0;
+        u.at_bound[i] += AtBound(v, s.lower[i], s.upper[i]) ? 1.0 : 0.0;
       }
     }
     if (u.n_decisions == 0) continue;

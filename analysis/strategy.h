@@ -44,6 +44,11 @@ struct StrategyAuthority {
   std::vector<ConditionUse> use;
 };
 
+/// A commanded value within 2 % of its range [lower, upper] from either
+/// bound: where a bound, not β, sets the command (the at-bound share here
+/// and the diagnosis's saturation rule).
+bool AtBound(double value, double lower, double upper);
+
 /// Reads analysis/sql/strategy_actions.sql. Throws InputError when no anchor
 /// condition has a completed episode or fewer than two cells enter the fit.
 StrategyAuthority ComputeStrategyAuthority(ResultStore& store, const Study& study);

@@ -182,11 +182,31 @@ std::map<std::string, std::string> ResolveMeshFiles(const std::string& urdf, con
   return out;
 }
 
-EpisodeReplay ReplayStoredEpisode(ResultStore& store, const std::string& db_label, std::int64_t episode_id,
-                                  const std::optional<std::filesystem::path>& spec_file, PluginRegistry& registry) {
-  const StoredEpisode e = LoadStored(store, db_label, episode_id);
-  const ExperimentSpec spec = LoadSpec(spec_file.value_or(e.spec_file), e.overrides, registry);
+namespace {
+
+// What every replay of one experiment shares: its spec (loaded and checked
+// once), the robot and its URDF text and meshes.
+struct ReplaySource {
+  ExperimentSpec spec;
+  RobotModel robot;
+  std::string urdf_text;
+  std::map<std::string, std::string> mesh_files;
+};
+
+ReplaySource LoadSource(ResultStore& store, const std::string& db_label, const StoredEpisode& e,
+                        const std::optional<std::filesystem::path>& spec_file, PluginRegistry& registry) {
+  ExperimentSpec spec = LoadSpec(spec_file.value_or(e.spec_file), e.overrides, registry);
   CheckSameInputs(store, db_label, e, spec);
+  RobotModel robot = RobotModel::FromUrdfFile(spec.robot);
+  std::string urdf = ReadFile(spec.robot);
+  std::map<std::string, std::string> meshes = ResolveMeshFiles(urdf, spec.robot);
+  return {std::move(spec), std::move(robot), std::move(urdf), std::move(meshes)};
+}
+
+EpisodeReplay ReplayWith(const ReplaySource& source, ResultStore& store, const std::string& db_label,
+                         const StoredEpisode& e, std::int64_t episode_id, PluginRegistry& registry) {
+  const ExperimentSpec& spec = source.spec;
+  const RobotModel& robot = source.robot;
   const std::vector<Trial> trials = ExpandTrials(spec, {e.condition}, {e.context});
   const auto trial = std::find_if(trials.begin(), trials.end(), [&](const Trial& t) { return t.repeat == e.repeat; });
   if (trial == trials.end() || trial->seed != e.seed)
@@ -200,9 +220,8 @@ EpisodeReplay ReplayStoredEpisode(ResultStore& store, const std::string& db_labe
   d.context = e.context;
   d.episode_id = episode_id;
   d.outcome = e.outcome;
-  d.urdf_text = ReadFile(spec.robot);
-  d.mesh_files = ResolveMeshFiles(d.urdf_text, spec.robot);
-  const RobotModel robot = RobotModel::FromUrdfFile(spec.robot);
+  d.urdf_text = source.urdf_text;
+  d.mesh_files = source.mesh_files;
   for (const JointData& j : robot.joints()) d.joint_names.push_back(j.name);
   const TerrainContext& ctx = spec.contexts[static_cast<std::size_t>(trial->context)].terrain;
   const Eigen::Vector2d goal =
@@ -263,6 +282,14 @@ EpisodeReplay ReplayStoredEpisode(ResultStore& store, const std::string& db_labe
   return out;
 }
 
+}  // namespace
+
+EpisodeReplay ReplayStoredEpisode(ResultStore& store, const std::string& db_label, std::int64_t episode_id,
+                                  const std::optional<std::filesystem::path>& spec_file, PluginRegistry& registry) {
+  const StoredEpisode e = LoadStored(store, db_label, episode_id);
+  return ReplayWith(LoadSource(store, db_label, e, spec_file, registry), store, db_label, e, episode_id, registry);
+}
+
 std::vector<ReplayLink> WriteReportReplays(ResultStore& store, const std::string& db_label,
                                            std::int64_t experiment_id, const std::filesystem::path& out_dir,
                                            PluginRegistry& registry, std::string* why_not) {
@@ -274,11 +301,14 @@ std::vector<ReplayLink> WriteReportReplays(ResultStore& store, const std::string
       "WHERE e.experiment_id = :x AND c.context_id = (SELECT min(context_id) FROM context WHERE experiment_id = :x) "
       "GROUP BY e.condition ORDER BY min(k.condition_id)",
       {{":x", experiment_id}});
+  std::optional<ReplaySource> source;
   try {
     for (const auto& r : q.rows) {
       ReplayLink l{SqlText(r[0]), SqlText(r[1]), SqlText(r[2]), SqlInt(r[3]), {}};
       l.page = std::filesystem::path("replay") / (l.condition + "_" + l.context) / "index.html";
-      const EpisodeReplay replay = ReplayStoredEpisode(store, db_label, l.episode_id, std::nullopt, registry);
+      const StoredEpisode e = LoadStored(store, db_label, l.episode_id);
+      if (!source) source = LoadSource(store, db_label, e, std::nullopt, registry);  // the experiment's, once
+      const EpisodeReplay replay = ReplayWith(*source, store, db_label, e, l.episode_id, registry);
       WriteReplayPage(replay.data, out_dir / l.page.parent_path());
       links.push_back(l);
     }

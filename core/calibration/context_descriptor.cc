@@ -28,8 +28,8 @@ std::vector<double> ContextDescriptor(const TerrainMap& terrain, const ContextFe
   const Eigen::Vector2d side(-along.y(), along.x());
   const int n = static_cast<int>(std::floor(length / kSample_m)) + 1;
 
-  const double rise = terrain.HeightAt(goal.x(), goal.y()) - terrain.HeightAt(start.x(), start.y());
-  const double grade = rise / length;
+  const double h_start = terrain.HeightAt(start.x(), start.y());
+  const double grade = (terrain.HeightAt(goal.x(), goal.y()) - h_start) / length;
   double sq = 0.0, max_step = 0.0;
   int count = 0;
   for (double offset : {-kHalfWidth_m, 0.0, kHalfWidth_m}) {
@@ -38,7 +38,7 @@ std::vector<double> ContextDescriptor(const TerrainMap& terrain, const ContextFe
       const double s = std::min(length, i * kSample_m);
       const Eigen::Vector2d p = start + s * along + offset * side;
       const double h = terrain.HeightAt(p.x(), p.y());
-      const double line = terrain.HeightAt(start.x(), start.y()) + grade * s;
+      const double line = h_start + grade * s;
       sq += (h - line) * (h - line);
       ++count;
       if (i > 0) max_step = std::max(max_step, std::abs(h - previous));

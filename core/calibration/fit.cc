@@ -163,12 +163,7 @@ ObjectiveFitSpec LoadObjectiveFitSpec(const std::filesystem::path& path) {
   const json_io::FitSpecHeader h = json_io::ReadFitSpecHeader(path, "an objective fit spec", {"preferences", "candidates"});
   const json& j = h.json;
   ObjectiveFitSpec s;
-  s.file = path;
-  s.sha256 = h.sha256;
-  s.name = h.name;
-  s.train_db = h.train_db;
-  s.validation_db = h.validation_db;
-  s.output = h.output;
+  static_cast<json_io::FitSpecPaths&>(s) = h.paths;
 
   const json prefs = j.value("preferences", json());
   if (!prefs.is_array() || prefs.empty()) Bad(file, "/preferences", "a non-empty array of [η_M, η_S, η_E]", prefs);

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/calibration/regret_model.h"
+#include "core/common/json_file.h"
 
 namespace tracer::calibration {
 
@@ -28,13 +29,9 @@ CalibrationTable LoadCalibrationTable(const std::filesystem::path& db);
 ///    "preferences": [[η_M, η_S, η_E], ...]   the η the choice is scored on
 ///    "candidates": {"model_class": [...], "ridge_lambda": [...], "neighbours": [...]}}
 /// Paths are relative to the spec's folder.
-struct ObjectiveFitSpec {
-  std::filesystem::path file;
-  std::string name;
-  std::filesystem::path train_db, validation_db, output;
+struct ObjectiveFitSpec : json_io::FitSpecPaths {
   std::vector<std::array<double, 3>> preferences;
   std::vector<RegretModelChoice> candidates;
-  std::string sha256;
 };
 ObjectiveFitSpec LoadObjectiveFitSpec(const std::filesystem::path& file);
 

@@ -49,16 +49,6 @@ NormalisedOutcome MeanOver(const std::vector<std::vector<NormalisedOutcome>>& ro
   return sum;
 }
 
-json MatrixToJson(const Eigen::MatrixXd& m) {
-  json rows = json::array();
-  for (Eigen::Index r = 0; r < m.rows(); ++r) {
-    json row = json::array();
-    for (Eigen::Index c = 0; c < m.cols(); ++c) row.push_back(m(r, c));
-    rows.push_back(row);
-  }
-  return rows;
-}
-
 // Reading: every access names the file and the JSON pointer.
 struct Reader {
   std::string file;
@@ -72,20 +62,10 @@ struct Reader {
     return j.get<double>();
   }
   std::vector<double> Numbers(const json& j, const std::string& pointer, std::size_t n) const {
-    if (!j.is_array() || (n != 0 && j.size() != n))
-      Bad(file, pointer, n == 0 ? "an array of numbers" : fmt::format("an array of {} numbers", n), j);
-    std::vector<double> out;
-    for (std::size_t i = 0; i < j.size(); ++i) out.push_back(Number(j[i], pointer + "/" + std::to_string(i)));
-    return out;
+    return json_io::Numbers(j, file, pointer, n);
   }
   Eigen::MatrixXd Matrix(const json& j, const std::string& pointer, std::size_t rows, std::size_t cols) const {
-    if (!j.is_array() || j.size() != rows) Bad(file, pointer, fmt::format("{} rows", rows), j);
-    Eigen::MatrixXd m(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(cols));
-    for (std::size_t r = 0; r < rows; ++r) {
-      const std::vector<double> row = Numbers(j[r], pointer + "/" + std::to_string(r), cols);
-      for (std::size_t c = 0; c < cols; ++c) m(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) = row[c];
-    }
-    return m;
+    return json_io::MatrixFrom(j, file, pointer, static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(cols));
   }
 };
 
@@ -108,32 +88,55 @@ std::string RegretModelChoice::Label() const {
   return model_class + feasible;
 }
 
+namespace {
+
+// What every candidate's prediction in one context shares: [1, standardised
+// φ] (ridge), or the training contexts averaged (mean: all; knn: the k
+// nearest) — computed once per context, not once per candidate.
+struct Prepared {
+  Eigen::VectorXd row;
+  std::vector<std::size_t> contexts;
+};
+
+Prepared Prepare(const RegretModel& m, const std::vector<double>& features) {
+  const Eigen::VectorXd x = Standardised(m, features);
+  Prepared p;
+  if (m.choice.model_class == "ridge") {
+    p.row.resize(x.size() + 1);
+    p.row(0) = 1.0;
+    p.row.tail(x.size()) = x;
+    return p;
+  }
+  p.contexts.resize(static_cast<std::size_t>(m.train_features.rows()));
+  std::iota(p.contexts.begin(), p.contexts.end(), 0);
+  if (m.choice.model_class == "knn") {
+    std::vector<double> dist(p.contexts.size());
+    for (std::size_t c = 0; c < dist.size(); ++c)
+      dist[c] = (m.train_features.row(static_cast<Eigen::Index>(c)).transpose() - x).squaredNorm();
+    std::stable_sort(p.contexts.begin(), p.contexts.end(), [&](std::size_t a, std::size_t z) { return dist[a] < dist[z]; });
+    p.contexts.resize(std::min(p.contexts.size(), static_cast<std::size_t>(std::max(1, m.choice.neighbours))));
+  }
+  return p;
+}
+
+NormalisedOutcome PredictPrepared(const RegretModel& m, const Prepared& p, std::size_t b) {
+  TRACER_CHECK_MSG(b < m.candidates.size(), "candidate " << b << " of " << m.candidates.size());
+  if (m.choice.model_class != "ridge") return MeanOver(m.train_outcome, p.contexts, b);
+  const Eigen::VectorXd y = m.weights[b].transpose() * p.row;
+  return {y(0), y(1), y(2)};
+}
+
+}  // namespace
+
 NormalisedOutcome RegretModel::Predict(const std::vector<double>& features, std::size_t b) const {
-  TRACER_CHECK_MSG(b < candidates.size(), "candidate " << b << " of " << candidates.size());
-  const Eigen::VectorXd x = Standardised(*this, features);
-  if (choice.model_class == "ridge") {
-    Eigen::VectorXd row(x.size() + 1);
-    row(0) = 1.0;
-    row.tail(x.size()) = x;
-    const Eigen::VectorXd y = weights[b].transpose() * row;
-    return {y(0), y(1), y(2)};
-  }
-  std::vector<std::size_t> order(static_cast<std::size_t>(train_features.rows()));
-  std::iota(order.begin(), order.end(), 0);
-  if (choice.model_class == "knn") {
-    std::vector<double> dist(order.size());
-    for (std::size_t c = 0; c < order.size(); ++c)
-      dist[c] = (train_features.row(static_cast<Eigen::Index>(c)).transpose() - x).squaredNorm();
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t z) { return dist[a] < dist[z]; });
-    order.resize(std::min(order.size(), static_cast<std::size_t>(std::max(1, choice.neighbours))));
-  }
-  return MeanOver(train_outcome, order, b);
+  return PredictPrepared(*this, Prepare(*this, features), b);
 }
 
 std::vector<double> RegretModel::Regrets(const std::vector<double>& features, const std::array<double, 3>& eta) const {
+  const Prepared p = Prepare(*this, features);
   std::vector<double> omega;
   for (std::size_t b = 0; b < candidates.size(); ++b)
-    omega.push_back(feasible[b] ? Omega3(eta, Predict(features, b)) : std::numeric_limits<double>::infinity());
+    omega.push_back(feasible[b] ? Omega3(eta, PredictPrepared(*this, p, b)) : std::numeric_limits<double>::infinity());
   const double best = *std::min_element(omega.begin(), omega.end());
   for (double& r : omega) r -= best;
   return omega;
@@ -216,10 +219,10 @@ void SaveRegretModel(const RegretModelFile& file_model, const std::filesystem::p
             {"provenance", file_model.provenance}};
   if (m.choice.model_class == "ridge") {
     json w = json::array();
-    for (const Eigen::MatrixXd& wb : m.weights) w.push_back(MatrixToJson(wb));
+    for (const Eigen::MatrixXd& wb : m.weights) w.push_back(json_io::MatrixJson(wb));
     j["weights"] = w;
   } else {
-    j["train_features"] = MatrixToJson(m.train_features);
+    j["train_features"] = json_io::MatrixJson(m.train_features);
     json out = json::array();
     for (const auto& row : m.train_outcome) out.push_back(row);
     j["train_outcome"] = out;

@@ -1,10 +1,47 @@
 #include "core/common/json_file.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "core/common/sha256.h"
 
 namespace tracer::json_io {
+
+std::vector<double> Numbers(const nlohmann::json& j, const std::string& file, const std::string& pointer,
+                            std::size_t size) {
+  if (!j.is_array() || (size != 0 && j.size() != size))
+    Bad(file, pointer, "an array of " + (size ? std::to_string(size) : std::string("some")) + " numbers", j);
+  std::vector<double> out;
+  for (std::size_t i = 0; i < j.size(); ++i) {
+    if (!j[i].is_number()) Bad(file, pointer + "/" + std::to_string(i), "a number", j[i]);
+    const double v = j[i].get<double>();
+    if (!std::isfinite(v)) Bad(file, pointer + "/" + std::to_string(i), "a finite number", j[i]);
+    out.push_back(v);
+  }
+  return out;
+}
+
+nlohmann::json MatrixJson(const Eigen::MatrixXd& m) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (Eigen::Index i = 0; i < m.rows(); ++i) {
+    nlohmann::json row = nlohmann::json::array();
+    for (Eigen::Index k = 0; k < m.cols(); ++k) row.push_back(m(i, k));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+Eigen::MatrixXd MatrixFrom(const nlohmann::json& j, const std::string& file, const std::string& pointer, Eigen::Index rows,
+                           Eigen::Index cols) {
+  if (!j.is_array() || static_cast<Eigen::Index>(j.size()) != rows)
+    Bad(file, pointer, "an array of " + std::to_string(rows) + " rows", j.is_array() ? nlohmann::json(j.size()) : j);
+  Eigen::MatrixXd m(rows, cols);
+  for (Eigen::Index i = 0; i < rows; ++i) {
+    const std::vector<double> row = Numbers(j[i], file, pointer + "/" + std::to_string(i), cols);
+    for (Eigen::Index k = 0; k < cols; ++k) m(i, k) = row[k];
+  }
+  return m;
+}
 
 FitSpecHeader ReadFitSpecHeader(const std::filesystem::path& path, const std::string& kind,
                                 const std::vector<std::string>& own_keys) {
@@ -14,7 +51,8 @@ FitSpecHeader ReadFitSpecHeader(const std::filesystem::path& path, const std::st
   h.json = nlohmann::json::parse(text, nullptr, false);
   const nlohmann::json& j = h.json;
   if (j.is_discarded() || !j.is_object()) throw InputError(file + ": expected a JSON object (" + kind + ")");
-  h.sha256 = Sha256Hex(text);
+  h.paths.file = path;
+  h.paths.sha256 = Sha256Hex(text);
   std::vector<std::string> keys = {"name", "description", "train_db", "validation_db", "output"};
   keys.insert(keys.end(), own_keys.begin(), own_keys.end());
   std::string listed;
@@ -30,10 +68,10 @@ FitSpecHeader ReadFitSpecHeader(const std::filesystem::path& path, const std::st
     return p.is_absolute() ? p : dir / p;
   };
   if (!j.contains("name") || !j["name"].is_string()) Bad(file, "/name", "a string", j.value("name", nlohmann::json()));
-  h.name = j["name"].get<std::string>();
-  h.train_db = path_of("train_db");
-  h.validation_db = path_of("validation_db");
-  h.output = path_of("output");
+  h.paths.name = j["name"].get<std::string>();
+  h.paths.train_db = path_of("train_db");
+  h.paths.validation_db = path_of("validation_db");
+  h.paths.output = path_of("output");
   return h;
 }
 

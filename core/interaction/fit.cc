@@ -161,12 +161,7 @@ InteractionFitSpec LoadInteractionFitSpec(const std::filesystem::path& path) {
   const json_io::FitSpecHeader h = json_io::ReadFitSpecHeader(path, "an interaction fit spec", {"seed", "candidates"});
   const json& j = h.json;
   InteractionFitSpec s;
-  s.file = path;
-  s.sha256 = h.sha256;
-  s.name = h.name;
-  s.train_db = h.train_db;
-  s.validation_db = h.validation_db;
-  s.output = h.output;
+  static_cast<json_io::FitSpecPaths&>(s) = h.paths;
   if (j.contains("seed")) {
     if (!j["seed"].is_number_integer()) Bad(file, "/seed", "an integer", j["seed"]);
     s.seed = j["seed"].get<std::int64_t>();

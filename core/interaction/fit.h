@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/common/json_file.h"
 #include "core/interaction/dataset.h"
 #include "core/interaction/response_model.h"
 
@@ -35,13 +36,9 @@ ResponseErrors EvaluateResponseModel(const ResponseModel& model, const ResponseD
 ///   {"name", "train_db", "validation_db", "output", "seed",
 ///    "candidates": {"model_class": [...], "history_intervals": [...], "ridge_lambda": [...]}}
 /// Paths are relative to the spec's folder.
-struct InteractionFitSpec {
-  std::filesystem::path file;
-  std::string name;
-  std::filesystem::path train_db, validation_db, output;
+struct InteractionFitSpec : json_io::FitSpecPaths {
   std::int64_t seed = 1;
   std::vector<ResponseModelChoice> candidates;
-  std::string sha256;
 };
 InteractionFitSpec LoadInteractionFitSpec(const std::filesystem::path& file);
 

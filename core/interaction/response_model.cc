@@ -38,41 +38,9 @@ Eigen::VectorXd ToVector(const std::vector<double>& x) {
 
 using json_io::Bad;
 
-std::vector<double> Numbers(const json& j, const std::string& file, const std::string& pointer,
-                            std::size_t size) {
-  if (!j.is_array() || (size != 0 && j.size() != size))
-    Bad(file, pointer, "an array of " + (size ? std::to_string(size) : std::string("some")) + " numbers", j);
-  std::vector<double> out;
-  for (std::size_t i = 0; i < j.size(); ++i) {
-    if (!j[i].is_number()) Bad(file, pointer + "/" + std::to_string(i), "a number", j[i]);
-    const double v = j[i].get<double>();
-    if (!std::isfinite(v)) Bad(file, pointer + "/" + std::to_string(i), "a finite number", j[i]);
-    out.push_back(v);
-  }
-  return out;
-}
-
-json MatrixJson(const Eigen::MatrixXd& m) {
-  json rows = json::array();
-  for (Eigen::Index i = 0; i < m.rows(); ++i) {
-    json row = json::array();
-    for (Eigen::Index k = 0; k < m.cols(); ++k) row.push_back(m(i, k));
-    rows.push_back(row);
-  }
-  return rows;
-}
-
-Eigen::MatrixXd MatrixFrom(const json& j, const std::string& file, const std::string& pointer, Eigen::Index rows,
-                           Eigen::Index cols) {
-  if (!j.is_array() || static_cast<Eigen::Index>(j.size()) != rows)
-    Bad(file, pointer, "an array of " + std::to_string(rows) + " rows", j.is_array() ? json(j.size()) : j);
-  Eigen::MatrixXd m(rows, cols);
-  for (Eigen::Index i = 0; i < rows; ++i) {
-    const std::vector<double> row = Numbers(j[i], file, pointer + "/" + std::to_string(i), cols);
-    for (Eigen::Index k = 0; k < cols; ++k) m(i, k) = row[k];
-  }
-  return m;
-}
+using json_io::MatrixFrom;
+using json_io::MatrixJson;
+using json_io::Numbers;
 
 const json& Member(const json& j, const char* key, const std::string& file, const std::string& pointer) {
   if (!j.is_object() || !j.contains(key)) Bad(file, pointer + "/" + key, "a value", json());

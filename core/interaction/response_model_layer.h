@@ -23,9 +23,7 @@ class ResponseModelLayer : public InteractionLayer {
   }
 
   void DoConfigure(const LayerConfig& config) override {
-    const std::filesystem::path p = std::filesystem::path(file_).is_absolute() ? std::filesystem::path(file_)
-                                                                               : config.spec_dir / file_;
-    model_ = LoadResponseModel(p);
+    model_ = LoadResponseModel(config.ResolveFile(file_));
   }
 
   InteractionLatent DoInfer(const InteractionHistory& history) override {

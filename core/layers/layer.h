@@ -34,6 +34,13 @@ struct LayerConfig {
   /// True when `tracer train` builds the layer: a trainable Strategy then
   /// gets its network from the trainer instead of its `file` parameter.
   bool training = false;
+
+  /// A file parameter's path: as given when absolute, else relative to the
+  /// spec's folder (how every plugin's `file` parameter is meant).
+  std::filesystem::path ResolveFile(const std::string& file) const {
+    const std::filesystem::path p(file);
+    return p.is_absolute() ? p : spec_dir / p;
+  }
 };
 
 /// What a layer learns at the start of every episode.

@@ -23,9 +23,7 @@ class CalibratedObjective final : public ObjectiveLayer {
   }
 
   void DoConfigure(const LayerConfig& config) override {
-    const std::filesystem::path p = std::filesystem::path(file_).is_absolute() ? std::filesystem::path(file_)
-                                                                               : config.spec_dir / file_;
-    model_ = calibration::LoadRegretModel(p).model;
+    model_ = calibration::LoadRegretModel(config.ResolveFile(file_)).model;
   }
 
   void DoReset(const EpisodeSetup& episode) override {

@@ -41,8 +41,7 @@ class ConstantStrategy final : public StrategyLayer {
 
   void DoConfigure(const LayerConfig& config) override {
     if (file_.empty()) return;
-    const std::filesystem::path path =
-        std::filesystem::path(file_).is_absolute() ? std::filesystem::path(file_) : config.spec_dir / file_;
+    const std::filesystem::path path = config.ResolveFile(file_);
     std::ifstream in(path);
     if (!in) throw InputError(path.string() + ": cannot read constant command file");
     const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);

@@ -39,9 +39,7 @@ class PolicyStrategy final : public StrategyLayer, public learning::TrainableStr
       if (config.training) return;  // the trainer hands over the network
       throw InputError("policy: the `file` parameter is required (a policy file written by `tracer train`)");
     }
-    const std::filesystem::path path = std::filesystem::path(file_).is_absolute() ? std::filesystem::path(file_)
-                                                                                  : config.spec_dir / file_;
-    network_ = std::make_unique<policy::PolicyNetwork>(policy::PolicyNetwork::FromFile(path));
+    network_ = std::make_unique<policy::PolicyNetwork>(policy::PolicyNetwork::FromFile(config.ResolveFile(file_)));
     stats_ = learning::RunningStats(network_->num_inputs());
   }
   std::string DoInteractionProblem(const InteractionLatent& z) const override {
