@@ -66,17 +66,22 @@ CalibrationReport ComputeCalibrationReport(ResultStore& store, const Study& stud
     k.eta = {AsDouble(row[2]), AsDouble(row[3]), AsDouble(row[4])};
     k.beta = std::move(beta_of[k.name]);
     for (const std::string& context : study.contexts) {
-      const auto& row_cells = study.cells.at(context);
+      // A context or cell without a stored episode (a run with --contexts,
+      // or one still in progress) has nothing to compare.
+      const auto cells = study.cells.find(context);
+      if (cells == study.cells.end()) continue;
+      const auto& row_cells = cells->second;
       const auto mine = row_cells.find(k.name);
       if (mine == row_cells.end()) continue;
       k.goals += mine->second.n_goal;
       k.episodes += mine->second.n_stored();
-      const CellMeans& bal = row_cells.at("balanced");
-      if (k.name != "balanced" && mine->second.AllReachedGoal() && bal.AllReachedGoal()) {
+      const auto bal = row_cells.find("balanced");
+      if (k.name != "balanced" && bal != row_cells.end() && mine->second.AllReachedGoal() &&
+          bal->second.AllReachedGoal()) {
         ++k.compared;
-        k.time_lower += mine->second.completion_time_s < bal.completion_time_s;
-        k.attitude_lower += mine->second.attitude_rms_rad < bal.attitude_rms_rad;
-        k.energy_lower += mine->second.energy_J < bal.energy_J;
+        k.time_lower += mine->second.completion_time_s < bal->second.completion_time_s;
+        k.attitude_lower += mine->second.attitude_rms_rad < bal->second.attitude_rms_rad;
+        k.energy_lower += mine->second.energy_J < bal->second.energy_J;
       }
       const auto s = in_sweep.find(context);
       if (s == in_sweep.end()) continue;

@@ -10,6 +10,7 @@
 #include "analysis/svg.h"
 #include "analysis/text.h"
 #include "core/common/error.h"
+#include "core/common/output_file.h"
 
 namespace tracer::analysis {
 
@@ -33,15 +34,10 @@ std::string RenderCellsCsv(const Table1& t) {
 
 std::vector<std::filesystem::path> WriteReport(const ReportData& data, const std::filesystem::path& out_dir,
                                                const std::string& database_label) {
-  std::filesystem::create_directories(out_dir);
   std::vector<std::filesystem::path> written;
   auto put = [&](const std::string& name, const std::string& text) {
-    const auto path = out_dir / name;
-    std::ofstream out(path, std::ios::binary);
-    out << text;
-    out.close();
-    if (!out) throw InputError("cannot write " + path.string());
-    written.push_back(path);
+    WriteFileUnder(out_dir, name, text, "the report");
+    written.push_back(out_dir / name);
   };
   const std::vector<Figure> figs = BuildFigures(data);
   put("report.html", RenderReportHtml(data, figs, database_label));

@@ -56,6 +56,7 @@ struct ReplayLink {
   std::string condition, context, outcome;
   std::int64_t episode_id = 0;
   std::filesystem::path page;  ///< relative to the report folder: replay/<condition>_<context>/index.html
+  std::string missing;         ///< non-empty: no page was written, and why
 };
 
 /// Everything the report shows, loaded once from the database.

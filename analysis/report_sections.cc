@@ -203,8 +203,12 @@ void ReplaysSection(std::string& o, const ReportData& d) {
   o += "<p>Each condition's episode in one context, re-simulated from the database's seed and checked against its "
        "stored decisions, in 3-D with Θ and the costs against time (<code>docs/replay.md</code>).</p>\n<ul>\n";
   for (const ReplayLink& l : d.replays)
-    o += fmt::format("<li><a href=\"{}\">{} on {}</a> (episode {}, {})</li>\n", Escape(l.page.generic_string()),
-                     Escape(l.condition), Escape(l.context), l.episode_id, Escape(l.outcome));
+    if (l.missing.empty())
+      o += fmt::format("<li><a href=\"{}\">{} on {}</a> (episode {}, {})</li>\n", Escape(l.page.generic_string()),
+                       Escape(l.condition), Escape(l.context), l.episode_id, Escape(l.outcome));
+    else
+      o += fmt::format("<li>{} on {} (episode {}, {}): <span class=\"note\">no replay: {}</span></li>\n",
+                       Escape(l.condition), Escape(l.context), l.episode_id, Escape(l.outcome), Escape(l.missing));
   o += "</ul>\n</section>\n";
 }
 

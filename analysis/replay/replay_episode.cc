@@ -6,13 +6,14 @@
 #include <cmath>
 #include <fstream>
 #include <map>
-#include <regex>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "analysis/replay/replay_page.h"
 #include "core/common/error.h"
+#include "core/common/json_file.h"
+#include "core/common/sha256.h"
 #include "core/experiment/runner.h"
 #include "core/experiment/spec.h"
 #include "core/model/robot_model.h"
@@ -58,22 +59,50 @@ class FrameRecorder final : public StepObserver {
   double next_t_ = 0.0;
 };
 
-class ObserveOne final : public TrialHooks {
+// The frames as the worker's payload: JSON arrays (5 significant digits are
+// all the page keeps, but exact doubles cost nothing here).
+std::string EncodeFrames(const ReplayFrames& f) {
+  nlohmann::json feet = nlohmann::json::array();
+  for (const auto& four : f.feet) {
+    nlohmann::json row = nlohmann::json::array();
+    for (const ReplayFoot& foot : four) row.push_back({foot.p_W, foot.contact, foot.f_W_N});
+    feet.push_back(std::move(row));
+  }
+  return nlohmann::json{{"dt_s", f.dt_s}, {"t_s", f.t_s}, {"p", f.base_p_W}, {"q", f.base_q_WB},
+                        {"joints", f.q_rad}, {"feet", feet}}
+      .dump();
+}
+
+ReplayFrames DecodeFrames(const std::string& text) {
+  const nlohmann::json j = nlohmann::json::parse(text);
+  ReplayFrames f;
+  f.dt_s = j.at("dt_s").get<double>();
+  f.t_s = j.at("t_s").get<std::vector<double>>();
+  f.base_p_W = j.at("p").get<std::vector<std::array<double, 3>>>();
+  f.base_q_WB = j.at("q").get<std::vector<std::array<double, 4>>>();
+  f.q_rad = j.at("joints").get<std::vector<std::vector<double>>>();
+  for (const auto& row : j.at("feet")) {
+    std::array<ReplayFoot, 4> four;
+    for (std::size_t leg = 0; leg < 4; ++leg)
+      four[leg] = {row.at(leg).at(0).get<std::array<double, 3>>(), row.at(leg).at(1).get<bool>(),
+                   row.at(leg).at(2).get<std::array<double, 3>>()};
+    f.feet.push_back(four);
+  }
+  return f;
+}
+
+// Runs in the worker process: records the frames and sends them back as
+// the trial's payload (TrialHooks::AfterEpisode), so that a replay gets the
+// same crash isolation and watchdog as `tracer run`.
+class RecordFrames final : public TrialHooks {
  public:
-  explicit ObserveOne(StepObserver* o) : observer_(o) {}
-  StepObserver* Observer(int) override { return observer_; }
+  StepObserver* Observer(int) override { return &recorder_; }
+  std::string AfterEpisode(int, const EpisodeLayers&, const EpisodeRecord&) override { return EncodeFrames(frames_); }
 
  private:
-  StepObserver* observer_;
+  ReplayFrames frames_;
+  FrameRecorder recorder_{frames_};
 };
-
-std::string ReadFile(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  if (!in) throw InputError(p.string() + ": cannot read the robot file");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 // The terrain as the page draws it: the map's grid (every k-th node when
 // larger than kReplayMaxTerrainNodes), or for flat ground a 5 cm grid over
@@ -119,20 +148,52 @@ struct StoredEpisode {
   std::vector<std::string> overrides;
   int repeat = 0;
   std::int64_t seed = 0;
+  std::string spec_path;              ///< absolute, when the run recorded it (schema 8)
+  std::string status, failure_reason; ///< as stored
 };
 
 StoredEpisode LoadStored(ResultStore& store, const std::string& db, std::int64_t episode_id) {
   const QueryResult q = store.Query(
       "SELECT e.experiment_id, e.experiment, e.condition, e.context, e.outcome, e.repeat_index, e.seed, "
-      "x.spec_file, x.spec_hash, coalesce(x.identity_hash, ''), x.overrides_json "
+      "x.spec_file, x.spec_hash, coalesce(x.identity_hash, ''), x.overrides_json, coalesce(x.spec_path, ''), "
+      "e.status, coalesce(e.failure_reason, '') "
       "FROM v_episode e JOIN experiment x ON x.experiment_id = e.experiment_id WHERE e.episode_id = :id",
       {{":id", episode_id}});
   if (q.rows.empty()) throw InputError(fmt::format("{}: no episode {} (tracer db info lists the experiments)", db, episode_id));
   const auto& r = q.rows.front();
   StoredEpisode s{SqlInt(r[0]), SqlText(r[1]), SqlText(r[2]), SqlText(r[3]), SqlText(r[4]), SqlText(r[7]),
-                  SqlText(r[8]), SqlText(r[9]), {}, static_cast<int>(SqlInt(r[5])), SqlInt(r[6])};
+                  SqlText(r[8]), SqlText(r[9]), {}, static_cast<int>(SqlInt(r[5])), SqlInt(r[6]),
+                  SqlText(r[11]), SqlText(r[12]), SqlText(r[13])};
   for (const auto& o : nlohmann::json::parse(SqlText(r[10]))) s.overrides.push_back(o.get<std::string>());
   return s;
+}
+
+// The run's spec: the one given, else where the run found it (its absolute
+// path, so a replay from another folder finds it), else the path as the
+// run was given it.
+std::filesystem::path SpecOf(const StoredEpisode& e, const ReplayOptions& o) {
+  if (o.spec) return *o.spec;
+  std::error_code ec;
+  if (!e.spec_path.empty() && std::filesystem::is_regular_file(e.spec_path, ec)) return e.spec_path;
+  return e.spec_file;
+}
+
+// The plugin files the run loaded, where they still are with the same
+// contents: the replay uses them rather than whatever the search path finds
+// today. Missing or changed ones are left to the search path (the decision
+// check then decides whether the episode is the same).
+void LoadRunPlugins(ResultStore& store, std::int64_t experiment_id, PluginRegistry& registry) {
+  for (const auto& row :
+       store.Query("SELECT path, sha256 FROM plugin WHERE experiment_id = :x", {{":x", experiment_id}}).rows) {
+    const std::filesystem::path path = SqlText(row[0]);
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec) || Sha256FileHex(path) != SqlText(row[1])) continue;
+    try {
+      registry.LoadFile(path);
+    } catch (const PluginError&) {
+      // e.g. a plugin of that name already loaded from elsewhere: the search path decides
+    }
+  }
 }
 
 // The spec must be the run's: same text and input files. Plugin builds may
@@ -153,37 +214,6 @@ void CheckSameInputs(ResultStore& store, const std::string& db, const StoredEpis
   }
 }
 
-}  // namespace
-
-std::map<std::string, std::string> ResolveMeshFiles(const std::string& urdf, const std::filesystem::path& urdf_file) {
-  std::map<std::string, std::string> out;
-  const std::regex mesh(R"re(<mesh[^>]*filename\s*=\s*"([^"]+)")re");
-  const std::filesystem::path dir = urdf_file.parent_path();
-  for (auto it = std::sregex_iterator(urdf.begin(), urdf.end(), mesh); it != std::sregex_iterator(); ++it) {
-    const std::string name = (*it)[1];
-    std::vector<std::filesystem::path> candidates;
-    if (name.rfind("package://", 0) == 0) {
-      const std::string rest = name.substr(10);
-      const std::size_t slash = rest.find('/');
-      if (slash == std::string::npos) continue;
-      const std::string pkg = rest.substr(0, slash), path = rest.substr(slash + 1);
-      candidates.push_back(dir / path);
-      for (std::filesystem::path up = dir; !up.empty() && up != up.parent_path(); up = up.parent_path())
-        if (up.filename() == pkg) candidates.push_back(up / path);
-    } else if (name.find("://") == std::string::npos) {
-      candidates.push_back(std::filesystem::path(name).is_absolute() ? std::filesystem::path(name) : dir / name);
-    }
-    for (const std::filesystem::path& c : candidates)
-      if (std::filesystem::is_regular_file(c)) {
-        out[name] = ReadFile(c);
-        break;
-      }
-  }
-  return out;
-}
-
-namespace {
-
 // What every replay of one experiment shares: its spec (loaded and checked
 // once), the robot and its URDF text and meshes.
 struct ReplaySource {
@@ -194,17 +224,29 @@ struct ReplaySource {
 };
 
 ReplaySource LoadSource(ResultStore& store, const std::string& db_label, const StoredEpisode& e,
-                        const std::optional<std::filesystem::path>& spec_file, PluginRegistry& registry) {
-  ExperimentSpec spec = LoadSpec(spec_file.value_or(e.spec_file), e.overrides, registry);
+                        const ReplayOptions& options, PluginRegistry& registry) {
+  LoadRunPlugins(store, e.experiment_id, registry);
+  ExperimentSpec spec = LoadSpec(SpecOf(e, options), e.overrides, registry);
   CheckSameInputs(store, db_label, e, spec);
   RobotModel robot = RobotModel::FromUrdfFile(spec.robot);
-  std::string urdf = ReadFile(spec.robot);
-  std::map<std::string, std::string> meshes = ResolveMeshFiles(urdf, spec.robot);
+  std::string urdf = json_io::ReadText(spec.robot, "the robot file");
+  // The meshes are the experiment's input files (core/model/robot_meshes.h):
+  // only those, and only with the contents the run had.
+  std::map<std::string, std::string> meshes;
+  for (const InputFile& f : spec.input_files) {
+    const std::string uri = MeshUriOf(f.pointer);
+    if (uri.empty()) continue;
+    std::string bytes = json_io::ReadText(f.path, "the mesh file");
+    if (Sha256Hex(bytes) != f.sha256)
+      throw InputError(fmt::format("{}: the mesh {} changed while the replay read it", db_label, f.path.string()));
+    meshes[uri] = std::move(bytes);
+  }
   return {std::move(spec), std::move(robot), std::move(urdf), std::move(meshes)};
 }
 
 EpisodeReplay ReplayWith(const ReplaySource& source, ResultStore& store, const std::string& db_label,
-                         const StoredEpisode& e, std::int64_t episode_id, PluginRegistry& registry) {
+                         const StoredEpisode& e, std::int64_t episode_id, const ReplayOptions& options,
+                         PluginRegistry& registry) {
   const ExperimentSpec& spec = source.spec;
   const RobotModel& robot = source.robot;
   const std::vector<Trial> trials = ExpandTrials(spec, {e.condition}, {e.context});
@@ -230,13 +272,23 @@ EpisodeReplay ReplayWith(const ReplaySource& source, ResultStore& store, const s
   d.success_radius_m = spec.task.success_radius_m;
   d.terrain = TerrainOf(ctx, goal);
 
-  // Run the trial again in this process, watching the physics.
+  // Run the trial again in a worker process, watching the physics: a layer
+  // that crashes or hangs ends the worker, not the replay.
   const ConditionSpec& cond = spec.conditions[static_cast<std::size_t>(trial->condition)];
-  const TrialSetting setting{&robot, spec.task, spec.timing, spec.metrics, spec.dir, 1800.0};
+  const TrialSetting setting{&robot, spec.task, spec.timing, spec.metrics, spec.dir, options.episode_budget_s};
   const TrialInputs inputs{spec.LayersOf(cond), ctx, Preference(cond.preference), static_cast<std::uint64_t>(e.seed)};
-  FrameRecorder recorder(d.frames);
-  ObserveOne hooks(&recorder);
-  const EpisodeRecord again = RunTrial(registry, setting, inputs, 0, &hooks, nullptr).record;
+  RecordFrames hooks;
+  TrialResult result;
+  RunTrials(registry, setting, {inputs}, {0}, TrialRunOptions{}, &hooks,
+            [&](int, TrialResult r) { result = std::move(r); });
+  if (result.payload.empty())
+    throw InputError(fmt::format("{}: episode {} ({} on {}) cannot be replayed: its re-simulation ended {}: {} "
+                                 "(stored: {}{})",
+                                 db_label, episode_id, e.condition, e.context, ToString(result.record.status),
+                                 result.record.result.failure_reason, e.status,
+                                 e.failure_reason.empty() ? std::string() : ": " + e.failure_reason));
+  d.frames = DecodeFrames(result.payload);
+  const EpisodeRecord& again = result.record;
 
   // The stored decisions: the page's series, and the check.
   const QueryResult rows = store.Query(
@@ -285,14 +337,16 @@ EpisodeReplay ReplayWith(const ReplaySource& source, ResultStore& store, const s
 }  // namespace
 
 EpisodeReplay ReplayStoredEpisode(ResultStore& store, const std::string& db_label, std::int64_t episode_id,
-                                  const std::optional<std::filesystem::path>& spec_file, PluginRegistry& registry) {
+                                  const ReplayOptions& options, PluginRegistry& registry) {
   const StoredEpisode e = LoadStored(store, db_label, episode_id);
-  return ReplayWith(LoadSource(store, db_label, e, spec_file, registry), store, db_label, e, episode_id, registry);
+  return ReplayWith(LoadSource(store, db_label, e, options, registry), store, db_label, e, episode_id, options,
+                    registry);
 }
 
 std::vector<ReplayLink> WriteReportReplays(ResultStore& store, const std::string& db_label,
                                            std::int64_t experiment_id, const std::filesystem::path& out_dir,
-                                           PluginRegistry& registry, std::string* why_not) {
+                                           const ReplayOptions& options, PluginRegistry& registry,
+                                           std::string* why_not) {
   std::vector<ReplayLink> links;
   const QueryResult q = store.Query(
       "SELECT e.condition, e.context, e.outcome, min(e.episode_id) FROM v_episode e "
@@ -302,32 +356,47 @@ std::vector<ReplayLink> WriteReportReplays(ResultStore& store, const std::string
       "GROUP BY e.condition ORDER BY min(k.condition_id)",
       {{":x", experiment_id}});
   std::optional<ReplaySource> source;
-  try {
-    for (const auto& r : q.rows) {
-      ReplayLink l{SqlText(r[0]), SqlText(r[1]), SqlText(r[2]), SqlInt(r[3]), {}};
-      l.page = std::filesystem::path("replay") / (l.condition + "_" + l.context) / "index.html";
-      const StoredEpisode e = LoadStored(store, db_label, l.episode_id);
-      if (!source) source = LoadSource(store, db_label, e, std::nullopt, registry);  // the experiment's, once
-      const EpisodeReplay replay = ReplayWith(*source, store, db_label, e, l.episode_id, registry);
-      WriteReplayPage(replay.data, out_dir / l.page.parent_path());
-      links.push_back(l);
+  for (const auto& r : q.rows) {
+    ReplayLink l{SqlText(r[0]), SqlText(r[1]), SqlText(r[2]), SqlInt(r[3]), {}, {}};
+    l.page = std::filesystem::path("replay") / (l.condition + "_" + l.context) / "index.html";
+    const StoredEpisode e = LoadStored(store, db_label, l.episode_id);
+    if (!source) {
+      try {
+        source = LoadSource(store, db_label, e, options, registry);  // the experiment's, once
+      } catch (const InputError& err) {
+        if (why_not != nullptr) *why_not = err.what();
+        return {};
+      }
     }
-  } catch (const InputError& e) {
-    if (why_not != nullptr) *why_not = e.what();
-    links.clear();
+    // An episode that crashed or hung in the run would do it again: say so
+    // instead of waiting for the watchdog.
+    if (e.status != "done") {
+      l.missing = fmt::format("stored {}: {}; `tracer replay --episode {}` re-simulates it under the watchdog",
+                              e.status, e.failure_reason, l.episode_id);
+    } else {
+      try {
+        const EpisodeReplay replay = ReplayWith(*source, store, db_label, e, l.episode_id, options, registry);
+        WriteReplayPage(replay.data, out_dir, l.page.parent_path());
+      } catch (const InputError& err) {
+        l.missing = err.what();
+      }
+    }
+    links.push_back(l);
   }
   return links;
 }
 
 WrittenReport WriteFullReportWithReplays(ResultStore& store, const ExperimentSelector& selector,
                                          const std::filesystem::path& out_dir, const std::string& database_label,
-                                         PluginRegistry& registry) {
+                                         const ReplayOptions& options, PluginRegistry& registry) {
   const ExperimentSummary x = SelectExperiment(store, selector);
   const std::filesystem::path dir = out_dir.empty() ? DefaultReportDir(x.name) : out_dir;
   std::string why_not;
-  const std::vector<ReplayLink> links = WriteReportReplays(store, database_label, x.id, dir, registry, &why_not);
+  const std::vector<ReplayLink> links =
+      WriteReportReplays(store, database_label, x.id, dir, options, registry, &why_not);
   WrittenReport w = WriteFullReport(store, selector, dir, database_label, links, why_not);
-  for (const ReplayLink& l : links) w.files.push_back(dir / l.page);
+  for (const ReplayLink& l : links)
+    if (l.missing.empty()) w.files.push_back(dir / l.page);
   return w;
 }
 

@@ -42,39 +42,45 @@ struct EpisodeReplay {
   ReplayCheck check;
 };
 
-/// The mesh files `urdf_text` (read from `urdf_file`) names that can be
-/// found, keyed as written, holding their bytes: a relative filename next to
-/// the URDF; package://<pkg>/<path> as <path> under the URDF's folder or
-/// under any folder above it named <pkg> (the usual <pkg>/urdf/robot.urdf
-/// layout). The physics ignores meshes; the page draws the found ones and
-/// the collision shapes of the rest.
-std::map<std::string, std::string> ResolveMeshFiles(const std::string& urdf_text,
-                                                    const std::filesystem::path& urdf_file);
+/// How a replay finds the run's spec and how long it may take.
+struct ReplayOptions {
+  /// The experiment's spec; empty: where the run found it (its absolute
+  /// path, recorded since schema 8), else the path as the run was given it.
+  std::optional<std::filesystem::path> spec;
+  /// The watchdog, as `tracer run --episode-budget-s`: a re-simulation
+  /// running longer (a hung layer) is killed and reported.
+  double episode_budget_s = 1800.0;
+};
 
 /// Re-simulates stored episode `episode_id` of `store` (labelled `db_label`
-/// in messages). `spec`: the experiment's spec file; empty = the path the
-/// run recorded (relative to the working directory, as it was given).
-/// Throws InputError when the episode does not exist, the spec cannot be
-/// found or its identity differs from the stored one (naming both hashes),
-/// or the re-simulated decisions differ from the stored ones (naming the
-/// first decision that differs).
+/// in messages) in a worker process with the run's crash isolation and
+/// watchdog. The plugins are the files the run loaded when they are still
+/// there unchanged, else those the search path finds. Throws InputError
+/// when the episode does not exist, the spec cannot be found or its
+/// identity differs from the stored one (naming both hashes), the
+/// re-simulation crashes or hangs (naming the episode and the reason), or
+/// its decisions differ from the stored ones (naming the first decision
+/// that differs).
 EpisodeReplay ReplayStoredEpisode(ResultStore& store, const std::string& db_label, std::int64_t episode_id,
-                                  const std::optional<std::filesystem::path>& spec, PluginRegistry& registry);
+                                  const ReplayOptions& options, PluginRegistry& registry);
 
 /// The replays `tracer report all` links: for the first context of
 /// experiment `experiment_id`, each condition's first stored episode,
-/// written under out_dir/replay/. Returns the links and, when the
-/// experiment cannot be re-simulated (spec moved or changed), no links and
-/// the reason in `why_not`.
+/// written under out_dir/replay/. An episode that cannot be replayed (it
+/// was stored failed or timed out, its re-simulation crashed, hung or
+/// differs) gets a link whose `missing` says why; the others are written.
+/// When the experiment cannot be re-simulated at all (spec moved or
+/// changed): no links, and the reason in `why_not`.
 std::vector<ReplayLink> WriteReportReplays(ResultStore& store, const std::string& db_label,
                                            std::int64_t experiment_id, const std::filesystem::path& out_dir,
-                                           PluginRegistry& registry, std::string* why_not);
+                                           const ReplayOptions& options, PluginRegistry& registry,
+                                           std::string* why_not);
 
 /// `tracer report all`: the replays (WriteReportReplays) and then the
 /// report (WriteFullReport) linking them, into `out_dir` (empty: the
 /// default report folder of the experiment).
 WrittenReport WriteFullReportWithReplays(ResultStore& store, const ExperimentSelector& selector,
                                          const std::filesystem::path& out_dir, const std::string& database_label,
-                                         PluginRegistry& registry);
+                                         const ReplayOptions& options, PluginRegistry& registry);
 
 }  // namespace tracer::analysis

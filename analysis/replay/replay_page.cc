@@ -14,6 +14,7 @@
 #include "analysis/replay/replay_bundle.h"
 #include "analysis/svg.h"
 #include "core/common/error.h"
+#include "core/common/output_file.h"
 
 namespace tracer::analysis {
 namespace {
@@ -282,16 +283,8 @@ std::string RenderReplayPage(const ReplayData& data) {
   return page;
 }
 
-void WriteReplayPage(const ReplayData& data, const std::filesystem::path& dir) {
-  const std::string page = RenderReplayPage(data);
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) throw InputError("cannot create the replay folder " + dir.string() + ": " + ec.message());
-  const std::filesystem::path file = dir / "index.html";
-  std::ofstream out(file, std::ios::binary | std::ios::trunc);
-  out.write(page.data(), static_cast<std::streamsize>(page.size()));
-  out.close();
-  if (!out) throw InputError("cannot write " + file.string());
+void WriteReplayPage(const ReplayData& data, const std::filesystem::path& root, const std::filesystem::path& folder) {
+  WriteFileUnder(root, folder / "index.html", RenderReplayPage(data), "the replay page");
 }
 
 }  // namespace tracer::analysis

@@ -26,8 +26,11 @@ std::string RenderReplayJson(const ReplayData& data);
 /// data (a URDF comment, a name) can close the element. Validates first.
 std::string RenderReplayPage(const ReplayData& data);
 
-/// Creates `dir` when needed and writes dir/index.html. Throws InputError
-/// when it cannot be written.
-void WriteReplayPage(const ReplayData& data, const std::filesystem::path& dir);
+/// Writes root/folder/index.html (folder may be empty), creating folders as
+/// needed, without following a symbolic link anywhere below `root`
+/// (core/common/output_file.h), atomically. Throws InputError when it
+/// cannot be written.
+void WriteReplayPage(const ReplayData& data, const std::filesystem::path& root,
+                     const std::filesystem::path& folder = {});
 
 }  // namespace tracer::analysis

@@ -14,6 +14,7 @@
 
 #include "core/calibration/context_descriptor.h"
 #include "core/common/error.h"
+#include "core/common/input_file.h"
 #include "core/common/json_file.h"
 #include "core/model/stored_context.h"
 #include "core/model/terrain.h"
@@ -40,7 +41,9 @@ std::array<double, 3> BetaOfCondition(const std::string& db, const std::string& 
   const json c = json::parse(spec_json, nullptr, false);
   const json objective = c.is_object() ? c.value("objective", json::object()) : json();
   const json beta = objective.is_object() ? objective.value("params", json::object()).value("beta", json()) : json();
-  if (!objective.is_object() || objective.value("plugin", "") != "anchor" || !beta.is_array() || beta.size() != 3)
+  const bool numbers = beta.is_array() && beta.size() == 3 &&
+                       std::all_of(beta.begin(), beta.end(), [](const json& b) { return b.is_number(); });
+  if (!objective.is_object() || objective.value("plugin", json()) != "anchor" || !numbers)
     throw InputError(db + ": condition '" + name +
                      "': a calibration sweep's conditions must be `anchor` Objectives with params.beta (the candidate β), "
                      "found " + (objective.is_object() ? objective.dump() : std::string("no objective")));
@@ -95,8 +98,8 @@ json RegretJson(const MethodRegret& r) { return {{"method", r.method}, {"mean", 
 }  // namespace
 
 CalibrationTable LoadCalibrationTable(const std::filesystem::path& db) {
-  if (!std::filesystem::is_regular_file(db))
-    throw InputError(db.string() + ": expected a calibration sweep's result database (tracer run), found no such file");
+  if (const std::string problem = DatabaseFileProblem(db); !problem.empty())
+    throw InputError(db.string() + ": expected a calibration sweep's result database (tracer run), found " + problem);
   const std::string label = db.string();
   auto store = ResultStore::Open(db, ResultStore::Access::kReadOnly);
   const QueryResult experiments =
@@ -132,14 +135,22 @@ CalibrationTable LoadCalibrationTable(const std::filesystem::path& db) {
     outcomes[name].assign(t.candidates.size(), PhysicalOutcome{});
     order.push_back(name);
   }
-  for (const auto& row : store->Query(
-           "SELECT context, condition, status, outcome, completion_time_s, attitude_rms_rad, energy_J "
-           "FROM v_episode WHERE experiment_id = :x AND repeat_index = 0", id).rows) {
+  const QueryResult episodes = store->Query(
+      "SELECT context, condition, status, outcome, completion_time_s, attitude_rms_rad, energy_J, episode_id "
+      "FROM v_episode WHERE experiment_id = :x AND repeat_index = 0", id);
+  for (const auto& row : episodes.rows) {
     PhysicalOutcome& j = outcomes.at(SqlText(row[0])).at(cand_index.at(SqlText(row[1])));
     j.reached_goal = SqlText(row[2]) == "done" && SqlText(row[3]) == "goal";
     j.completion_time_s = SqlReal(row[4]);
     j.attitude_rms_rad = SqlReal(row[5]);
     j.energy_J = SqlReal(row[6]);
+    // A goal-reaching episode must have its three outcomes: a NULL or
+    // non-finite one would make the normalised outcomes meaningless.
+    for (std::size_t k = 4; j.reached_goal && k <= 6; ++k)
+      if (!(std::isfinite(SqlReal(row[k])) && SqlReal(row[k]) >= 0.0))
+        throw InputError(label + ": episode " + std::to_string(SqlInt(row[7])) + " (" + SqlText(row[1]) + " in " +
+                         SqlText(row[0]) + "): " + episodes.columns[k] + ": expected a finite number >= 0, found " +
+                         DescribeStored(row[k]));
   }
   const auto balanced = cand_index.find("balanced");
   for (const std::string& name : order) {
@@ -160,7 +171,8 @@ CalibrationTable LoadCalibrationTable(const std::filesystem::path& db) {
 
 ObjectiveFitSpec LoadObjectiveFitSpec(const std::filesystem::path& path) {
   const std::string file = path.string();
-  const json_io::FitSpecHeader h = json_io::ReadFitSpecHeader(path, "an objective fit spec", {"preferences", "candidates"});
+  const json_io::FitSpecHeader h =
+      json_io::ReadFitSpecHeader(path, "an objective fit spec", {"preferences", "candidates"}, kRegretModelFormat);
   const json& j = h.json;
   ObjectiveFitSpec s;
   static_cast<json_io::FitSpecPaths&>(s) = h.paths;
@@ -171,7 +183,7 @@ ObjectiveFitSpec LoadObjectiveFitSpec(const std::filesystem::path& path) {
     const json& e = prefs[i];
     const std::string p = "/preferences/" + std::to_string(i);
     bool ok = e.is_array() && e.size() == 3;
-    for (std::size_t k = 0; ok && k < 3; ++k) ok = e[k].is_number() && e[k].get<double>() >= 0.0;
+    for (std::size_t k = 0; ok && k < 3; ++k) ok = e[k].is_number() && e[k].get<double>() >= 0.0 && std::isfinite(e[k].get<double>());
     if (ok) ok = std::abs(e[0].get<double>() + e[1].get<double>() + e[2].get<double>() - 1.0) <= 1e-6;
     if (!ok) Bad(file, p, "3 non-negative numbers summing to 1", e);
     s.preferences.push_back({e[0].get<double>(), e[1].get<double>(), e[2].get<double>()});
@@ -196,11 +208,12 @@ ObjectiveFitSpec LoadObjectiveFitSpec(const std::filesystem::path& path) {
     if (!shares[i].is_number() || shares[i].get<double>() < 0.0 || shares[i].get<double>() > 1.0)
       Bad(file, "/candidates/min_success/" + std::to_string(i), "a share in [0, 1]", shares[i]);
   for (std::size_t i = 0; i < lambdas.size(); ++i)
-    if (!lambdas[i].is_number() || lambdas[i].get<double>() <= 0.0)
-      Bad(file, "/candidates/ridge_lambda/" + std::to_string(i), "a positive number", lambdas[i]);
+    if (!lambdas[i].is_number() || !(lambdas[i].get<double>() > 0.0) || !std::isfinite(lambdas[i].get<double>()))
+      Bad(file, "/candidates/ridge_lambda/" + std::to_string(i), "a finite positive number", lambdas[i]);
+  std::vector<int> neighbours;
   for (std::size_t i = 0; i < ks.size(); ++i)
-    if (!ks[i].is_number_integer() || ks[i].get<int>() < 1)
-      Bad(file, "/candidates/neighbours/" + std::to_string(i), "an integer >= 1", ks[i]);
+    neighbours.push_back(static_cast<int>(
+        json_io::Integer(ks[i], file, "/candidates/neighbours/" + std::to_string(i), 1, kMaxNeighbours)));
   for (const json& share : shares)
     for (std::size_t a = 0; a < classes.size(); ++a) {
       const json& cls = classes[a];
@@ -210,7 +223,7 @@ ObjectiveFitSpec LoadObjectiveFitSpec(const std::filesystem::path& path) {
       } else if (cls == "ridge") {
         for (const json& l : lambdas) s.candidates.push_back({"ridge", l.get<double>(), 1, m});
       } else if (cls == "knn") {
-        for (const json& k : ks) s.candidates.push_back({"knn", 0.0, k.get<int>(), m});
+        for (const int k : neighbours) s.candidates.push_back({"knn", 0.0, k, m});
       } else {
         Bad(file, "/candidates/model_class/" + std::to_string(a), "\"mean\", \"ridge\" or \"knn\"", cls);
       }
@@ -256,6 +269,9 @@ std::size_t DirectBetaRegression::Pick(const std::vector<double>& features, std:
 ObjectiveFitSummary FitObjective(const ObjectiveFitSpec& spec) {
   const CalibrationTable train = LoadCalibrationTable(spec.train_db);
   const CalibrationTable validation = LoadCalibrationTable(spec.validation_db);
+  if (train.identity_hash == validation.identity_hash)
+    throw InputError(spec.file.string() + ": /validation_db: expected another experiment than /train_db, found the same (" +
+                     train.experiment + ")");
   SameCandidates(train, validation, spec.validation_db);
   const auto& prefs = spec.preferences;
 

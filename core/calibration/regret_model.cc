@@ -14,6 +14,7 @@
 #include "core/common/check.h"
 #include "core/common/error.h"
 #include "core/common/json_file.h"
+#include "core/common/output_file.h"
 #include "core/common/param.h"
 #include "core/common/sha256.h"
 
@@ -24,7 +25,6 @@ using json_io::Bad;
 
 namespace {
 
-constexpr const char* kFormat = "tracer-regret-model-1";
 
 double Omega3(const std::array<double, 3>& eta, const NormalisedOutcome& j) { return Omega(eta, j); }
 
@@ -206,7 +206,7 @@ void SaveRegretModel(const RegretModelFile& file_model, const std::filesystem::p
   const RegretModel& m = file_model.model;
   json candidates = json::array();
   for (const Candidate& c : m.candidates) candidates.push_back({{"name", c.name}, {"beta", c.beta}});
-  json j = {{"format", kFormat},
+  json j = {{"format", kRegretModelFormat},
             {"model_class", m.choice.model_class},
             {"ridge_lambda", m.choice.ridge_lambda},
             {"neighbours", m.choice.neighbours},
@@ -227,31 +227,24 @@ void SaveRegretModel(const RegretModelFile& file_model, const std::filesystem::p
     for (const auto& row : m.train_outcome) out.push_back(row);
     j["train_outcome"] = out;
   }
-  std::ofstream os(file);
-  if (!os) throw InputError(file.string() + ": cannot write the regret model");
-  os << j.dump(1) << "\n";
-  if (!os) throw InputError(file.string() + ": writing the regret model failed");
+  WriteFileAtomically(file, j.dump(1) + "\n", "the regret model");
 }
 
 RegretModelFile LoadRegretModel(const std::filesystem::path& path) {
   const std::string text = json_io::ReadText(path, "the regret model");
   const Reader r{path.string()};
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::exception& e) {
-    throw InputError(path.string() + ": not JSON: " + e.what());
-  }
-  if (!j.is_object() || j.value("format", "") != kFormat) Bad(r.file, "/format", std::string("\"") + kFormat + "\"", j.is_object() ? j.value("format", json()) : j);
+  const json j = json_io::ParseText(text, r.file, "a regret model written by tracer fit objective");
+  if (!j.is_object() || j.value("format", json()) != kRegretModelFormat)
+    Bad(r.file, "/format", std::string("\"") + kRegretModelFormat + "\"", j.is_object() ? j.value("format", json()) : j);
   RegretModelFile out;
   RegretModel& m = out.model;
   const json& cls = r.At(j, "", "model_class", "mean, ridge or knn");
   if (!cls.is_string() || (cls != "mean" && cls != "ridge" && cls != "knn")) Bad(r.file, "/model_class", "mean, ridge or knn", cls);
   m.choice.model_class = cls.get<std::string>();
   m.choice.ridge_lambda = r.Number(r.At(j, "", "ridge_lambda", "a number"), "/ridge_lambda");
-  const double k = r.Number(r.At(j, "", "neighbours", "an integer >= 1"), "/neighbours");
-  if (k < 1 || k != std::floor(k)) Bad(r.file, "/neighbours", "an integer >= 1", j["neighbours"]);
-  m.choice.neighbours = static_cast<int>(k);
+  if (!(m.choice.ridge_lambda >= 0.0)) Bad(r.file, "/ridge_lambda", "a finite number >= 0", j["ridge_lambda"]);
+  m.choice.neighbours = static_cast<int>(
+      json_io::Integer(r.At(j, "", "neighbours", "an integer >= 1"), r.file, "/neighbours", 1, kMaxNeighbours));
 
   const json& cands = r.At(j, "", "candidates", "a non-empty array of {name, beta}");
   if (!cands.is_array() || cands.empty()) Bad(r.file, "/candidates", "a non-empty array of {name, beta}", cands);
@@ -265,6 +258,8 @@ RegretModelFile LoadRegretModel(const std::filesystem::path& path) {
     m.candidates.push_back({name.get<std::string>(), {beta[0], beta[1], beta[2]}});
   }
   m.choice.min_success = r.Number(r.At(j, "", "min_success", "a share in [0, 1]"), "/min_success");
+  if (!(m.choice.min_success >= 0.0 && m.choice.min_success <= 1.0))
+    Bad(r.file, "/min_success", "a share in [0, 1]", j["min_success"]);
   const json& feasible = r.At(j, "", "feasible", "one flag per candidate");
   bool any = false;
   if (!feasible.is_array() || feasible.size() != m.candidates.size())
@@ -283,7 +278,8 @@ RegretModelFile LoadRegretModel(const std::filesystem::path& path) {
   const std::vector<double> mean = r.Numbers(r.At(j, "", "feature_mean", "numbers"), "/feature_mean", f);
   const std::vector<double> scale = r.Numbers(r.At(j, "", "feature_scale", "numbers"), "/feature_scale", f);
   for (std::size_t i = 0; i < f; ++i)
-    if (scale[i] <= 0.0) Bad(r.file, "/feature_scale/" + std::to_string(i), "a positive number", scale[i]);
+    if (!(scale[i] >= json_io::kMinScale && scale[i] <= json_io::kMaxScale))
+      Bad(r.file, "/feature_scale/" + std::to_string(i), json_io::kScaleRange, scale[i]);
   m.feature_mean = Eigen::Map<const Eigen::VectorXd>(mean.data(), static_cast<Eigen::Index>(f));
   m.feature_scale = Eigen::Map<const Eigen::VectorXd>(scale.data(), static_cast<Eigen::Index>(f));
 

@@ -50,6 +50,11 @@ struct CalibrationTable {
   std::size_t Oracle(std::size_t c, const std::array<double, 3>& eta) const;
 };
 
+/// The "format" of a regret model file.
+inline constexpr const char* kRegretModelFormat = "tracer-regret-model-1";
+/// Largest k of a knn regret model (a fit spec's candidates, a model file).
+inline constexpr int kMaxNeighbours = 100000;
+
 struct RegretModelChoice {
   std::string model_class = "ridge";
   double ridge_lambda = 1.0;  ///< ridge

@@ -72,7 +72,7 @@ void AddBenchCommand(CLI::App& app, Action& action) {
   bench->add_flag("--list", a->list, "List the benchmarks the plugins offer");
   bench->add_option("--robot", a->robot, "Robot URDF");
   bench->add_option("--steps", a->steps, "sim: physics steps (dt 0.002 s)")->check(CLI::PositiveNumber);
-  bench->add_option("--seed", a->seed, "terrain seed");
+  bench->add_option("--seed", a->seed, "terrain seed")->check(kInteger64);
   bench->add_option("--context", a->context, "terrain family: " + fmt::format("{}", fmt::join(BenchContextNames(), ", ")))
       ->check(CLI::IsMember(BenchContextNames()));
   bench->add_option("--seconds,--walk-s,--sim-s", a->seconds, "plugin benchmarks: simulated seconds")

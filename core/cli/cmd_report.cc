@@ -1,7 +1,6 @@
 #include <fmt/core.h>
 
 #include <filesystem>
-#include <fstream>
 #include <functional>
 
 #include "analysis/commands.h"
@@ -9,6 +8,7 @@
 #include "analysis/replay/replay_page.h"
 #include "core/cli/commands.h"
 #include "core/common/error.h"
+#include "core/common/output_file.h"
 #include "core/plugin/registry.h"
 #include "core/store/result_store.h"
 
@@ -26,12 +26,9 @@ void Emit(const ReportArgs& a, const analysis::ReportText& r) {
     fmt::print("{}", r.text);
     return;
   }
-  std::filesystem::create_directories(a.out);
   const auto path = std::filesystem::path(a.out) / r.file_name;
-  std::ofstream out(path, std::ios::binary);
-  out << r.text;
-  out.close();
-  if (!out) throw InputError("cannot write " + path.string());
+  CheckOutputFile(path, {"the report", {a.db}, {}});
+  WriteFileUnder(a.out, r.file_name, r.text, "the report");
   fmt::print("wrote {}\n", path.string());
 }
 
@@ -39,7 +36,8 @@ void AddSelector(CLI::App* cmd, const std::shared_ptr<ReportArgs>& a) {
   cmd->add_option("--db", a->db, "Result database")->required();
   cmd->add_option_function<std::int64_t>(
       "--experiment-id", [a](std::int64_t id) { a->selector.id = id; },
-      "Experiment id (`tracer db info` lists them; needed when the database holds several)");
+      "Experiment id (`tracer db info` lists them; needed when the database holds several)")
+      ->check(kInteger64);
   cmd->add_option("--spec-hash", a->selector.spec_hash_prefix, "Experiment whose spec hash starts with this prefix");
   cmd->add_option("--experiment", a->selector.name,
                   "Experiment name (refused, with a listing, when two experiments share it)");
@@ -48,6 +46,24 @@ void AddSelector(CLI::App* cmd, const std::shared_ptr<ReportArgs>& a) {
 void AddFormat(CLI::App* cmd, const std::shared_ptr<ReportArgs>& a, const std::vector<std::string>& formats) {
   cmd->add_option("--format", a->format, "Output format")->check(CLI::IsMember(formats));
   cmd->add_option("--out", a->out, "Write the file into this folder instead of printing");
+}
+
+// The options every re-simulating command shares (replay, report all).
+struct ReplayArgs {
+  std::string spec;
+  double budget_s = 1800.0;
+  analysis::ReplayOptions Options() const {
+    analysis::ReplayOptions o;
+    if (!spec.empty()) o.spec = spec;
+    o.episode_budget_s = budget_s;
+    return o;
+  }
+};
+
+void AddReplayOptions(CLI::App* cmd, const std::shared_ptr<ReplayArgs>& r) {
+  cmd->add_option("--spec", r->spec, "The experiment's spec, when not where the run found it");
+  cmd->add_option("--episode-budget-s", r->budget_s, "Wall-clock limit of each re-simulated episode (the watchdog)")
+      ->check(CLI::PositiveNumber);
 }
 
 std::unique_ptr<ResultStore> Open(const ReportArgs& a) {
@@ -133,13 +149,15 @@ void AddReportCommand(CLI::App& app, Action& action) {
   auto* all = report->add_subcommand(
       "all", "Everything: one self-contained offline HTML page with SVG figures, plus Markdown, CSV, JSON and SVG files");
   auto c = std::make_shared<ReportArgs>();
+  auto replay = std::make_shared<ReplayArgs>();
   AddSelector(all, c);
   all->add_option("--out", c->out, "Output folder (default: results/report_<experiment>)");
-  all->callback([&action, c] {
-    action = [c]() -> int {
+  AddReplayOptions(all, replay);
+  all->callback([&action, c, replay] {
+    action = [c, replay]() -> int {
       PluginRegistry registry;
       const analysis::WrittenReport w =
-          analysis::WriteFullReportWithReplays(*Open(*c), c->selector, c->out, c->db, registry);
+          analysis::WriteFullReportWithReplays(*Open(*c), c->selector, c->out, c->db, replay->Options(), registry);
       fmt::print("wrote {} files into {}/\n", w.files.size(), w.dir.string());
       for (std::size_t i = 1; i < w.files.size(); ++i)
         fmt::print("  {}\n", w.files[i].lexically_relative(w.dir).string());
@@ -152,17 +170,19 @@ void AddReportCommand(CLI::App& app, Action& action) {
 void AddReplayCommand(CLI::App& app, Action& action) {
   auto* cmd = app.add_subcommand("replay", "One episode re-simulated into an offline 3-D page (docs/replay.md)");
   auto a = std::make_shared<ReportArgs>();
-  auto id = std::make_shared<std::int64_t>(0);
-  auto spec = std::make_shared<std::string>();
+  auto id = std::make_shared<std::string>();
+  auto replay = std::make_shared<ReplayArgs>();
   cmd->add_option("--db", a->db, "Result database")->required();
   cmd->add_option("--episode", *id, "Episode id (v_episode.episode_id)")->required();
   cmd->add_option("--out", a->out, "Output folder: writes OUT/index.html")->required();
-  cmd->add_option("--spec", *spec, "The experiment's spec, when not where the run found it");
-  cmd->callback([&action, a, id, spec] {
-    action = [a, id, spec]() -> int {
+  AddReplayOptions(cmd, replay);
+  cmd->callback([&action, a, id, replay] {
+    action = [a, id, replay]() -> int {
+      const std::int64_t episode = ParseInteger("--episode", *id, 1, INT64_MAX);
       PluginRegistry registry;
-      const analysis::EpisodeReplay r = analysis::ReplayStoredEpisode(
-          *Open(*a), a->db, *id, spec->empty() ? std::nullopt : std::optional<std::filesystem::path>(*spec), registry);
+      const analysis::EpisodeReplay r =
+          analysis::ReplayStoredEpisode(*Open(*a), a->db, episode, replay->Options(), registry);
+      CheckOutputFile(std::filesystem::path(a->out) / "index.html", {"the replay page", {a->db}, {}});
       analysis::WriteReplayPage(r.data, a->out);
       fmt::print("wrote {}/index.html: {} frames at 50 Hz, {} decisions re-simulated equal to the stored ones\n",
                  a->out, r.data.frames.t_s.size(), r.check.decisions);

@@ -4,6 +4,7 @@
 #include <fmt/core.h>
 
 #include <exception>
+#include <string>
 
 #include "core/cli/commands.h"
 #include "core/common/error.h"
@@ -25,6 +26,10 @@ int main(int argc, char** argv) {
   tracer::cli::AddMergeCommand(app, action);
   tracer::cli::AddSubmitCommand(app, action);
   tracer::cli::AddFitCommand(app, action);
+  if (const std::string unknown = tracer::cli::UnknownCommandMessage(app, argc, argv); !unknown.empty()) {
+    fmt::print(stderr, "error: {}\n", unknown);
+    return 2;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -8,6 +8,7 @@ add_library(tracer_core SHARED
   json_params.cc
   json_file.cc
   input_file.cc
+  output_file.cc
   search_path.cc
   ../layers/layer.cc
   ../layers/messages.cc)

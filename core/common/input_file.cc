@@ -8,7 +8,11 @@ namespace tracer {
 
 namespace fs = std::filesystem;
 
-std::string InputFileProblem(const fs::path& path) {
+std::string InputFileProblem(const fs::path& path) { return InputFileProblem(path, kMaxInputFileBytes); }
+
+std::string DatabaseFileProblem(const fs::path& path) { return InputFileProblem(path, UINTMAX_MAX); }
+
+std::string InputFileProblem(const fs::path& path, std::uintmax_t max_bytes) {
   std::error_code ec;
   const fs::file_status st = fs::status(path, ec);  // stat(2): follows links, opens nothing
   if (ec || st.type() == fs::file_type::not_found) return "no such file";
@@ -23,9 +27,10 @@ std::string InputFileProblem(const fs::path& path) {
   }
   const std::uintmax_t size = fs::file_size(path, ec);
   if (ec) return "unreadable (" + ec.message() + ")";
-  if (size > kMaxInputFileBytes)
-    return "a file of " + std::to_string(size >> 20) + " MiB, above the " + std::to_string(kMaxInputFileBytes >> 20) +
-           " MiB cap";
+  if (size > max_bytes) {
+    const auto mib = [](std::uintmax_t b) { return b >= (1u << 20) ? std::to_string(b >> 20) + " MiB" : std::to_string(b) + " bytes"; };
+    return "a file of " + mib(size) + ", above the " + mib(max_bytes) + " cap";
+  }
   return {};
 }
 

@@ -3,9 +3,53 @@
 #include <algorithm>
 #include <cmath>
 
+#include <fstream>
+#include <sstream>
+
+#include "core/common/input_file.h"
+#include "core/common/output_file.h"
 #include "core/common/sha256.h"
 
 namespace tracer::json_io {
+
+std::string ReadText(const std::filesystem::path& path, const std::string& what) {
+  if (const std::string problem = InputFileProblem(path); !problem.empty())
+    throw InputError(path.string() + ": cannot read " + what + ": " + problem);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path.string() + ": cannot read " + what + ": cannot open it");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+nlohmann::json ParseText(const std::string& text, const std::string& file, const std::string& what) {
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {
+    // The parser's message carries the line and column of the problem.
+    std::string why = e.what();
+    if (const std::size_t at = why.find("] "); at != std::string::npos) why = why.substr(at + 2);
+    throw InputError(file + ": not JSON (" + what + "): " + why);
+  }
+}
+
+std::string Found(const nlohmann::json& found) {
+  if (found.is_null()) return "nothing";
+  std::string text = found.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  if (text.size() > 120) text = text.substr(0, 117) + "...";
+  if (found.is_array()) text += " (an array of " + std::to_string(found.size()) + ")";
+  return text;
+}
+
+std::int64_t Integer(const nlohmann::json& j, const std::string& file, const std::string& pointer, std::int64_t min,
+                     std::int64_t max) {
+  const std::string expected = "an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "]";
+  if (!j.is_number_integer()) Bad(file, pointer, expected, j);  // unsigned counts as integer too
+  if (j.is_number_unsigned() && j.get<std::uint64_t>() > static_cast<std::uint64_t>(INT64_MAX)) Bad(file, pointer, expected, j);
+  const std::int64_t v = j.get<std::int64_t>();
+  if (v < min || v > max) Bad(file, pointer, expected, j);
+  return v;
+}
 
 std::vector<double> Numbers(const nlohmann::json& j, const std::string& file, const std::string& pointer,
                             std::size_t size) {
@@ -44,13 +88,13 @@ Eigen::MatrixXd MatrixFrom(const nlohmann::json& j, const std::string& file, con
 }
 
 FitSpecHeader ReadFitSpecHeader(const std::filesystem::path& path, const std::string& kind,
-                                const std::vector<std::string>& own_keys) {
+                                const std::vector<std::string>& own_keys, const std::string& output_format) {
   const std::string file = path.string();
   const std::string text = ReadText(path, "the fit spec");
   FitSpecHeader h;
-  h.json = nlohmann::json::parse(text, nullptr, false);
+  h.json = ParseText(text, file, kind);
   const nlohmann::json& j = h.json;
-  if (j.is_discarded() || !j.is_object()) throw InputError(file + ": expected a JSON object (" + kind + ")");
+  if (!j.is_object()) Bad(file, "", "a JSON object (" + kind + ")", j);
   h.paths.file = path;
   h.paths.sha256 = Sha256Hex(text);
   std::vector<std::string> keys = {"name", "description", "train_db", "validation_db", "output"};
@@ -72,6 +116,17 @@ FitSpecHeader ReadFitSpecHeader(const std::filesystem::path& path, const std::st
   h.paths.train_db = path_of("train_db");
   h.paths.validation_db = path_of("validation_db");
   h.paths.output = path_of("output");
+  std::error_code ec;
+  if (h.paths.train_db.lexically_normal() == h.paths.validation_db.lexically_normal() ||
+      std::filesystem::equivalent(h.paths.train_db, h.paths.validation_db, ec))
+    Bad(file, "/validation_db", "a database other than train_db (choices are made on validation data)",
+        j["validation_db"]);
+  try {
+    CheckOutputFile(h.paths.output, {"the model", {path, h.paths.train_db, h.paths.validation_db},
+                                     [&](const std::filesystem::path& p) { return JsonFormatProblem(p, output_format); }});
+  } catch (const InputError& e) {
+    throw InputError(file + ": /output: " + e.what());
+  }
   return h;
 }
 

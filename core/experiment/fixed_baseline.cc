@@ -1,9 +1,10 @@
 #include "core/experiment/fixed_baseline.h"
 
-#include <fstream>
-#include <sstream>
 
 #include "core/common/error.h"
+#include "core/common/input_file.h"
+#include "core/common/json_file.h"
+#include "core/common/output_file.h"
 #include "core/common/sha256.h"
 #include "core/experiment/spec.h"
 #include "core/plugin/registry.h"
@@ -36,17 +37,28 @@ json FixedBaselineSpec(const json& training_spec, const fs::path& policy) {
   return doc;
 }
 
+std::string FixedCommandFileProblem(const fs::path& path) {
+  if (const std::string p = InputFileProblem(path); !p.empty()) return p;
+  const json j = json::parse(json_io::ReadText(path, "the Fixed command"), nullptr, false);
+  for (const char* key : {"v_x_mps", "omega_z_radps", "body_height_m", "provenance"})
+    if (!j.is_object() || !j.contains(key)) return std::string("not a Fixed command: no \"") + key + "\"";
+  return {};
+}
+
 FixedCommand DeriveFixedCommand(const FixedBaselineOptions& o, PluginRegistry& registry) {
-  std::ifstream in(o.training_spec);
-  if (!in) throw InputError(o.training_spec.string() + ": cannot read training spec");
-  const json training = json::parse(in, nullptr, false);
-  if (training.is_discarded() || !training.is_object())
-    throw InputError(o.training_spec.string() + ": not a JSON object");
+  const std::string spec_file = o.training_spec.string();
+  const json training = json_io::ParseText(json_io::ReadText(o.training_spec, "the training spec"), spec_file, "a training spec");
+  if (!training.is_object()) json_io::Bad(spec_file, "", "a JSON object (a training spec)", training);
+  const fs::path db = o.db.empty() ? fs::path("results/fixed_baseline.sqlite") : o.db;
+  const fs::path out_file = o.out.empty() ? fs::absolute(o.policy).parent_path() / "fixed_command.json" : o.out;
+  // Before any rollout: the command may not replace an input or a file of
+  // another kind.
+  CheckOutputFile(out_file, {"the Fixed command", {o.training_spec, o.policy, db}, FixedCommandFileProblem});
   // Validated as if it were the training spec's file: relative paths resolve
   // against its folder and messages name it; nothing is written beside it.
   const ExperimentSpec spec = LoadSpecText(FixedBaselineSpec(training, o.policy).dump(2), o.training_spec, {}, registry);
   RunOptions run;
-  run.db = o.db.empty() ? fs::path("results/fixed_baseline.sqlite") : o.db;
+  run.db = db;
   run.jobs = o.jobs;
   run.resume = true;
   run.on_progress = o.on_progress;
@@ -57,7 +69,7 @@ FixedCommand DeriveFixedCommand(const FixedBaselineOptions& o, PluginRegistry& r
   if (mean.n_decisions == 0) throw InputError(run.db.string() + ": no finished Balanced episode to average");
   FixedCommand out;
   out.n_decisions = mean.n_decisions;
-  out.out = o.out.empty() ? fs::absolute(o.policy).parent_path() / "fixed_command.json" : o.out;
+  out.out = out_file;
   out.file = {{"v_x_mps", mean.v_x_mps},
               {"omega_z_radps", mean.omega_z_radps},
               {"body_height_m", mean.body_height_m},
@@ -78,7 +90,7 @@ FixedCommand DeriveFixedCommand(const FixedBaselineOptions& o, PluginRegistry& r
   if (mean.swing_height_m) out.file["swing_height_m"] = *mean.swing_height_m;
   if (mean.gait_period_s) out.file["gait_period_s"] = *mean.gait_period_s;
   if (mean.duty_factor) out.file["duty_factor"] = *mean.duty_factor;
-  std::ofstream(out.out) << out.file.dump(2) << "\n";
+  WriteFileAtomically(out.out, out.file.dump(2) + "\n", "the Fixed command");
   return out;
 }
 

@@ -71,23 +71,31 @@ void AddParams(std::vector<ParamRecord>& out, const std::string& scope, ParamLis
   for (const ParamEntry& e : lister.entries()) out.push_back({scope, e.path, e.value, e.unit});
 }
 
+// The parameters in force once the layer is configured: the spec's, and
+// whatever the plugin read from a file parameter (a Fixed command's v_x
+// from `file`), with the SHA-256 of each file beside its row.
 template <class T>
 void AddPluginParams(std::vector<ParamRecord>& out, const std::string& scope, PluginRegistry& registry,
-                     const PluginChoice& choice) {
-  registry.Resolve(choice.plugin, T::kKind, choice.path);
-  LayerPtr<T> layer = registry.CreateAs<T>(choice.plugin);
-  std::vector<ValidationIssue> issues;
-  JsonParamReader reader(&choice.params, "", choice.pointer, &issues);
-  layer->VisitParams(reader);
+                     const PluginChoice& choice, const LayerConfig& config, const std::vector<InputFile>& files) {
+  const LayerPtr<T> layer = BuildLayer<T>(registry, choice, config);
   ParamLister lister;
   layer->VisitParams(lister);
-  AddParams(out, scope, lister);
+  for (const ParamEntry& e : lister.entries()) {
+    ParamRecord r{scope, e.path, e.value, e.unit, {}};
+    const std::string pointer = choice.pointer + "/params/" + e.path;
+    for (const InputFile& f : files)
+      if (f.pointer == pointer) r.sha256 = f.sha256;
+    out.push_back(std::move(r));
+  }
 }
 
-ExperimentIds StoreExperiment(ResultStore& store, const ExperimentSpec& spec, PluginRegistry& registry) {
+ExperimentIds StoreExperiment(ResultStore& store, const ExperimentSpec& spec, PluginRegistry& registry,
+                              const LayerConfig& config) {
   ExperimentRecord e;
   e.name = spec.name;
   e.spec_file = spec.file;
+  if (std::error_code ec; !spec.file.empty() && fs::is_regular_file(spec.file, ec))
+    e.spec_path = fs::absolute(spec.file, ec).lexically_normal().string();
   e.spec_json = spec.canonical_json;
   e.spec_hash = spec.hash;
   e.overrides_json = nlohmann::json(spec.overrides).dump();
@@ -105,15 +113,16 @@ ExperimentIds StoreExperiment(ResultStore& store, const ExperimentSpec& spec, Pl
 
   std::vector<ParamRecord> params;
   std::set<std::string> used_plugins{spec.execution.plugin};
-  AddPluginParams<ExecutionLayer>(params, "execution", registry, spec.execution);
+  AddPluginParams<ExecutionLayer>(params, "execution", registry, spec.execution, config, spec.input_files);
   std::vector<ConditionRecord> conditions;
   for (const ConditionSpec& c : spec.conditions) {
     conditions.push_back({c.name, c.objective.plugin, c.interaction.plugin, c.strategy.plugin, c.preference,
                           c.json.dump()});
     used_plugins.insert({c.objective.plugin, c.interaction.plugin, c.strategy.plugin});
-    AddPluginParams<ObjectiveLayer>(params, "condition/" + c.name + "/objective", registry, c.objective);
-    AddPluginParams<InteractionLayer>(params, "condition/" + c.name + "/interaction", registry, c.interaction);
-    AddPluginParams<StrategyLayer>(params, "condition/" + c.name + "/strategy", registry, c.strategy);
+    const std::string scope = "condition/" + c.name + "/";
+    AddPluginParams<ObjectiveLayer>(params, scope + "objective", registry, c.objective, config, spec.input_files);
+    AddPluginParams<InteractionLayer>(params, scope + "interaction", registry, c.interaction, config, spec.input_files);
+    AddPluginParams<StrategyLayer>(params, scope + "strategy", registry, c.strategy, config, spec.input_files);
   }
   std::vector<ContextRecord> contexts;
   for (const ContextSpec& c : spec.contexts) {
@@ -276,6 +285,8 @@ RunSummary RunSweep(const ExperimentSpec& spec, PluginRegistry& registry, const 
   RunSummary summary;
   summary.trials = static_cast<int>(trials.size());
 
+  const RobotModel robot = RobotModel::FromUrdfFile(spec.robot);
+  const TrialSetting setting{&robot, spec.task, spec.timing, spec.metrics, spec.dir, options.episode_budget_s};
   if (!options.db.parent_path().empty()) fs::create_directories(options.db.parent_path());
   auto store = ResultStore::Open(options.db, ResultStore::Access::kReadWrite);
   std::optional<ExperimentIds> ids = store->FindExperiment(spec.hash);
@@ -295,7 +306,7 @@ RunSummary RunSweep(const ExperimentSpec& spec, PluginRegistry& registry, const 
                        " stored episodes; pass --resume to continue it (failed episodes are rerun), or --db to "
                        "write elsewhere");
   } else {
-    ids = StoreExperiment(*store, spec, registry);
+    ids = StoreExperiment(*store, spec, registry, LayerConfigOf(setting));
   }
   summary.experiment_id = ids->experiment_id;
 
@@ -313,8 +324,6 @@ RunSummary RunSweep(const ExperimentSpec& spec, PluginRegistry& registry, const 
     if (it != stored.end() && it->second != EpisodeStatus::kDone) ++summary.rerun;
   }
 
-  const RobotModel robot = RobotModel::FromUrdfFile(spec.robot);
-  TrialSetting setting{&robot, spec.task, spec.timing, spec.metrics, spec.dir, options.episode_budget_s};
   const std::vector<TrialInputs> inputs = EngineInputs(spec, trials);
   SweepWriter writer(spec, trials, *ids, *store, options, summary, static_cast<int>(queue.size()));
   TrialRunOptions run;

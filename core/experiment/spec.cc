@@ -9,10 +9,12 @@
 
 #include "core/common/error.h"
 #include "core/common/input_file.h"
+#include "core/common/json_file.h"
 #include "core/common/param_list.h"
 #include "core/common/search_path.h"
 #include "core/common/sha256.h"
 #include "core/common/json_params.h"
+#include "core/model/robot_meshes.h"
 #include "core/model/robot_model.h"
 #include "core/plugin/registry.h"
 #include "core/trial/trial.h"
@@ -215,11 +217,16 @@ void SpecParser::Parse(const json& doc, ExperimentSpec& spec) {
     Issue("/metrics/v_unsafe_mps", "a value above metrics.v_db_mps", FormatReal(spec.metrics.v_unsafe_mps));
 
   // Robot first: plugins are configured against it.
+  if (doc.contains("robot") && robot.empty() && doc["robot"].is_string())
+    Issue("/robot", "a robot URDF path relative to the spec, or a robot name (go2, aliengo)", "an empty string");
   if (!robot.empty() && IsRobotName(robot)) {
     const std::vector<fs::path> folders = RobotSearchPath();
+    // The first folder holding anything of that name wins; what it holds
+    // must then pass the input-file rule below (a FIFO or a directory
+    // named go2.urdf is an error, not a reason to look further).
     for (const fs::path& folder : folders) {
       std::error_code ec;
-      if (fs::is_regular_file(folder / (robot + ".urdf"), ec)) {
+      if (fs::symlink_status(folder / (robot + ".urdf"), ec).type() != fs::file_type::not_found) {
         spec.robot = folder / (robot + ".urdf");
         break;
       }
@@ -243,6 +250,14 @@ void SpecParser::Parse(const json& doc, ExperimentSpec& spec) {
     } else try {
       input_files_.push_back({"/robot", spec.robot, Sha256FileHex(spec.robot)});
       robot_ = std::make_unique<RobotModel>(RobotModel::FromUrdfFile(spec.robot));
+      // Meshes the replay page may embed belong to the experiment's inputs.
+      try {
+        for (const MeshReference& m : ResolveMeshReferences(json_io::ReadText(spec.robot, "the robot file"), spec.robot))
+          if (!m.file.empty()) input_files_.push_back({MeshPointer(m.uri), m.file, Sha256FileHex(m.file)});
+      } catch (const InputError& e) {
+        Issue("/robot", "mesh files inside the robot's package folders, each at most " +
+                            std::to_string(kMaxMeshFileBytes >> 20) + " MiB", e.what());
+      }
       layer_config_.robot = robot_.get();
       layer_config_.dt_sim_s = spec.timing.dt_sim_s;
       layer_config_.dt_decision_s = spec.timing.dt_decision_s;

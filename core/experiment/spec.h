@@ -48,6 +48,15 @@ struct InputFile {
   std::string sha256;
 };
 
+/// InputFile::pointer of a mesh file the robot's URDF names
+/// (core/model/robot_meshes.h): "/robot mesh <uri>".
+inline std::string MeshPointer(const std::string& uri) { return "/robot mesh " + uri; }
+/// The URI of a MeshPointer, or empty for any other pointer.
+inline std::string MeshUriOf(const std::string& pointer) {
+  const std::string prefix = MeshPointer("");
+  return pointer.rfind(prefix, 0) == 0 ? pointer.substr(prefix.size()) : std::string();
+}
+
 struct ExperimentSpec {
   std::string file;                 ///< as given on the command line
   std::filesystem::path dir;        ///< folder relative paths resolve against

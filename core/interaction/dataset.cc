@@ -1,6 +1,7 @@
 #include "core/interaction/dataset.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <map>
 #include <variant>
@@ -8,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/common/error.h"
+#include "core/common/input_file.h"
 #include "core/store/result_store.h"
 #include "core/store/sql_value.h"
 #include "core/trial/records.h"
@@ -32,8 +34,8 @@ InteractionHistory ResponseEpisode::HistoryAt(std::size_t i, int intervals) cons
 }
 
 ResponseDataset LoadResponseDataset(const std::filesystem::path& db, const std::string& experiment) {
-  if (!std::filesystem::is_regular_file(db))
-    throw InputError(db.string() + ": expected a result database (tracer run), found no such file");
+  if (const std::string problem = DatabaseFileProblem(db); !problem.empty())
+    throw InputError(db.string() + ": expected a result database (tracer run), found " + problem);
   auto store = ResultStore::Open(db, ResultStore::Access::kReadOnly);
   const QueryResult experiments = store->Query(
       "SELECT experiment_id, name, coalesce(identity_hash, spec_hash) FROM experiment ORDER BY experiment_id");
@@ -69,8 +71,12 @@ ResponseDataset LoadResponseDataset(const std::filesystem::path& db, const std::
     if (!std::holds_alternative<std::monostate>(v[7])) r.theta.gait_period_s = SqlReal(v[7]);
     if (!std::holds_alternative<std::monostate>(v[8])) r.theta.duty_factor = SqlReal(v[8]);
     for (int c = 0; c < Response::kSize; ++c) r.response.values[c] = SqlReal(v[9 + c]);
-    const std::string where = db.string() + ": decision_response episode " + std::to_string(r.episode_id) +
-                              " step " + std::to_string(r.step) + ": o_json";
+    const std::string at = db.string() + ": episode " + std::to_string(r.episode_id) + " step " + std::to_string(r.step);
+    // A fit of non-finite data gives a model of nulls: refuse it here.
+    for (std::size_t k = 3; k < 15; ++k)
+      if ((k < 6 || k >= 9 || !std::holds_alternative<std::monostate>(v[k])) && !std::isfinite(SqlReal(v[k])))
+        throw InputError(at + ": " + rows.columns[k] + ": expected a finite number, found " + DescribeStored(v[k]));
+    const std::string where = at + ": o_json";
     r.observation = ObservationFromJson(SqlText(v[15]), where);
     for (const auto& z : nlohmann::json::parse(SqlText(v[16]), nullptr, false))
       if (z.is_number()) r.stored_z.push_back(z.get<double>());

@@ -158,14 +158,12 @@ ResponseErrors EvaluateResponseModel(const ResponseModel& model, const ResponseD
 
 InteractionFitSpec LoadInteractionFitSpec(const std::filesystem::path& path) {
   const std::string file = path.string();
-  const json_io::FitSpecHeader h = json_io::ReadFitSpecHeader(path, "an interaction fit spec", {"seed", "candidates"});
+  const json_io::FitSpecHeader h =
+      json_io::ReadFitSpecHeader(path, "an interaction fit spec", {"seed", "candidates"}, kResponseModelFormat);
   const json& j = h.json;
   InteractionFitSpec s;
   static_cast<json_io::FitSpecPaths&>(s) = h.paths;
-  if (j.contains("seed")) {
-    if (!j["seed"].is_number_integer()) Bad(file, "/seed", "an integer", j["seed"]);
-    s.seed = j["seed"].get<std::int64_t>();
-  }
+  if (j.contains("seed")) s.seed = json_io::Integer(j["seed"], file, "/seed", INT64_MIN, INT64_MAX);
   const json c = j.value("candidates", json::object());
   if (!c.is_object()) Bad(file, "/candidates", "an object", c);
   auto list = [&](const char* key, const json& fallback) {
@@ -180,12 +178,12 @@ InteractionFitSpec LoadInteractionFitSpec(const std::filesystem::path& path) {
     if (classes[a] != "linear" && classes[a] != "bilinear")
       Bad(file, "/candidates/model_class/" + std::to_string(a), "\"linear\" or \"bilinear\"", classes[a]);
     for (std::size_t b = 0; b < ks.size(); ++b) {
-      if (!ks[b].is_number_integer() || ks[b].get<int>() < 1 || ks[b].get<int>() > 1000)
-        Bad(file, "/candidates/history_intervals/" + std::to_string(b), "an integer in [1, 1000]", ks[b]);
+      const int k = static_cast<int>(json_io::Integer(ks[b], file, "/candidates/history_intervals/" + std::to_string(b),
+                                                      1, kMaxHistoryIntervals));
       for (std::size_t l = 0; l < lambdas.size(); ++l) {
-        if (!lambdas[l].is_number() || !(lambdas[l].get<double>() > 0.0))
-          Bad(file, "/candidates/ridge_lambda/" + std::to_string(l), "a positive number", lambdas[l]);
-        s.candidates.push_back({classes[a].get<std::string>(), ks[b].get<int>(), lambdas[l].get<double>()});
+        if (!lambdas[l].is_number() || !(lambdas[l].get<double>() > 0.0) || !std::isfinite(lambdas[l].get<double>()))
+          Bad(file, "/candidates/ridge_lambda/" + std::to_string(l), "a finite positive number", lambdas[l]);
+        s.candidates.push_back({classes[a].get<std::string>(), k, lambdas[l].get<double>()});
       }
     }
   }

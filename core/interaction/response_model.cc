@@ -8,6 +8,7 @@
 #include "core/common/error.h"
 #include "core/common/sha256.h"
 #include "core/common/json_file.h"
+#include "core/common/output_file.h"
 
 namespace tracer {
 
@@ -118,7 +119,8 @@ StandardisedLinear StandardisedLinear::FromJson(const json& j, const std::string
   m.mean = ToVector(Numbers(Member(j, "mean", file, pointer), file, pointer + "/mean", 0));
   m.scale = ToVector(Numbers(Member(j, "scale", file, pointer), file, pointer + "/scale", m.mean.size()));
   for (Eigen::Index i = 0; i < m.scale.size(); ++i)
-    if (!(m.scale(i) > 0.0)) Bad(file, pointer + "/scale/" + std::to_string(i), "a positive number", m.scale(i));
+    if (!(m.scale(i) >= json_io::kMinScale && m.scale(i) <= json_io::kMaxScale))
+      Bad(file, pointer + "/scale/" + std::to_string(i), json_io::kScaleRange, m.scale(i));
   const json& w = Member(j, "weights", file, pointer);
   const Eigen::Index cols = w.is_array() && !w.empty() && w[0].is_array() ? static_cast<Eigen::Index>(w[0].size()) : 0;
   m.weights = MatrixFrom(w, file, pointer + "/weights", 1 + m.mean.size(), cols);
@@ -155,13 +157,9 @@ ResponsePrediction ResponseModel::Predict(const std::vector<double>& z, const Ob
   return p;
 }
 
-namespace {
-constexpr const char* kFormat = "tracer-interaction-model-1";
-}
-
 void SaveResponseModel(const ResponseModelFile& f, const std::filesystem::path& file) {
   const ResponseModel& m = f.model;
-  json j = {{"format", kFormat},
+  json j = {{"format", kResponseModelFormat},
             {"model_class", m.model_class},
             {"history_intervals", m.history_intervals},
             {"ridge_lambda", m.ridge_lambda},
@@ -180,29 +178,29 @@ void SaveResponseModel(const ResponseModelFile& f, const std::filesystem::path& 
     j["theta_mean"] = {m.theta_mean.x(), m.theta_mean.y(), m.theta_mean.z()};
     j["theta_scale"] = {m.theta_scale.x(), m.theta_scale.y(), m.theta_scale.z()};
   }
-  std::ofstream out(file);
-  if (!out) throw InputError(file.string() + ": cannot write the interaction model");
-  out << j.dump(1) << "\n";
-  if (!out) throw InputError(file.string() + ": writing the interaction model failed");
+  WriteFileAtomically(file, j.dump(1) + "\n", "the interaction model");
 }
 
 ResponseModelFile LoadResponseModel(const std::filesystem::path& path) {
   const std::string file = path.string();
   const std::string text = json_io::ReadText(path, "the interaction model file");
-  const json j = json::parse(text, nullptr, false);
-  if (j.is_discarded()) throw InputError(file + ": not JSON (an interaction model file written by tracer fit interaction)");
-  if (!j.is_object() || j.value("format", "") != kFormat)
-    Bad(file, "/format", std::string("\"") + kFormat + "\"", j.is_object() ? j.value("format", json()) : j);
+  const json j = json_io::ParseText(text, file, "an interaction model file written by tracer fit interaction");
+  if (!j.is_object() || j.value("format", json()) != kResponseModelFormat)
+    Bad(file, "/format", std::string("\"") + kResponseModelFormat + "\"", j.is_object() ? j.value("format", json()) : j);
   ResponseModelFile f;
   f.sha256 = Sha256Hex(text);
   ResponseModel& m = f.model;
   const json& cls = Member(j, "model_class", file, "");
   if (!cls.is_string() || (cls != "linear" && cls != "bilinear")) Bad(file, "/model_class", "\"linear\" or \"bilinear\"", cls);
   m.model_class = cls.get<std::string>();
-  const json& k = Member(j, "history_intervals", file, "");
-  if (!k.is_number_integer() || k.get<int>() < 1 || k.get<int>() > 1000) Bad(file, "/history_intervals", "an integer in [1, 1000]", k);
-  m.history_intervals = k.get<int>();
-  m.ridge_lambda = j.value("ridge_lambda", 0.0);
+  m.history_intervals = static_cast<int>(
+      json_io::Integer(Member(j, "history_intervals", file, ""), file, "/history_intervals", 1, kMaxHistoryIntervals));
+  if (j.contains("ridge_lambda")) {
+    const json& l = j["ridge_lambda"];
+    if (!l.is_number() || !(l.get<double>() >= 0.0) || !std::isfinite(l.get<double>()))
+      Bad(file, "/ridge_lambda", "a finite number >= 0", l);
+    m.ridge_lambda = l.get<double>();
+  }
   const json& names = Member(j, "response_names", file, "");
   if (names != json(Response::kNames)) Bad(file, "/response_names", json(Response::kNames).dump(), names);
   if (Member(j, "current_features", file, "") != json(CurrentFeatureNames()))
@@ -212,7 +210,8 @@ ResponseModelFile LoadResponseModel(const std::filesystem::path& path) {
   const std::vector<double> mu = Numbers(Member(j, "response_mean", file, ""), file, "/response_mean", Response::kSize);
   const std::vector<double> sd = Numbers(Member(j, "response_sigma", file, ""), file, "/response_sigma", Response::kSize);
   for (int c = 0; c < Response::kSize; ++c) {
-    if (!(sd[c] > 0.0)) Bad(file, "/response_sigma/" + std::to_string(c), "a positive number", sd[c]);
+    if (!(sd[c] >= json_io::kMinScale && sd[c] <= json_io::kMaxScale))
+      Bad(file, "/response_sigma/" + std::to_string(c), json_io::kScaleRange, sd[c]);
     m.response_mean[c] = mu[c];
     m.response_sigma[c] = sd[c];
   }
@@ -236,7 +235,8 @@ ResponseModelFile LoadResponseModel(const std::filesystem::path& path) {
     m.theta_mean = Eigen::Vector3d(tm[0], tm[1], tm[2]);
     m.theta_scale = Eigen::Vector3d(ts[0], ts[1], ts[2]);
     for (int i = 0; i < 3; ++i)
-      if (!(ts[i] > 0.0)) Bad(file, "/theta_scale/" + std::to_string(i), "a positive number", ts[i]);
+      if (!(ts[i] >= json_io::kMinScale && ts[i] <= json_io::kMaxScale))
+        Bad(file, "/theta_scale/" + std::to_string(i), json_io::kScaleRange, ts[i]);
   }
   f.provenance = j.value("provenance", json::object());
   return f;

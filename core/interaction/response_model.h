@@ -66,6 +66,11 @@ struct ResponseModel {
   ResponsePrediction Predict(const std::vector<double>& z, const Observation& o, const StrategyAction& theta) const;
 };
 
+/// The "format" of an interaction model file.
+inline constexpr const char* kResponseModelFormat = "tracer-interaction-model-1";
+/// Largest history length K a model or fit spec may ask for.
+inline constexpr int kMaxHistoryIntervals = 1000;
+
 /// The model file: the model, and provenance (what data, which choices, the
 /// validation figures). Errors name the file and the JSON pointer.
 struct ResponseModelFile {
@@ -74,6 +79,8 @@ struct ResponseModelFile {
   std::string sha256;  ///< of the file's bytes, set by Load
 };
 ResponseModelFile LoadResponseModel(const std::filesystem::path& file);
+/// Written atomically (core/common/output_file.h): the previous file stays
+/// whole if writing fails.
 void SaveResponseModel(const ResponseModelFile& m, const std::filesystem::path& file);
 
 }  // namespace tracer

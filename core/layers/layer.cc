@@ -29,11 +29,15 @@ void Layer::EmitSignal(const std::string& name, double value) {
                      name.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_") == std::string::npos;
   TRACER_CHECK_MSG(named, "signal name '" << name << "': expected 1-64 characters of [a-z0-9_]");
   TRACER_CHECK_MSG(std::isfinite(value), "signal '" << name << "' is not finite: " << value);
+  // A name seen before in this decision keeps its slot (the last value
+  // wins); the count bound keeps this search short.
   for (LayerSignal& s : signals_)
     if (s.name == name) {
       s.value = value;
       return;
     }
+  TRACER_CHECK_MSG(signals_.size() < kMaxSignalsPerDecision,
+                   "more than " << kMaxSignalsPerDecision << " signals in one decision (the next was '" << name << "')");
   signals_.push_back({name, value});
 }
 

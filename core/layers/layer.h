@@ -58,6 +58,9 @@ struct LayerSignal {
   double value = 0.0;
 };
 
+/// Distinct signal names one layer may emit in one decision.
+inline constexpr std::size_t kMaxSignalsPerDecision = 64;
+
 class Layer {
  public:
   virtual ~Layer() = default;
@@ -79,8 +82,9 @@ class Layer {
 
  protected:
   /// Records `value` under `name` for the decision in progress. Names are
-  /// 1–64 characters of [a-z0-9_]; values finite (InvariantError, which
-  /// fails the episode naming the layer, otherwise).
+  /// 1–64 characters of [a-z0-9_]; values finite; at most
+  /// kMaxSignalsPerDecision distinct names per decision (InvariantError,
+  /// which fails the episode naming the layer, otherwise).
   void EmitSignal(const std::string& name, double value);
 
  private:

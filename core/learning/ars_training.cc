@@ -6,6 +6,8 @@
 #include <fstream>
 
 #include "core/common/error.h"
+#include "core/common/json_file.h"
+#include "core/common/output_file.h"
 #include "core/common/param_list.h"
 #include "core/common/sha256.h"
 #include "core/learning/trainable_strategy.h"
@@ -15,17 +17,6 @@ namespace tracer::learning {
 namespace fs = std::filesystem;
 using nlohmann::json;
 using policy::PolicyNetwork;
-
-void WriteAtomically(const fs::path& file, const std::string& text) {
-  fs::create_directories(file.parent_path());
-  const fs::path tmp = file.string() + ".tmp";
-  {
-    std::ofstream out(tmp);
-    out << text;
-    if (!out) throw InputError(tmp.string() + ": cannot write");
-  }
-  fs::rename(tmp, file);
-}
 
 namespace {
 
@@ -90,12 +81,19 @@ ArsTraining::ArsTraining(const ExperimentSpec& spec, const TrainingOptions& o, P
   if (identity.contains("training")) identity["training"].erase("iterations");
   run_key_ = Sha256Hex(identity.dump());
   checkpoint_ = run.checkpoint_dir / "checkpoint.json";
+  // The policy file may replace an earlier policy, never an input.
+  OutputRule rule{"the policy", {spec.file, run.db, checkpoint_}, [](const fs::path& p) {
+                    return JsonFormatProblem(p, policy::kPolicyFormat);
+                  }};
+  for (const InputFile& f : spec.input_files) rule.inputs.push_back(f.path);
+  CheckOutputFile(spec_.dir / o_.output, rule);
 }
 
 TrainerState ArsTraining::LoadState(bool from_checkpoint) const {
   TrainerState st{untrained_, RunningStats(num_features())};
   if (!from_checkpoint || !fs::exists(checkpoint_)) return st;
-  const json c = json::parse(std::ifstream(checkpoint_));
+  const json c = json_io::ParseText(json_io::ReadText(checkpoint_, "the training checkpoint"), checkpoint_.string(),
+                                    "a training checkpoint");
   if (c.at("spec_hash") != run_key_)
     throw InputError(checkpoint_.string() + ": checkpoint of another spec (hash " +
                      c.at("spec_hash").get<std::string>().substr(0, 12) + "); expected " + run_key_.substr(0, 12));
@@ -185,13 +183,14 @@ TrainingIterationRecord ArsTraining::Apply(TrainerState& st, const IterationPlan
                        {"git_commit", Commit()},            {"algorithm", "ARS V2-t"},
                        {"iterations_done", st.iterations_done}, {"training_wall_time_s", wall},
                        {"machine", MachineDescription()},   {"training_contexts", spec_.contexts.size()}};
-  WriteAtomically(spec_.dir / o_.output, st.net.ToJson().dump(1) + "\n");
-  WriteAtomically(checkpoint_, json{{"spec_hash", run_key_},
+  WriteFileAtomically(spec_.dir / o_.output, st.net.ToJson().dump(1) + "\n", "the policy");
+  WriteFileAtomically(checkpoint_, json{{"spec_hash", run_key_},
                                     {"iterations_done", st.iterations_done},
                                     {"wall_time_s", wall},
                                     {"policy", st.net.ToJson()},
                                     {"stats", StatsJson(st.stats)}}
-                                   .dump());
+                                   .dump(),
+                      "the training checkpoint");
   return rec;
 }
 

@@ -80,7 +80,5 @@ class ArsTraining {
   std::int64_t run_id_ = -1;
 };
 
-/// Writes `text` to `file` through a temporary file and a rename.
-void WriteAtomically(const std::filesystem::path& file, const std::string& text);
 
 }  // namespace tracer::learning

@@ -8,6 +8,7 @@
 
 #include "core/common/check.h"
 #include "core/common/error.h"
+#include "core/common/json_file.h"
 
 namespace tracer::policy {
 
@@ -175,11 +176,7 @@ class Reader {
 }  // namespace
 
 PolicyNetwork PolicyNetwork::FromFile(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) throw InputError(file.string() + ": cannot read policy file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  const json j = json::parse(ss.str(), nullptr, false);
+  const json j = json::parse(json_io::ReadText(file, "the policy file"), nullptr, false);
   if (j.is_discarded()) throw InputError(file.string() + ": policy file is not valid JSON");
   return FromJson(j, file.string());
 }
@@ -188,7 +185,7 @@ PolicyNetwork PolicyNetwork::FromJson(const json& j, const std::string& file) {
   const Reader r(file);
   if (!j.is_object()) r.Fail("", "a policy object", j);
   const json& format = r.At(j, "format", "");
-  if (format != "tracer-policy-v1") r.Fail("/format", "\"tracer-policy-v1\"", format);
+  if (format != kPolicyFormat) r.Fail("/format", std::string("\"") + kPolicyFormat + "\"", format);
   const json& hidden = r.At(j, "hidden", "");
   if (!hidden.is_array()) r.Fail("/hidden", "an array of layer widths", hidden);
   std::vector<int> widths;
@@ -276,7 +273,7 @@ PolicyNetwork PolicyNetwork::FromJson(const json& j, const std::string& file) {
 
 json PolicyNetwork::ToJson() const {
   json j;
-  j["format"] = "tracer-policy-v1";
+  j["format"] = kPolicyFormat;
   j["hidden"] = std::vector<int>(sizes_.begin() + 1, sizes_.end() - 1);
   j["features"] = FeatureNamesWith(interaction_.z_dim);
   if (interaction_.z_dim > 0)

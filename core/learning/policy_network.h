@@ -86,6 +86,9 @@ std::optional<double> ActionValue(const StrategyAction& a, const std::string& na
 /// Names of the action spaces ActionSpace::Named accepts.
 inline const std::vector<std::string> kActionSpaceNames = {"paper", "gait"};
 
+/// The "format" of a policy file.
+inline constexpr const char* kPolicyFormat = "tracer-policy-v1";
+
 class PolicyNetwork {
  public:
   /// Random-free construction: all weights zero (Θ = middle of the bounds).

@@ -5,7 +5,9 @@
 
 #include "core/common/check.h"
 #include "core/common/error.h"
+#include "core/common/json_file.h"
 #include "core/common/json_params.h"
+#include "core/common/output_file.h"
 #include "core/learning/ars_training.h"
 
 namespace tracer::learning {
@@ -91,17 +93,12 @@ std::vector<std::size_t> AllOf(const IterationPlan& plan) {
 double ReadShard(const ArsTraining& training, const ExperimentSpec& spec, const TrainRunOptions& run,
                  const IterationPlan& plan, int t, std::vector<RolloutResult>& results, std::vector<bool>& seen) {
   const fs::path file = training.ShardFile(plan.iteration, t);
-  std::ifstream in(file);
-  if (!in)
+  std::error_code ec;
+  if (!fs::exists(fs::symlink_status(file, ec)))
     throw InputError(file.string() + ": missing: run `tracer train " + spec.file + " --task-index " +
                      std::to_string(t) + " --task-count " + std::to_string(run.task_count) + "` for iteration " +
                      std::to_string(plan.iteration) + " first");
-  json j;
-  try {
-    j = json::parse(in);
-  } catch (const json::exception& e) {
-    throw InputError(file.string() + ": not a shard result (" + e.what() + ")");
-  }
+  const json j = json_io::ParseText(json_io::ReadText(file, "the shard result"), file.string(), "a shard result");
   auto expect = [&](const char* key, const json& want) {
     if (!j.contains(key) || j[key] != want)
       throw InputError(file.string() + ": /" + key + ": expected " + want.dump() + ", found " +
@@ -163,7 +160,7 @@ TrainSummary EvaluateShard(const ExperimentSpec& spec, const TrainingOptions& o,
   const std::vector<RolloutResult> results = training.Evaluate(plan, mine);
   json rows = json::array();
   for (std::size_t k = 0; k < mine.size(); ++k) rows.push_back(RolloutResultJson(mine[k], results[k]));
-  WriteAtomically(training.ShardFile(plan.iteration, run.task_index),
+  WriteFileAtomically(training.ShardFile(plan.iteration, run.task_index),
                   json{{"spec_hash", training.run_key()},
                        {"iteration", plan.iteration},
                        {"task_index", run.task_index},
@@ -172,7 +169,8 @@ TrainSummary EvaluateShard(const ExperimentSpec& spec, const TrainingOptions& o,
                        {"wall_time_s", Seconds(start)},
                        {"results", rows}}
                       .dump() +
-                      "\n");
+                      "\n",
+                  "the shard's rollouts");
   summary.wall_time_s = Seconds(start);
   return summary;
 }

@@ -4,6 +4,7 @@ pkg_check_modules(TINYXML REQUIRED IMPORTED_TARGET tinyxml)
 
 add_library(tracer_model SHARED
   robot_model.cc
+  robot_meshes.cc
   urdf_reader.cc
   urdf_preprocess.cc
   urdf_body_tree.cc

@@ -4,10 +4,14 @@
 
 #include "core/model/urdf_preprocess.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <cstring>
 #include <locale>
 #include <optional>
 #include <sstream>
+#include <string_view>
 
 #include <tinyxml.h>
 
@@ -54,8 +58,67 @@ bool ReadVector3Attribute(const TiXmlElement* e, const char* name, Eigen::Vector
 
 const char* GeometryTag(int kind) { return kind == kCollision ? "collision" : "visual"; }
 
+// TinyXML parses, prints and frees elements recursively, and the body tree
+// is walked recursively from the root: the depth of the XML and the number
+// of links and joints are checked first, in one flat pass over the text, so
+// that a small file cannot exhaust the stack.
+void CheckShape(const std::string& xml, const std::string& source) {
+  int depth = 0, links = 0, joints = 0, line = 1;
+  // Comments, CDATA, declarations and processing instructions hold no
+  // elements: the index past the one starting at `i`, or `i` when none does.
+  auto skip_special = [&](std::size_t i) {
+    for (const auto& [open, close] : {std::pair<std::string_view, std::string_view>{"<!--", "-->"},
+                                      {"<![CDATA[", "]]>"}, {"<?", "?>"}, {"<!", ">"}})
+      if (xml.compare(i, open.size(), open) == 0) {
+        const std::size_t end = xml.find(close, i + open.size());
+        return end == std::string::npos ? xml.size() : end + close.size();
+      }
+    return i;
+  };
+  for (std::size_t i = 0; i < xml.size(); ++i) {
+    if (xml[i] == '\n') ++line;
+    if (xml[i] != '<') continue;
+    if (const std::size_t past = skip_special(i); past != i) {
+      line += static_cast<int>(std::count(xml.begin() + static_cast<std::ptrdiff_t>(i),
+                                          xml.begin() + static_cast<std::ptrdiff_t>(past), '\n'));
+      i = past - 1;
+      continue;
+    }
+    const bool closing = i + 1 < xml.size() && xml[i + 1] == '/';
+    std::size_t j = i + (closing ? 2 : 1);
+    const std::size_t name_start = j;
+    while (j < xml.size() && !std::isspace(static_cast<unsigned char>(xml[j])) && xml[j] != '>' && xml[j] != '/') ++j;
+    const std::string_view name(xml.data() + name_start, j - name_start);
+    for (char quote = 0; j < xml.size(); ++j) {  // to the tag's end, quotes respected
+      if (xml[j] == '\n') ++line;
+      if (quote != 0) {
+        if (xml[j] == quote) quote = 0;
+      } else if (xml[j] == '"' || xml[j] == '\'') {
+        quote = xml[j];
+      } else if (xml[j] == '>') {
+        break;
+      }
+    }
+    const bool self_closing = xml[j - 1] == '/';
+    i = j;
+    if (closing) {
+      --depth;
+      continue;
+    }
+    if (name == "link") ++links;
+    if (name == "joint") ++joints;
+    if (!self_closing && ++depth > kMaxUrdfDepth)
+      Fail(source, "XML nested deeper than " + std::to_string(kMaxUrdfDepth) + " elements (line " +
+                       std::to_string(line) + "); a URDF needs a handful");
+  }
+  if (links > kMaxUrdfLinks || joints > kMaxUrdfLinks)
+    Fail(source, std::to_string(links) + " links and " + std::to_string(joints) + " joints, above the limit of " +
+                     std::to_string(kMaxUrdfLinks) + " each");
+}
+
 /// The document's <robot> element; the XML must parse and have it as root.
 TiXmlElement* ParseRobot(const std::string& xml, const std::string& source, TiXmlDocument* doc) {
+  CheckShape(xml, source);
   doc->Parse(xml.c_str(), nullptr, TIXML_ENCODING_UTF8);
   if (doc->Error()) {
     std::ostringstream os;

@@ -38,6 +38,12 @@ struct PreprocessResult {
   TracerExtension ext;
 };
 
+/// Limits of the URDFs the reader accepts, checked before any parsing (a
+/// quadruped has about 20 links and an XML depth of 6): beyond them the
+/// file is refused with InputError instead of exhausting the stack.
+inline constexpr int kMaxUrdfDepth = 64;
+inline constexpr int kMaxUrdfLinks = 1000;
+
 /// Rewrites <capsule> geometry into <cylinder> (remembering which), reads
 /// material colours, checks the limits of actuated joints and reads the
 /// <tracer> extension. Returns the XML urdfdom should parse; throws

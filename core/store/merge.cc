@@ -51,9 +51,9 @@ void MergeExperimentRows(Connection& c, const fs::path& shard, const ShardIdenti
   }
   c.Exec(
       "INSERT INTO experiment (name, spec_file, spec_json, spec_hash, overrides_json, seed, git_commit, "
-      "tracer_version, constants_json, created_utc, identity_hash) SELECT name, spec_file, spec_json, spec_hash, "
-      "overrides_json, seed, git_commit, tracer_version, constants_json, created_utc, identity_hash FROM "
-      "shard.experiment");
+      "tracer_version, constants_json, created_utc, identity_hash, spec_path) SELECT name, spec_file, spec_json, "
+      "spec_hash, overrides_json, seed, git_commit, tracer_version, constants_json, created_utc, identity_hash, "
+      "spec_path FROM shard.experiment");
   const std::string new_id =
       "(SELECT experiment_id FROM main.experiment WHERE spec_hash = (SELECT spec_hash FROM shard.experiment))";
   c.Exec("INSERT INTO plugin (experiment_id, name, layer, version, build_id, path, sha256) SELECT " + new_id +
@@ -65,8 +65,8 @@ void MergeExperimentRows(Connection& c, const fs::path& shard, const ShardIdenti
   c.Exec("INSERT INTO context (experiment_id, name, terrain_type, terrain_seed, friction, payload_kg, spec_json) "
          "SELECT " + new_id + ", name, terrain_type, terrain_seed, friction, payload_kg, spec_json FROM "
          "shard.context ORDER BY context_id");
-  c.Exec("INSERT INTO param (experiment_id, scope, name, value_json, unit) SELECT " + new_id +
-         ", scope, name, value_json, unit FROM shard.param");
+  c.Exec("INSERT INTO param (experiment_id, scope, name, value_json, unit, sha256) SELECT " + new_id +
+         ", scope, name, value_json, unit, sha256 FROM shard.param");
   c.Exec("INSERT INTO input_file (experiment_id, pointer, path, sha256) SELECT " + new_id +
          ", pointer, path, sha256 FROM shard.input_file ORDER BY rowid");
 }

@@ -4,6 +4,7 @@
 
 #include <cerrno>
 #include <chrono>
+#include <cmath>
 #include <cstring>
 #include <ctime>
 #include <cstdlib>
@@ -15,7 +16,9 @@
 #include <nlohmann/json.hpp>
 
 #include "core/common/error.h"
+#include "core/common/param_list.h"
 #include "core/store/schema.h"
+#include "core/store/sql_value.h"
 #include "core/store/sqlite.h"
 
 namespace tracer {
@@ -25,6 +28,16 @@ using store::Statement;
 using store::Transaction;
 
 namespace fs = std::filesystem;
+
+std::string DescribeStored(const SqlValue& v) {
+  if (std::holds_alternative<std::monostate>(v)) return "NULL";
+  if (const auto* i = std::get_if<std::int64_t>(&v)) return std::to_string(*i);
+  if (const auto* s = std::get_if<std::string>(&v)) return "'" + *s + "'";
+  const double d = std::get<double>(v);
+  if (std::isinf(d)) return d > 0 ? "+inf" : "-inf";
+  if (std::isnan(d)) return "NaN";
+  return FormatReal(d);
+}
 
 std::string UtcNowIso8601() {
   const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
@@ -261,12 +274,14 @@ ExperimentIds ResultStore::InsertExperiment(const ExperimentRecord& e, const std
   {
     Statement s = c_->Prepare(
         "INSERT INTO experiment (name, spec_file, spec_json, spec_hash, overrides_json, seed, git_commit, "
-        "tracer_version, constants_json, created_utc, identity_hash) VALUES (?,?,?,?,?,?,?,?,?,?,?)");
+        "tracer_version, constants_json, created_utc, identity_hash, spec_path) VALUES (?,?,?,?,?,?,?,?,?,?,?,?)");
     s.Bind(1, e.name).Bind(2, e.spec_file).Bind(3, e.spec_json).Bind(4, e.spec_hash).Bind(5, e.overrides_json);
     s.Bind(6, e.seed).Bind(7, e.git_commit).Bind(8, e.tracer_version).Bind(9, e.constants_json);
     s.Bind(10, UtcNowIso8601());
     if (e.identity_hash.empty()) s.BindNull(11);
     else s.Bind(11, e.identity_hash);
+    if (e.spec_path.empty()) s.BindNull(12);
+    else s.Bind(12, e.spec_path);
     s.Run();
     ids.experiment_id = c_->LastInsertRowId();
   }
@@ -309,9 +324,12 @@ ExperimentIds ResultStore::InsertExperiment(const ExperimentRecord& e, const std
     }
   }
   {
-    Statement s = c_->Prepare("INSERT INTO param (experiment_id, scope, name, value_json, unit) VALUES (?,?,?,?,?)");
+    Statement s =
+        c_->Prepare("INSERT INTO param (experiment_id, scope, name, value_json, unit, sha256) VALUES (?,?,?,?,?,?)");
     for (const auto& p : params) {
       s.Bind(1, ids.experiment_id).Bind(2, p.scope).Bind(3, p.name).Bind(4, p.value_json).Bind(5, p.unit);
+      if (p.sha256.empty()) s.BindNull(6);
+      else s.Bind(6, p.sha256);
       s.Run();
     }
   }

@@ -34,6 +34,7 @@ struct ExperimentRecord {
   std::string tracer_version;
   std::string constants_json;  ///< fixed constants (metrics etc.) in force
   std::string identity_hash;   ///< spec text + input files + plugins (ExperimentSpec::identity_hash)
+  std::string spec_path;       ///< absolute path of the spec file; empty: unknown (a spec built in memory)
 };
 
 /// A file the experiment read, with the SHA-256 of its contents.
@@ -67,6 +68,7 @@ struct ContextRecord {
 
 struct ParamRecord {
   std::string scope, name, value_json, unit;
+  std::string sha256;  ///< a file parameter: SHA-256 of the file's contents; else empty
 };
 
 /// Ids of an experiment's rows, by name.

@@ -424,10 +424,21 @@ JOIN condition k ON k.condition_id = e.condition_id
 JOIN context c ON c.context_id = e.context_id;
 )SQL";
 
+// Schema v8: what a reader of the database needs to find and trust the
+// inputs again. experiment.spec_path: the spec's absolute path, so a replay
+// started in another folder finds it (spec_file stays as given).
+// param.sha256: for a parameter naming a file, the SHA-256 of that file's
+// contents beside the path and the values read from it.
+constexpr std::string_view kV8 = R"SQL(
+ALTER TABLE experiment ADD COLUMN spec_path TEXT;
+ALTER TABLE param ADD COLUMN sha256 TEXT CHECK (sha256 IS NULL OR length(sha256) = 64);
+)SQL";
+
 }  // namespace
 
 const std::vector<Migration>& Migrations() {
-  static const std::vector<Migration> kAll = {{1, kV1}, {2, kV2}, {3, kV3}, {4, kV4}, {5, kV5}, {6, kV6}, {7, kV7}};
+  static const std::vector<Migration> kAll = {{1, kV1}, {2, kV2}, {3, kV3}, {4, kV4},
+                                              {5, kV5}, {6, kV6}, {7, kV7}, {8, kV8}};
   return kAll;
 }
 

@@ -25,6 +25,10 @@ inline std::int64_t SqlInt(const SqlValue& v) {
   return i ? *i : 0;
 }
 
+/// A stored value as a message shows it: "NULL", "+inf", "-inf", a
+/// number in shortest round-trip form, or the text quoted.
+std::string DescribeStored(const SqlValue& v);
+
 /// TEXT as a string; anything else is "".
 inline std::string SqlText(const SqlValue& v) {
   const std::string* s = std::get_if<std::string>(&v);

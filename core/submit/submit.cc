@@ -6,12 +6,13 @@
 
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <regex>
 
 #include <nlohmann/json.hpp>
 
 #include "core/common/error.h"
+#include "core/common/json_file.h"
+#include "core/common/output_file.h"
 #include "core/experiment/runner.h"
 #include "core/experiment/spec.h"
 #include "core/learning/trainer.h"
@@ -23,25 +24,17 @@ namespace fs = std::filesystem;
 
 namespace {
 
-void WriteScript(const fs::path& path, const std::string& text) {
-  {
-    std::ofstream f(path, std::ios::binary | std::ios::trunc);
-    f << text;
-    if (!f) throw InputError(path.string() + ": cannot write");
-  }
-  ::chmod(path.c_str(), 0755);
+void WriteScript(const fs::path& out, const std::string& name, const std::string& text) {
+  WriteFileUnder(out, name, text, "the submission script");
+  ::chmod((out / name).c_str(), 0755);
 }
 
 /// Refuses a folder that holds shards of another spec or shard count: their
 /// episodes would be resumed into the wrong partition or fail at the merge.
 void CheckManifest(const fs::path& file, const nlohmann::json& manifest) {
   if (!fs::exists(file)) return;
-  nlohmann::json old;
-  try {
-    std::ifstream(file) >> old;
-  } catch (const nlohmann::json::exception&) {
-    throw InputError(file.string() + ": unreadable; remove it or choose another --out");
-  }
+  const nlohmann::json old = nlohmann::json::parse(json_io::ReadText(file, "the job manifest"), nullptr, false);
+  if (old.is_discarded()) throw InputError(file.string() + ": unreadable; remove it or choose another --out");
   bool shards = false;
   for (const auto& e : fs::directory_iterator(file.parent_path()))
     if (e.path().extension() == ".sqlite") shards = true;
@@ -146,13 +139,9 @@ SubmitResult Submit(const SubmitOptions& o, PluginRegistry& registry) {
                                    {"kind", training ? "training" : "sweep"}};
   const fs::path manifest_file = p.out / "submission.json";
   CheckManifest(manifest_file, manifest);
-  {
-    std::ofstream f(manifest_file, std::ios::trunc);
-    f << manifest.dump(2) << "\n";
-    if (!f) throw InputError(manifest_file.string() + ": cannot write");
-  }
+  WriteFileUnder(p.out, "submission.json", manifest.dump(2) + "\n", "the job manifest");
   const auto scripts = training ? TrainingScripts(p, o.local) : SweepScripts(p, o.local);
-  for (const auto& [name, text] : scripts) WriteScript(p.out / name, text);
+  for (const auto& [name, text] : scripts) WriteScript(p.out, name, text);
 
   SubmitResult r;
   const std::string what = training ? fmt::format("{} iterations of '{}', each population of {} rollouts as {} tasks",

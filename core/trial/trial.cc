@@ -5,6 +5,7 @@
 
 #include "core/common/error.h"
 #include "core/common/json_params.h"
+#include "core/common/param_list.h"
 #include "core/model/robot_model.h"
 #include "core/trial/record_codec.h"
 #include "core/trial/worker_pool.h"
@@ -29,6 +30,16 @@ template LayerPtr<ObjectiveLayer> BuildLayer(PluginRegistry&, const PluginChoice
 template LayerPtr<InteractionLayer> BuildLayer(PluginRegistry&, const PluginChoice&, const LayerConfig&);
 template LayerPtr<StrategyLayer> BuildLayer(PluginRegistry&, const PluginChoice&, const LayerConfig&);
 template LayerPtr<ExecutionLayer> BuildLayer(PluginRegistry&, const PluginChoice&, const LayerConfig&);
+
+LayerConfig LayerConfigOf(const TrialSetting& setting) {
+  LayerConfig config;
+  config.robot = setting.robot;
+  config.dt_sim_s = setting.timing.dt_sim_s;
+  config.dt_decision_s = setting.timing.dt_decision_s;
+  config.spec_dir = setting.spec_dir;
+  config.training = setting.training;
+  return config;
+}
 
 LayerSet BuildLayers(PluginRegistry& registry, const LayerChoices& choices, const LayerConfig& config,
                      const char** stage) {
@@ -55,15 +66,6 @@ void CheckShard(int task_index, int task_count) {
 
 namespace {
 
-LayerConfig ConfigOf(const TrialSetting& setting) {
-  LayerConfig config;
-  config.robot = setting.robot;
-  config.dt_sim_s = setting.timing.dt_sim_s;
-  config.dt_decision_s = setting.timing.dt_decision_s;
-  config.spec_dir = setting.spec_dir;
-  config.training = setting.training;
-  return config;
-}
 
 // A worker's message: the encoded record, a NUL (JSON text never holds
 // one), then the hook's payload.
@@ -83,7 +85,7 @@ TrialResult CrashResult(const TrialInputs& trial, const WorkerCrash& crash, doub
   rec.seed = static_cast<std::int64_t>(trial.seed);
   rec.wall_time_s = crash.wall_time_s;
   if (crash.killed_for_budget)
-    rec.Fail(EpisodeStatus::kTimeout, "exceeded the per-episode wall-clock budget of " + std::to_string(budget_s) +
+    rec.Fail(EpisodeStatus::kTimeout, "exceeded the per-episode wall-clock budget of " + FormatReal(budget_s) +
                                           " s; worker killed while in " + crash.stage);
   else
     rec.Fail(EpisodeStatus::kFailed, "worker process " + crash.exit + " while in " + crash.stage);
@@ -98,7 +100,7 @@ TrialResult RunTrial(PluginRegistry& registry, const TrialSetting& setting, cons
   const char* stage = "objective layer";
   try {
     if (stage_slot) std::strncpy(stage_slot, "creating layers", kStageSlotSize - 1);
-    const LayerSet layers = BuildLayers(registry, trial.layers, ConfigOf(setting), &stage);
+    const LayerSet layers = BuildLayers(registry, trial.layers, LayerConfigOf(setting), &stage);
     stage = "strategy layer";
     if (hooks) hooks->BeforeEpisode(index, layers.view());
     EpisodeInputs in;

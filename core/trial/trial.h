@@ -76,6 +76,9 @@ struct TrialSetting {
   bool training = false;                ///< LayerConfig::training of every layer
 };
 
+/// The LayerConfig every layer of a trial of `setting` is configured with.
+LayerConfig LayerConfigOf(const TrialSetting& setting);
+
 /// One trial: which layers, where, with which preference and seed.
 struct TrialInputs {
   LayerChoices layers;

@@ -1,9 +1,18 @@
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <cmath>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 
 #include "core/common/check.h"
 #include "core/common/error.h"
+#include "core/common/output_file.h"
 #include "core/common/param_list.h"
 #include "core/common/sha256.h"
 #include "core/layers/messages.h"
@@ -127,3 +136,96 @@ TEST(ParamListerTest, ListsAnObjectArrayAsOneJsonEntryWithTheElementSchema) {
 
 }  // namespace
 }  // namespace tracer
+
+// ---- output files (core/common/output_file.h) -------------------------------
+
+namespace tracer::output_file_tests {
+
+namespace fs = std::filesystem;
+
+fs::path Scratch(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("tracer_output_" + std::to_string(::getpid()) + "_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::string Read(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+TEST(OutputFileTest, AWriteThatFailsHalfWayLeavesThePreviousFileWhole) {
+  // A file size limit makes write(2) fail with EFBIG after 1 kB, as a full
+  // disk makes it fail with ENOSPC: the old model must survive, and no
+  // temporary may be left beside it.
+  const fs::path d = Scratch("full");
+  const fs::path model = d / "model.json";
+  const std::string old_model(3000, 'o');
+  std::ofstream(model) << old_model;
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    std::signal(SIGXFSZ, SIG_IGN);
+    const rlimit limit{1024, 1024};
+    ::setrlimit(RLIMIT_FSIZE, &limit);
+    try {
+      WriteFileAtomically(model, std::string(1 << 20, 'n'), "the model");
+    } catch (const InputError& e) {
+      _exit(std::string(e.what()).find("cannot write the model: File too large") != std::string::npos ? 0 : 2);
+    }
+    _exit(3);
+  }
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0) << "the failed write must throw InputError with the system's reason";
+  EXPECT_EQ(Read(model), old_model);
+  EXPECT_EQ(std::distance(fs::directory_iterator(d), fs::directory_iterator()), 1) << "a temporary was left behind";
+  WriteFileAtomically(model, "new", "the model");
+  EXPECT_EQ(Read(model), "new");
+  fs::remove_all(d);
+}
+
+TEST(OutputFileTest, AnOutputNamingAnInputOrAnotherKindOfFileIsRefused) {
+  const fs::path d = Scratch("rules");
+  std::ofstream(d / "train.sqlite") << "SQLite format 3";
+  std::ofstream(d / "notes.txt") << "notes";
+  std::ofstream(d / "model.json") << R"({"format": "tracer-interaction-model-1"})";
+  const OutputRule rule{"the model", {d / "train.sqlite"}, [](const fs::path& p) {
+                          return JsonFormatProblem(p, "tracer-interaction-model-1");
+                        }};
+  auto refusal = [&](const fs::path& p) {
+    try {
+      CheckOutputFile(p, rule);
+      return std::string();
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+  };
+  EXPECT_NE(refusal(d / "sub/../train.sqlite").find("it is an input of this command"), std::string::npos);
+  EXPECT_NE(refusal(d / "notes.txt").find("it holds another kind of file (not JSON)"), std::string::npos);
+  EXPECT_NE(refusal(d).find("a directory, not a regular file"), std::string::npos);
+  EXPECT_EQ(refusal(d / "model.json"), "");  // its own kind: replaced
+  EXPECT_EQ(refusal(d / "new.json"), "");    // new
+  fs::remove_all(d);
+}
+
+TEST(OutputFileTest, WritingUnderAFolderNeverFollowsALinkBelowIt) {
+  const fs::path d = Scratch("links");
+  fs::create_directories(d / "out");
+  fs::create_directories(d / "elsewhere");
+  std::ofstream(d / "victim.txt") << "keep";
+  fs::create_symlink(d / "elsewhere", d / "out/replay");
+  fs::create_symlink(d / "victim.txt", d / "out/index.html");
+  EXPECT_THROW(WriteFileUnder(d / "out", "replay/x/index.html", "page", "the page"), InputError);
+  EXPECT_THROW(WriteFileUnder(d / "out", "index.html", "page", "the page"), InputError);
+  EXPECT_THROW(WriteFileUnder(d / "out", "../escape.html", "page", "the page"), InputError);
+  EXPECT_TRUE(fs::is_empty(d / "elsewhere"));
+  EXPECT_EQ(Read(d / "victim.txt"), "keep");
+  WriteFileUnder(d / "out", "a/b/index.html", "page", "the page");
+  EXPECT_EQ(Read(d / "out/a/b/index.html"), "page");
+  fs::remove_all(d);
+}
+
+}  // namespace tracer::output_file_tests

@@ -135,10 +135,12 @@ TEST(ResponseModelTest, BrokenModelFilesAreRefusedWithTheJsonPath) {
   nlohmann::json j = nlohmann::json::parse(in);
   fs::remove(file);
   j["response_sigma"][4] = -1.0;
-  EXPECT_NE(LoadError(j.dump()).find("/response_sigma/4: expected a positive number"), std::string::npos);
+  EXPECT_NE(LoadError(j.dump()).find("/response_sigma/4: expected a scale in [1e-12, 1e12], found -1"), std::string::npos)
+      << LoadError(j.dump());
   j["response_sigma"][4] = 1.0;
   j["history_intervals"] = 0;
-  EXPECT_NE(LoadError(j.dump()).find("/history_intervals: expected an integer in [1, 1000]"), std::string::npos);
+  EXPECT_NE(LoadError(j.dump()).find("/history_intervals: expected an integer in [1, 1000]"), std::string::npos)
+      << LoadError(j.dump());
   j["history_intervals"] = 2;
   j["encoder"]["weights"].erase(0);
   EXPECT_NE(LoadError(j.dump()).find("/encoder/weights: expected an array of 20 rows"), std::string::npos);
@@ -161,7 +163,7 @@ TEST(InteractionFitSpecTest, BadSpecsAreRefusedWithTheJsonPath) {
   const std::string base = R"("name": "x", "train_db": "no_such_train.sqlite", "validation_db": "v.sqlite", "output": "m.json")";
   EXPECT_NE(FitSpecError("{" + base + R"(, "extra": 1})").find("/extra: expected one of name"), std::string::npos);
   EXPECT_NE(FitSpecError("{" + base + R"(, "candidates": {"ridge_lambda": [-1]}})")
-                .find("/candidates/ridge_lambda/0: expected a positive number, found -1"),
+                .find("/candidates/ridge_lambda/0: expected a finite positive number, found -1"),
             std::string::npos);
   EXPECT_NE(FitSpecError("{" + base + R"(, "candidates": {"model_class": ["mlp"]}})")
                 .find("/candidates/model_class/0: expected \"linear\" or \"bilinear\""),

@@ -73,8 +73,8 @@ TEST(ReplayBrowser, LoadsDrawsAndMovesTheRobot) {
   const fs::path dir = fs::temp_directory_path() / ("tracer_replay_browser_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   const ReplayData data = testing::MakeSyntheticReplay(3.0);
-  WriteReplayPage(data, dir / "page");
-  WriteReplayPage(testing::MakeSyntheticReplay(3.0, /*with_meshes=*/true), dir / "mesh");
+  WriteReplayPage(data, dir, "page");
+  WriteReplayPage(testing::MakeSyntheticReplay(3.0, /*with_meshes=*/true), dir, "mesh");
   const std::string n = std::to_string(data.frames.t_s.size());
 
   // One Chromium, three loads: the two times with the probe and the camera

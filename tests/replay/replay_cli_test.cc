@@ -133,26 +133,6 @@ TEST_F(ReplayCliTest, ReportAllLinksAReplayOfEachConditionsEpisode) {
   EXPECT_FALSE(fs::exists(dir_ / "report2/replay"));
 }
 
-TEST(ReplayMeshesTest, MeshFilesResolveNextToTheUrdfAndUnderTheirPackage) {
-  const fs::path root = fs::temp_directory_path() / ("tracer_replay_meshes_" + std::to_string(::getpid()));
-  fs::remove_all(root);
-  fs::create_directories(root / "go2_description/urdf");
-  fs::create_directories(root / "go2_description/meshes");
-  std::ofstream(root / "go2_description/meshes/trunk.stl") << "solid trunk";
-  std::ofstream(root / "go2_description/urdf/hip.dae") << "<COLLADA/>";
-  const std::string urdf = R"(<robot name="r"><link name="a"><visual><geometry>
-      <mesh filename="package://go2_description/meshes/trunk.stl" scale="1 1 1"/></geometry></visual></link>
-      <link name="b"><visual><geometry><mesh filename="hip.dae"/></geometry></visual></link>
-      <link name="c"><visual><geometry><mesh filename="package://go2_description/meshes/absent.stl"/></geometry>
-      </visual></link><link name="d"><visual><geometry><mesh filename="https://example.org/x.stl"/></geometry>
-      </visual></link></robot>)";
-  const auto meshes = tracer::analysis::ResolveMeshFiles(urdf, root / "go2_description/urdf/robot.urdf");
-  ASSERT_EQ(meshes.size(), 2u);
-  EXPECT_EQ(meshes.at("package://go2_description/meshes/trunk.stl"), "solid trunk");
-  EXPECT_EQ(meshes.at("hip.dae"), "<COLLADA/>");
-  fs::remove_all(root);
-}
-
 TEST_F(ReplayCliTest, TheReplayedPageLoadsInChromiumAndTheRobotMoves) {
   const std::string chromium = FindChromium();
   if (chromium.empty())

@@ -1,0 +1,1 @@
+<robot name="r"><link name="a"><visual><geometry><mesh filename="package://p/../../etc/passwd"/></geometry></visual></link><link name="b"><visual><geometry><mesh filename="/proc/self/environ"/></geometry></visual></link><link name="c"><visual><geometry><mesh filename="package://"/></geometry></visual></link></robot>
