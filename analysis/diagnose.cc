@@ -15,6 +15,7 @@
 #include "analysis/text.h"
 #include "core/calibration/outcome.h"
 #include "core/common/error.h"
+#include "core/layers/theta.h"
 #include "core/learning/policy_network.h"
 
 namespace tracer::analysis {
@@ -99,7 +100,7 @@ Diagnosis ComputeDiagnosis(ResultStore& store, const Study& study, const Diagnos
                      "' has no condition named 'balanced': the diagnosis compares every condition with it");
 
   const std::map<std::string, SqlValue> id = {{":experiment_id", study.experiment.id}};
-  const std::vector<std::string>& fields = policy::StrategyActionFieldNames();
+  const std::vector<std::string> fields = ThetaColumnNames();
   const policy::ActionSpace bounds = policy::ActionSpace::Gait();
   std::map<Key, CellDecisions> decisions;
   for (const QueryRows::Row row : RunQuery(store, sql::k_strategy_actions_sql, id)) {

@@ -12,6 +12,7 @@
 #include "analysis/stats.h"
 #include "analysis/table1.h"
 #include "core/common/error.h"
+#include "core/layers/theta.h"
 #include "core/learning/policy_network.h"
 
 namespace tracer::analysis {
@@ -37,7 +38,7 @@ bool AtBound(double value, double lower, double upper) {
 StrategyAuthority ComputeStrategyAuthority(ResultStore& store, const Study& study) {
   StrategyAuthority s;
   s.experiment = study.experiment;
-  const std::vector<std::string>& fields = policy::StrategyActionFieldNames();
+  const std::vector<std::string> fields = ThetaColumnNames();
   std::vector<Decision> decisions;
   for (const QueryRows::Row row :
        RunQuery(store, sql::k_strategy_actions_sql, {{":experiment_id", study.experiment.id}})) {

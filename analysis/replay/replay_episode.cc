@@ -16,6 +16,7 @@
 #include "core/common/sha256.h"
 #include "core/experiment/runner.h"
 #include "core/experiment/spec.h"
+#include "core/layers/theta.h"
 #include "core/model/robot_model.h"
 #include "core/model/terrain.h"
 #include "core/plugin/registry.h"
@@ -291,14 +292,17 @@ EpisodeReplay ReplayWith(const ReplaySource& source, ResultStore& store, const s
   const EpisodeRecord& again = result.record;
 
   // The stored decisions: the page's series, and the check.
+  // The series: every component of Θ, the three costs and the response error.
+  std::vector<std::pair<std::string, std::string>> series;
+  for (const ThetaComponent& c : kThetaComponents)
+    series.emplace_back(std::string(c.name), c.unit == "1" ? std::string() : std::string(c.unit));
+  for (const char* name : {"c_m", "c_s", "c_e", "response_error"}) series.emplace_back(name, "");
+  std::string columns;
+  for (const auto& [name, unit] : series) columns += ", " + name;
   const QueryResult rows = store.Query(
-      "SELECT t_s, v_x_mps, omega_z_radps, body_height_m, swing_height_m, gait_period_s, duty_factor, c_m, c_s, c_e, "
-      "response_error, base_x_m, base_y_m FROM v_decision WHERE episode_id = :id ORDER BY step",
+      "SELECT t_s" + columns + ", base_x_m, base_y_m FROM v_decision WHERE episode_id = :id ORDER BY step",
       {{":id", episode_id}});
-  const std::vector<std::pair<std::string, std::string>> series = {
-      {"v_x_mps", "m/s"},      {"omega_z_radps", "rad/s"}, {"body_height_m", "m"}, {"swing_height_m", "m"},
-      {"gait_period_s", "s"},  {"duty_factor", ""},        {"c_m", ""},            {"c_s", ""},
-      {"c_e", ""},             {"response_error", ""}};
+  const std::size_t base_x = series.size() + 1, base_y = series.size() + 2;
   for (const auto& [name, unit] : series) d.decisions.series.push_back({name, unit, {}});
   for (const auto& r : rows.rows) {
     d.decisions.t_s.push_back(SqlReal(r[0]));
@@ -320,9 +324,12 @@ EpisodeReplay ReplayWith(const ReplaySource& source, ResultStore& store, const s
   for (std::size_t i = 0; i < rows.rows.size(); ++i) {
     const auto& r = rows.rows[i];
     const StrategyAction& th = again.decisions[i].theta;
-    const double dtheta = std::max({std::abs(th.v_x_mps - SqlReal(r[1])), std::abs(th.omega_z_radps - SqlReal(r[2])),
-                                    std::abs(th.body_height_m - SqlReal(r[3]))});
-    const double dbase = std::hypot(again.decisions[i].base_x_m - SqlReal(r[11]), again.decisions[i].base_y_m - SqlReal(r[12]));
+    double dtheta = 0.0;  // over every component the decision carries
+    for (std::size_t k = 0; k < kThetaComponents.size(); ++k)
+      if (const std::optional<double> v = kThetaComponents[k].get(th))
+        dtheta = std::max(dtheta, std::abs(*v - SqlReal(r[k + 1])));
+    const double dbase = std::hypot(again.decisions[i].base_x_m - SqlReal(r[base_x]),
+                                    again.decisions[i].base_y_m - SqlReal(r[base_y]));
     c.max_theta_difference = std::max(c.max_theta_difference, dtheta);
     c.max_base_difference_m = std::max(c.max_base_difference_m, dbase);
     if (dtheta > kDecisionTolerance || dbase > kDecisionTolerance)

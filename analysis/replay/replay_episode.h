@@ -33,7 +33,7 @@ namespace tracer::analysis {
 /// How the re-simulation matched the stored episode.
 struct ReplayCheck {
   int decisions = 0;                 ///< compared (all of them)
-  double max_theta_difference = 0.0;  ///< over v_x, ω_z, h_body of every decision
+  double max_theta_difference = 0.0;  ///< over every component of Θ of every decision
   double max_base_difference_m = 0.0; ///< over the base (x, y) at the end of every decision
 };
 

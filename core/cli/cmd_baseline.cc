@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include "core/cli/commands.h"
+#include "core/layers/theta.h"
 #include "core/experiment/fixed_baseline.h"
 #include "core/plugin/registry.h"
 
@@ -28,8 +29,9 @@ void AddBaselineCommand(CLI::App& app, Action& action) {
       PluginRegistry registry;
       const FixedCommand c = DeriveFixedCommand({a->training_spec, a->policy, a->out, a->db, a->jobs, {}}, registry);
       std::string command;
-      for (const char* k : {"v_x_mps", "omega_z_radps", "body_height_m", "swing_height_m", "gait_period_s", "duty_factor"})
-        if (c.file.contains(k)) command += fmt::format("{}{} = {:.4f}", command.empty() ? "" : ", ", k, c.file[k].get<double>());
+      for (const ThetaComponent& t : kThetaComponents)
+        if (const std::string k(t.name); c.file.contains(k))
+          command += fmt::format("{}{} = {:.4f}", command.empty() ? "" : ", ", k, c.file[k].get<double>());
       fmt::print("Fixed command {} over {} decisions -> {}\n", command, c.n_decisions, c.out.string());
       return 0;
     };

@@ -11,7 +11,8 @@ add_library(tracer_core SHARED
   output_file.cc
   search_path.cc
   ../layers/layer.cc
-  ../layers/messages.cc)
+  ../layers/messages.cc
+  ../layers/theta.cc)
 add_library(tracer::core ALIAS tracer_core)
 target_include_directories(tracer_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>

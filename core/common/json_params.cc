@@ -115,6 +115,19 @@ void JsonParamReader::Visit(const ParamSpec& spec, double& value) {
   if (CheckRange(spec, v, p)) value = v;
 }
 
+void JsonParamReader::Visit(const ParamSpec& spec, std::optional<double>& value) {
+  const json* j = Find(spec);
+  if (j == nullptr) return;
+  if (j->is_null()) {
+    value.reset();
+    return;
+  }
+  const std::string p = PointerOf(spec.name);
+  if (!j->is_number()) return Issue(p, "a number or null (not set)", DescribeJson(*j));
+  const double v = j->get<double>();
+  if (CheckRange(spec, v, p)) value = v;
+}
+
 void JsonParamReader::Visit(const ParamSpec& spec, std::int64_t& value) {
   const json* j = Find(spec);
   if (j == nullptr) return;

@@ -36,6 +36,7 @@ class JsonParamReader final : public ParamVisitor {
   /// element a null real that is not required counts as absent (what
   /// ParamLister writes for a NaN "not given").
   void VisitObjectArray(const ParamSpec& spec, ParamObjectArray& items) override;
+  void Visit(const ParamSpec& spec, std::optional<double>& value) override;
 
   /// Marks `key` of the current object as handled elsewhere (structured
   /// members the caller validates itself), so it is not reported unknown.

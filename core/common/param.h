@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -103,6 +104,13 @@ class ParamVisitor {
   /// last so that the vtable slots of the members above stay where plugins
   /// built against the previous header expect them.
   virtual void VisitObjectArray(const ParamSpec& spec, ParamObjectArray& items) = 0;
+
+  /// An optional number: absent (or null in JSON) means "not set", which a
+  /// plugin treats as "leave it to whoever comes next" (an optional
+  /// component of Θ the Execution holds at its nominal). Present values are
+  /// range-checked like a double. Declared after VisitObjectArray for the
+  /// same reason.
+  virtual void Visit(const ParamSpec& spec, std::optional<double>& value) = 0;
 
   /// VisitObjectArray for a std::vector of visitable objects.
   template <class T>

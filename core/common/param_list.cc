@@ -86,6 +86,7 @@ class JsonTextWriter final : public ParamVisitor {
     Key(s.name);
     text_ += ArrayText(items);
   }
+  void Visit(const ParamSpec& s, std::optional<double>& v) override { Key(s.name).append(v ? FormatReal(*v) : "null"); }
 
   static std::string ArrayText(ParamObjectArray& items) {
     std::string t("[");
@@ -140,6 +141,9 @@ ParamEntry& ParamLister::Add(const ParamSpec& spec, const std::string& type, std
 }
 
 void ParamLister::Visit(const ParamSpec& spec, double& value) { Add(spec, "real", FormatReal(value)); }
+void ParamLister::Visit(const ParamSpec& spec, std::optional<double>& value) {
+  Add(spec, "real?", value ? FormatReal(*value) : "null");
+}
 void ParamLister::Visit(const ParamSpec& spec, std::int64_t& value) {
   Add(spec, "integer", std::to_string(value));
 }

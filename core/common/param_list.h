@@ -13,7 +13,7 @@ namespace tracer {
 
 struct ParamEntry {
   std::string path;        ///< slash-joined, e.g. "terrain/seed"
-  std::string type;        ///< "real", "integer", "boolean", "string", "real[N]", "simplex3", "object[]"
+  std::string type;        ///< "real", "real?" (optional), "integer", "boolean", "string", "real[N]", "simplex3", "object[]"
   std::string unit;
   std::string description;
   std::string value;       ///< current value as JSON text (the default before parsing)
@@ -38,6 +38,8 @@ class ParamLister final : public ParamVisitor {
   /// One entry for the whole array: value = the array as JSON text, fields =
   /// the element schema. Elements get no entries of their own.
   void VisitObjectArray(const ParamSpec& spec, ParamObjectArray& items) override;
+  /// type "real?"; value "null" when not set.
+  void Visit(const ParamSpec& spec, std::optional<double>& value) override;
 
   const std::vector<ParamEntry>& entries() const { return entries_; }
 

@@ -7,6 +7,7 @@
 #include "core/common/output_file.h"
 #include "core/common/sha256.h"
 #include "core/experiment/spec.h"
+#include "core/layers/theta.h"
 #include "core/plugin/registry.h"
 #include "core/store/result_store.h"
 
@@ -70,10 +71,7 @@ FixedCommand DeriveFixedCommand(const FixedBaselineOptions& o, PluginRegistry& r
   FixedCommand out;
   out.n_decisions = mean.n_decisions;
   out.out = out_file;
-  out.file = {{"v_x_mps", mean.v_x_mps},
-              {"omega_z_radps", mean.omega_z_radps},
-              {"body_height_m", mean.body_height_m},
-              {"provenance",
+  out.file = {{"provenance",
                {{"definition", "mean Balanced command over every decision of the training contexts (paper IV-A)"},
                 {"policy_file", o.policy.string()},
                 {"policy_sha256", Sha256FileHex(fs::absolute(o.policy))},
@@ -84,12 +82,11 @@ FixedCommand DeriveFixedCommand(const FixedBaselineOptions& o, PluginRegistry& r
                 {"n_episodes", mean.n_episodes},
                 {"failed_episodes", s.unfinished},
                 {"git_commit", TRACER_GIT_COMMIT}}}};
-  // A policy with gait authority has a Fixed command with gait variables:
-  // their means too, so the baseline differs from the policy only in not
-  // adapting.
-  if (mean.swing_height_m) out.file["swing_height_m"] = *mean.swing_height_m;
-  if (mean.gait_period_s) out.file["gait_period_s"] = *mean.gait_period_s;
-  if (mean.duty_factor) out.file["duty_factor"] = *mean.duty_factor;
+  // Every component the policy commands, the gait ones of a policy with
+  // gait authority included, so the baseline differs from the policy only
+  // in not adapting.
+  for (const ThetaComponent& c : kThetaComponents)
+    if (const std::optional<double> v = c.get(mean.theta)) out.file[std::string(c.name)] = *v;
   WriteFileAtomically(out.out, out.file.dump(2) + "\n", "the Fixed command");
   return out;
 }

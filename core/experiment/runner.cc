@@ -68,7 +68,7 @@ namespace {
 // ---- experiment rows --------------------------------------------------------
 
 void AddParams(std::vector<ParamRecord>& out, const std::string& scope, ParamLister& lister) {
-  for (const ParamEntry& e : lister.entries()) out.push_back({scope, e.path, e.value, e.unit});
+  for (const ParamEntry& e : lister.entries()) out.push_back({scope, e.path, e.value, e.unit, {}});
 }
 
 // The parameters in force once the layer is configured: the spec's, and

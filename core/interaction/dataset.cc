@@ -10,9 +10,10 @@
 
 #include "core/common/error.h"
 #include "core/common/input_file.h"
+#include "core/layers/theta.h"
 #include "core/store/result_store.h"
 #include "core/store/sql_value.h"
-#include "core/trial/records.h"
+#include "core/records/records.h"
 
 namespace tracer {
 
@@ -52,9 +53,9 @@ ResponseDataset LoadResponseDataset(const std::filesystem::path& db, const std::
   data.identity_hash = SqlText(picked[0][2]);
   // Decisions with their response and observation, episode by episode.
   const QueryResult rows = store->Query(
-      "SELECT d.episode_id, d.step, c.name, d.v_x_mps, d.omega_z_radps, d.body_height_m, d.swing_height_m, "
-      "d.gait_period_s, d.duty_factor, r.r_v_forward_mps, r.r_yaw_rate_radps, r.r_height_m, r.r_slip_mps, "
-      "r.r_power_W, r.r_sinkage_m, r.o_json, r.z_json "
+      "SELECT d.episode_id, d.step, c.name, " + ThetaList("d.") +
+          ", r.r_v_forward_mps, r.r_yaw_rate_radps, r.r_height_m, r.r_slip_mps, r.r_power_W, r.r_sinkage_m, r.o_json, "
+          "r.z_json "
       "FROM decision d JOIN decision_response r USING (episode_id, step) JOIN episode e USING (episode_id) "
       "JOIN context c ON c.context_id = e.context_id WHERE e.experiment_id = :x ORDER BY d.episode_id, d.step",
       {{":x", picked[0][0]}});
@@ -64,21 +65,22 @@ ResponseDataset LoadResponseDataset(const std::filesystem::path& db, const std::
     r.episode_id = std::get<std::int64_t>(v[0]);
     r.step = static_cast<int>(std::get<std::int64_t>(v[1]));
     r.context = SqlText(v[2]);
-    r.theta.v_x_mps = SqlReal(v[3]);
-    r.theta.omega_z_radps = SqlReal(v[4]);
-    r.theta.body_height_m = SqlReal(v[5]);
-    if (!std::holds_alternative<std::monostate>(v[6])) r.theta.swing_height_m = SqlReal(v[6]);
-    if (!std::holds_alternative<std::monostate>(v[7])) r.theta.gait_period_s = SqlReal(v[7]);
-    if (!std::holds_alternative<std::monostate>(v[8])) r.theta.duty_factor = SqlReal(v[8]);
-    for (int c = 0; c < Response::kSize; ++c) r.response.values[c] = SqlReal(v[9 + c]);
     const std::string at = db.string() + ": episode " + std::to_string(r.episode_id) + " step " + std::to_string(r.step);
-    // A fit of non-finite data gives a model of nulls: refuse it here.
-    for (std::size_t k = 3; k < 15; ++k)
-      if ((k < 6 || k >= 9 || !std::holds_alternative<std::monostate>(v[k])) && !std::isfinite(SqlReal(v[k])))
+    // A fit of non-finite data gives a model of nulls: refuse it here. An
+    // optional component of Θ is NULL where the Strategy left it unset.
+    constexpr std::size_t kTheta0 = 3, kResponse0 = kTheta0 + kThetaComponents.size();
+    for (std::size_t k = kTheta0; k < kResponse0 + Response::kSize; ++k) {
+      const bool unset = k < kResponse0 && kThetaComponents[k - kTheta0].optional &&
+                         std::holds_alternative<std::monostate>(v[k]);
+      if (!unset && !std::isfinite(SqlReal(v[k])))
         throw InputError(at + ": " + rows.columns[k] + ": expected a finite number, found " + DescribeStored(v[k]));
+    }
+    for (std::size_t k = 0; k < kThetaComponents.size(); ++k)
+      kThetaComponents[k].set(r.theta, AsOptionalReal(v[kTheta0 + k]));
+    for (int c = 0; c < Response::kSize; ++c) r.response.values[c] = SqlReal(v[kResponse0 + c]);
     const std::string where = at + ": o_json";
-    r.observation = ObservationFromJson(SqlText(v[15]), where);
-    for (const auto& z : nlohmann::json::parse(SqlText(v[16]), nullptr, false))
+    r.observation = ObservationFromJson(SqlText(v[kResponse0 + Response::kSize]), where);
+    for (const auto& z : nlohmann::json::parse(SqlText(v[kResponse0 + Response::kSize + 1]), nullptr, false))
       if (z.is_number()) r.stored_z.push_back(z.get<double>());
     auto [it, inserted] = index.try_emplace(r.episode_id, data.episodes.size());
     if (inserted) data.episodes.emplace_back();

@@ -4,6 +4,7 @@
 
 #include "core/common/check.h"
 #include "core/common/error.h"
+#include "core/layers/theta.h"
 
 namespace tracer {
 
@@ -73,6 +74,9 @@ StrategyAction StrategyLayer::Act(const Observation& o, const Task& g, const Con
                                   const InteractionLatent& z) {
   StrategyAction a = DoAct(o, g, beta, z);
   TRACER_CHECK_MSG(a.IsFinite(), "strategy layer returned a non-finite action");
+  const std::string out_of_range = ThetaRangeViolation(a);
+  TRACER_CHECK_MSG(out_of_range.empty(), "strategy layer returned Θ with " << out_of_range
+                                                                           << " (the range every Execution accepts)");
   return a;
 }
 

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "core/common/error.h"
+#include "core/layers/theta.h"
 
 namespace tracer {
 
@@ -26,9 +27,9 @@ SimplexWeights::SimplexWeights(const std::array<double, 3>& w, const char* what)
 }
 
 bool StrategyAction::IsFinite() const {
-  auto ok = [](const std::optional<double>& v) { return !v || std::isfinite(*v); };
-  return std::isfinite(v_x_mps) && std::isfinite(omega_z_radps) && std::isfinite(body_height_m) &&
-         ok(swing_height_m) && ok(gait_period_s) && ok(duty_factor);
+  for (const ThetaComponent& c : kThetaComponents)
+    if (const std::optional<double> v = c.get(*this); v && !std::isfinite(*v)) return false;
+  return true;
 }
 
 const char* ToString(EpisodeOutcome o) {

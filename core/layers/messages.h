@@ -65,6 +65,9 @@ inline constexpr std::array<std::array<double, 3>, 4> kConditioningAnchors = {{{
 /// Θ: the Strategy action, a high-level meta-action (paper Eq. 1). The three
 /// required fields are the current study's 3-D action; the optional ones are
 /// read by an Execution layer when present, otherwise held at nominal values.
+/// Each field is declared once more, with its unit and accepted range, in
+/// kThetaComponents (core/layers/theta.h), from which everything that lists
+/// Θ derives.
 struct StrategyAction {
   double v_x_mps = 0.0;         ///< forward velocity command, body frame
   double omega_z_radps = 0.0;   ///< yaw-rate command

@@ -8,6 +8,8 @@
 
 #include "core/common/check.h"
 #include "core/common/error.h"
+#include "core/common/param_list.h"
+#include "core/layers/theta.h"
 #include "core/common/json_file.h"
 
 namespace tracer::policy {
@@ -59,12 +61,6 @@ std::vector<std::string> FeatureNamesWith(int z_dim) {
 }
 }  // namespace
 
-const std::vector<std::string>& StrategyActionFieldNames() {
-  static const std::vector<std::string> kNames = {"v_x_mps",        "omega_z_radps", "body_height_m",
-                                                  "swing_height_m", "gait_period_s", "duty_factor"};
-  return kNames;
-}
-
 ActionSpace ActionSpace::Paper() {
   return {{{"v_x_mps", 0.0, 0.5}, {"omega_z_radps", -0.5, 0.5}, {"body_height_m", 0.22, 0.32}}};
 }
@@ -87,14 +83,9 @@ ActionSpace ActionSpace::Named(const std::string& name) {
 }
 
 std::optional<double> ActionValue(const StrategyAction& a, const std::string& name) {
-  if (name == "v_x_mps") return a.v_x_mps;
-  if (name == "omega_z_radps") return a.omega_z_radps;
-  if (name == "body_height_m") return a.body_height_m;
-  if (name == "swing_height_m") return a.swing_height_m;
-  if (name == "gait_period_s") return a.gait_period_s;
-  if (name == "duty_factor") return a.duty_factor;
-  TRACER_CHECK_MSG(false, "not a field of Θ: " << name);
-  return std::nullopt;
+  const ThetaComponent* c = FindThetaComponent(name);
+  TRACER_CHECK_MSG(c != nullptr, "not a component of Θ: " << name);
+  return c->get(a);
 }
 
 std::vector<std::string> ActionSpace::names() const {
@@ -104,19 +95,28 @@ std::vector<std::string> ActionSpace::names() const {
 }
 
 std::string ActionSpace::Violation() const {
-  const std::vector<std::string>& fields = StrategyActionFieldNames();
-  if (components.size() < 3) return "at least the three components v_x_mps, omega_z_radps, body_height_m";
-  std::size_t next = 0;  // components follow the fixed field order, each once
+  if (components.size() < kPaperThetaSize) return "at least the three components v_x_mps, omega_z_radps, body_height_m";
+  std::size_t next = 0;  // components follow the order of kThetaComponents, each once
   for (std::size_t i = 0; i < components.size(); ++i) {
     const ActionComponent& c = components[i];
-    const auto at = std::find(fields.begin(), fields.end(), c.name);
-    if (at == fields.end()) return "component " + std::to_string(i) + " '" + c.name + "' is not a field of Θ";
-    const auto index = static_cast<std::size_t>(at - fields.begin());
-    if (i < 3 && index != i) return "component " + std::to_string(i) + " must be " + fields[i];
-    if (index < next) return "component '" + c.name + "' out of the order " + fields[0] + ", ..., " + fields.back() + " or repeated";
+    const std::size_t index = ThetaIndex(c.name);
+    if (index == std::string::npos) return "component " + std::to_string(i) + " '" + c.name + "' is not a component of Θ";
+    if (i < kPaperThetaSize && index != i)
+      return "component " + std::to_string(i) + " must be " + std::string(kThetaComponents[i].name);
+    if (index < next)
+      return "component '" + c.name + "' out of the order " + std::string(kThetaComponents.front().name) + ", ..., " +
+             std::string(kThetaComponents.back().name) + " or repeated";
     next = index + 1;
     if (!std::isfinite(c.lower) || !std::isfinite(c.upper) || !(c.upper > c.lower))
       return "component '" + c.name + "' needs finite bounds with lower < upper";
+  }
+  // One valid range per component: a policy commands inside what every
+  // Execution accepts.
+  for (const ActionComponent& c : components) {
+    const ThetaComponent& t = *FindThetaComponent(c.name);
+    if (c.lower < t.min || c.upper > t.max)
+      return "component '" + c.name + "' bounds [" + FormatReal(c.lower) + ", " + FormatReal(c.upper) +
+             "] outside the range every Execution accepts [" + FormatReal(t.min) + ", " + FormatReal(t.max) + "]";
   }
   return "";
 }
@@ -250,7 +250,7 @@ PolicyNetwork PolicyNetwork::FromJson(const json& j, const std::string& file) {
   if (const std::string why = action.Violation(); !why.empty())
     r.Fail("/action_bounds/components", "the Θ fields " + [] {
       std::string all;
-      for (const std::string& f : StrategyActionFieldNames()) all += (all.empty() ? "" : ", ") + f;
+      for (const ThetaComponent& c : kThetaComponents) all += (all.empty() ? "" : ", ") + std::string(c.name);
       return all;
     }() + " in this order, the first three required (" + why + ")", a.value("components", json(nullptr)));
   PolicyNetwork p(widths, action, interaction);
@@ -309,15 +309,7 @@ StrategyAction PolicyNetwork::Act(const Eigen::VectorXd& features) const {
   StrategyAction a;
   for (int i = 0; i < action_.size(); ++i) {
     const ActionComponent& c = action_.components[static_cast<std::size_t>(i)];
-    const double value = c.lower + (std::tanh(h(i)) + 1.0) * 0.5 * (c.upper - c.lower);
-    // The order is fixed (ActionSpace::Violation), so the first three are
-    // always v_x, ω_z, h_body and the rest follow in field order.
-    if (c.name == "v_x_mps") a.v_x_mps = value;
-    else if (c.name == "omega_z_radps") a.omega_z_radps = value;
-    else if (c.name == "body_height_m") a.body_height_m = value;
-    else if (c.name == "swing_height_m") a.swing_height_m = value;
-    else if (c.name == "gait_period_s") a.gait_period_s = value;
-    else a.duty_factor = value;
+    FindThetaComponent(c.name)->set(a, c.lower + (std::tanh(h(i)) + 1.0) * 0.5 * (c.upper - c.lower));
   }
   return a;
 }

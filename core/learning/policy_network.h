@@ -45,15 +45,10 @@ std::string InteractionMismatch(const InteractionInput& input, const Interaction
 /// One component of Θ a policy outputs: a StrategyAction field by name, and
 /// the interval the squashed output spans.
 struct ActionComponent {
-  std::string name;  ///< one of StrategyActionFieldNames()
+  std::string name;  ///< a component of Θ (kThetaComponents)
   double lower = 0.0, upper = 1.0;
   bool operator==(const ActionComponent&) const = default;
 };
-
-/// The six StrategyAction fields a policy may output, in their fixed order:
-/// v_x_mps, omega_z_radps, body_height_m (always output), then
-/// swing_height_m, gait_period_s, duty_factor (paper Eq. 1).
-const std::vector<std::string>& StrategyActionFieldNames();
 
 /// What a policy outputs: Θ_i = lower_i + (tanh(y_i) + 1)/2 · (upper_i − lower_i)
 /// for each component, so every output lies inside its bounds. Components not
@@ -70,8 +65,9 @@ struct ActionSpace {
   static ActionSpace Gait();
   /// "paper" or "gait"; throws InputError otherwise.
   static ActionSpace Named(const std::string& name);
-  /// "" when the components are valid (names known, in the fixed order, each
-  /// at most once, the first three present, lower < upper, finite), else why.
+  /// "" when the components are valid (components of Θ in the order of
+  /// kThetaComponents, each at most once, the first three present, lower <
+  /// upper, finite, inside the range every Execution accepts), else why.
   std::string Violation() const;
 
   int size() const { return static_cast<int>(components.size()); }
@@ -79,8 +75,8 @@ struct ActionSpace {
   bool operator==(const ActionSpace&) const = default;
 };
 
-/// The value of the StrategyAction field `name` (one of
-/// StrategyActionFieldNames()), empty when that optional field is unset.
+/// The value of the component `name` of Θ, empty when that optional
+/// component is unset.
 std::optional<double> ActionValue(const StrategyAction& a, const std::string& name);
 
 /// Names of the action spaces ActionSpace::Named accepts.

@@ -17,7 +17,7 @@
 #include "core/learning/ars.h"
 #include "core/learning/policy_network.h"
 #include "core/model/portable_random.h"
-#include "core/trial/records.h"
+#include "core/records/records.h"
 #include "core/trial/trial.h"
 
 namespace tracer::learning {

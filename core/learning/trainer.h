@@ -19,7 +19,7 @@
 
 #include "core/common/param.h"
 #include "core/experiment/spec.h"
-#include "core/trial/records.h"
+#include "core/records/records.h"
 
 namespace tracer {
 class PluginRegistry;

@@ -76,6 +76,9 @@ class RangeChecker final : public ParamVisitor {
       if (!(v[i] >= s.min && v[i] <= s.max)) sink_->Add(Pointer(s.name) + "/" + std::to_string(i), RangeText(s), FormatReal(v[i]));
   }
   void VisitSimplex3(const ParamSpec&, std::array<double, 3>&) override {}
+  void Visit(const ParamSpec& s, std::optional<double>& v) override {
+    if (v && !(*v >= s.min && *v <= s.max)) sink_->Add(Pointer(s.name), RangeText(s), FormatReal(*v));
+  }
   void BeginGroup(const std::string& name, const std::string&) override { prefix_.push_back(name); }
   void EndGroup() override { prefix_.pop_back(); }
   void VisitObjectArray(const ParamSpec& s, ParamObjectArray& items) override {

@@ -20,7 +20,8 @@
 /// 4: TrainableStrategy::UntrainedNetwork takes the action space.
 /// 5: ContextFeatures carries the lowest friction and largest compliance.
 /// 6: Layer holds the signals a plugin emits (EmitSignal).
-#define TRACER_PLUGIN_ABI_VERSION 6u
+/// 7: ParamVisitor visits optional numbers (a new virtual).
+#define TRACER_PLUGIN_ABI_VERSION 7u
 
 namespace tracer {
 

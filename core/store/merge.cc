@@ -90,28 +90,31 @@ int MergeEpisodeRows(Connection& c) {
     WHERE NOT EXISTS (SELECT 1 FROM main.episode me WHERE me.experiment_id = mx.experiment_id
                       AND me.condition_id = mk.condition_id AND me.context_id = mc.context_id
                       AND me.repeat_index = se.repeat_index))SQL");
-  c.Exec(R"SQL(
-    INSERT INTO main.episode SELECT m.new_id, m.experiment_id, m.condition_id, m.context_id, e.repeat_index, e.seed,
-      e.status, e.outcome, e.success, e.completion_time_s, e.roll_rms_rad, e.pitch_rms_rad, e.energy_J, e.n_decisions,
-      e.n_solves, e.n_solve_failures, e.solve_time_median_ms, e.failure_reason, e.wall_time_s, e.finished_utc,
-      e.attitude_rms_rad, e.slip_m
-    FROM shard.episode e JOIN episode_map m ON m.old_id = e.episode_id ORDER BY m.new_id)SQL");
+  // Every column by name, from the record tables (core/records/record_fields.h).
+  std::string episode_columns, episode_values;
+  for (const auto& f : EpisodeFields()) {
+    if (f.name == "episode_id" || f.name == "experiment_id" || f.name == "condition_id" || f.name == "context_id")
+      continue;  // the new ids come from episode_map
+    episode_columns += ", " + f.name;
+    episode_values += ", e." + f.name;
+  }
+  c.Exec("INSERT INTO main.episode (episode_id, experiment_id, condition_id, context_id" + episode_columns +
+         ", finished_utc) SELECT m.new_id, m.experiment_id, m.condition_id, m.context_id" + episode_values +
+         ", e.finished_utc FROM shard.episode e JOIN episode_map m ON m.old_id = e.episode_id ORDER BY m.new_id");
   const int added = static_cast<int>(c.QueryInt("SELECT changes()"));
-  c.Exec("INSERT INTO main.decision SELECT m.new_id, d.step, d.t_s, d.beta_m, d.beta_s, d.beta_e, d.v_x_mps, "
-         "d.omega_z_radps, d.body_height_m, d.swing_height_m, d.gait_period_s, d.duty_factor, d.c_m, d.c_s, d.c_e, "
-         "d.c_aux, d.c_posture, d.c_traction, d.reward, d.base_x_m, d.base_y_m, d.base_yaw_rad, d.roll_rad, "
-         "d.pitch_rad, d.goal_distance_m FROM shard.decision d JOIN episode_map m ON m.old_id = d.episode_id");
-  c.Exec("INSERT INTO main.decision_response SELECT m.new_id, r.step, r.r_v_forward_mps, r.r_yaw_rate_radps, "
-         "r.r_height_m, r.r_slip_mps, r.r_power_W, r.r_sinkage_m, r.rhat_v_forward_mps, r.rhat_yaw_rate_radps, "
-         "r.rhat_height_m, r.rhat_slip_mps, r.rhat_power_W, r.rhat_sinkage_m, r.response_error, r.z_json, r.o_json "
-         "FROM shard.decision_response r JOIN episode_map m ON m.old_id = r.episode_id");
-  c.Exec("INSERT INTO main.decision_signal SELECT m.new_id, x.step, x.layer, x.name, x.value FROM "
-         "shard.decision_signal x JOIN episode_map m ON m.old_id = x.episode_id");
-  c.Exec("INSERT INTO main.solver_stat SELECT m.new_id, s.seq, s.t_s, s.status, s.converged, s.used_fallback, "
-         "s.iterations, s.solve_time_ms, s.cost, s.constraint_violation FROM shard.solver_stat s JOIN episode_map m "
-         "ON m.old_id = s.episode_id");
-  c.Exec("INSERT INTO main.metric SELECT m.new_id, x.name, x.value, x.unit FROM shard.metric x JOIN episode_map m "
-         "ON m.old_id = x.episode_id");
+  c.Exec("INSERT INTO main.decision (episode_id, " + FieldList(DecisionFields()) + ") SELECT m.new_id, " +
+         FieldList(DecisionFields(), "d.") + " FROM shard.decision d JOIN episode_map m ON m.old_id = d.episode_id");
+  c.Exec("INSERT INTO main.decision_response (episode_id, step, " + FieldList(DecisionResponseFields()) +
+         ") SELECT m.new_id, r.step, " + FieldList(DecisionResponseFields(), "r.") +
+         " FROM shard.decision_response r JOIN episode_map m ON m.old_id = r.episode_id");
+  c.Exec("INSERT INTO main.decision_signal (episode_id, step, layer, name, value) SELECT m.new_id, x.step, x.layer, "
+         "x.name, x.value FROM shard.decision_signal x JOIN episode_map m ON m.old_id = x.episode_id");
+  c.Exec("INSERT INTO main.solver_stat (episode_id, seq, t_s, status, converged, used_fallback, iterations, "
+         "solve_time_ms, cost, constraint_violation) SELECT m.new_id, s.seq, s.t_s, s.status, s.converged, "
+         "s.used_fallback, s.iterations, s.solve_time_ms, s.cost, s.constraint_violation FROM shard.solver_stat s "
+         "JOIN episode_map m ON m.old_id = s.episode_id");
+  c.Exec("INSERT INTO main.metric (episode_id, name, value, unit) SELECT m.new_id, x.name, x.value, x.unit FROM "
+         "shard.metric x JOIN episode_map m ON m.old_id = x.episode_id");
   c.Exec("DROP TABLE episode_map");
   return added;
 }

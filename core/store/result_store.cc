@@ -18,6 +18,8 @@
 #include "core/common/error.h"
 #include "core/common/param_list.h"
 #include "core/store/schema.h"
+#include "core/layers/theta.h"
+#include "core/records/record_fields.h"
 #include "core/store/sql_value.h"
 #include "core/store/sqlite.h"
 
@@ -58,6 +60,42 @@ bool LooksLikeSqlite(const fs::path& p) {
   in.read(head, 16);
   if (in.gcount() == 0) return true;  // empty file: SQLite treats it as a new database
   return in.gcount() == 16 && std::string(head, 15) == "SQLite format 3";
+}
+
+// After the migrations: a column a record table declares and the database
+// lacks is added (NULL for the rows already there), and every view whose
+// stored definition differs from the current one is re-created. Under the
+// write lock, and a no-op (one read) when everything is current.
+bool DeclaredSchemaCurrent(Connection& c) {
+  for (const store::DeclaredColumn& col : store::DeclaredColumns()) {
+    Statement s = c.Prepare("SELECT 1 FROM pragma_table_info(?) WHERE name = ?");
+    s.Bind(1, col.table).Bind(2, col.name);
+    if (!s.Step()) return false;
+  }
+  for (const store::ViewDefinition& v : store::CurrentViews()) {
+    Statement s = c.Prepare("SELECT sql FROM sqlite_schema WHERE type = 'view' AND name = ?");
+    s.Bind(1, v.name);
+    if (!s.Step() || s.ColumnText(0) != v.sql) return false;
+  }
+  return true;
+}
+
+void SyncDeclaredSchema(Connection& c) {
+  if (DeclaredSchemaCurrent(c)) return;
+  Transaction tx(c);
+  for (const store::DeclaredColumn& col : store::DeclaredColumns()) {
+    Statement s = c.Prepare("SELECT 1 FROM pragma_table_info(?) WHERE name = ?");
+    s.Bind(1, col.table).Bind(2, col.name);
+    if (!s.Step()) c.Exec("ALTER TABLE " + col.table + " ADD COLUMN " + col.name + " " + col.sql_type);
+  }
+  for (const store::ViewDefinition& v : store::CurrentViews()) {
+    Statement s = c.Prepare("SELECT sql FROM sqlite_schema WHERE type = 'view' AND name = ?");
+    s.Bind(1, v.name);
+    if (s.Step() && s.ColumnText(0) == v.sql) continue;
+    c.Exec("DROP VIEW IF EXISTS " + v.name);
+    c.Exec(v.sql);
+  }
+  tx.Commit();
 }
 
 void Migrate(Connection& c, int from) {
@@ -210,6 +248,7 @@ std::unique_ptr<ResultStore> ResultStore::Open(const fs::path& path, Access acce
   if (access == Access::kReadWrite) {
     PrepareForWriting(*c);
     if (seen.version < current) Migrate(*c, seen.version);
+    SyncDeclaredSchema(*c);
   } else if (seen.version == 0) {
     throw StoreError(p + ": expected a TRACER database, found an empty file");
   }
@@ -376,6 +415,55 @@ StoredInputs ResultStore::InputsOf(std::int64_t experiment_id) {
   return in;
 }
 
+namespace {
+
+// The INSERT of one record table's fields and some keys the record does not
+// carry, every value bound by name (":<column>"): the statement and its
+// binds both come from the table (core/records/record_fields.h).
+template <class Record>
+class FieldInsert {
+ public:
+  FieldInsert(Connection& c, const std::string& table, const std::vector<RecordField<Record>>& fields,
+              const std::vector<std::string>& keys)
+      : fields_(fields), s_(c.Prepare(Sql(table, fields, keys))) {
+    for (const RecordField<Record>& f : fields) index_.push_back(s_.ParameterIndex((":" + f.name).c_str()));
+  }
+  /// A key's value, kept for every Run until bound again (Run clears the
+  /// statement's bindings).
+  void Bind(const std::string& key, const FieldValue& v) { keys_[s_.ParameterIndex(key.c_str())] = v; }
+  void Run(const Record& r) {
+    for (const auto& [i, v] : keys_) BindValue(i, v);
+    for (std::size_t i = 0; i < fields_.size(); ++i) BindValue(index_[i], fields_[i].get(r));
+    s_.Run();
+  }
+
+ private:
+  static std::string Sql(const std::string& table, const std::vector<RecordField<Record>>& fields,
+                         const std::vector<std::string>& keys) {
+    std::string columns, values;
+    auto add = [&](const std::string& name) {
+      columns += (columns.empty() ? "" : ", ") + name;
+      values += (values.empty() ? ":" : ", :") + name;
+    };
+    for (const std::string& k : keys) add(k);
+    for (const RecordField<Record>& f : fields) add(f.name);
+    return "INSERT INTO " + table + " (" + columns + ") VALUES (" + values + ")";
+  }
+  void BindValue(int i, const FieldValue& v) {
+    if (const auto* x = std::get_if<std::int64_t>(&v)) s_.Bind(i, *x);
+    else if (const auto* d = std::get_if<double>(&v)) s_.Bind(i, *d);
+    else if (const auto* t = std::get_if<std::string>(&v)) s_.Bind(i, *t);
+    else s_.BindNull(i);
+  }
+
+  const std::vector<RecordField<Record>>& fields_;
+  Statement s_;
+  std::vector<int> index_;
+  std::map<int, FieldValue> keys_;
+};
+
+}  // namespace
+
 std::int64_t ResultStore::WriteEpisode(const EpisodeRecord& ep, IfStored if_stored) {
   Transaction tx(*c_);
   // Checked under the write lock, so two writers never both store one episode.
@@ -391,56 +479,22 @@ std::int64_t ResultStore::WriteEpisode(const EpisodeRecord& ep, IfStored if_stor
     d.Bind(1, ep.experiment_id).Bind(2, ep.condition_id).Bind(3, ep.context_id).Bind(4, ep.repeat_index);
     d.Run();
   }
-  const EpisodeResult& r = ep.result;
   std::int64_t id = 0;
   {
-    Statement s = c_->Prepare(
-        "INSERT INTO episode (episode_id, experiment_id, condition_id, context_id, repeat_index, seed, status, outcome, success, "
-        "completion_time_s, roll_rms_rad, pitch_rms_rad, energy_J, n_decisions, n_solves, n_solve_failures, "
-        "solve_time_median_ms, failure_reason, wall_time_s, finished_utc, attitude_rms_rad, slip_m) "
-        "VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
-    if (ep.episode_id > 0) s.Bind(1, ep.episode_id);
-    else s.BindNull(1);
-    s.Bind(2, ep.experiment_id).Bind(3, ep.condition_id).Bind(4, ep.context_id).Bind(5, ep.repeat_index);
-    s.Bind(6, ep.seed).Bind(7, ToString(ep.status)).Bind(8, ToString(r.outcome)).Bind(9, r.success);
-    s.Bind(10, r.completion_time_s).Bind(11, r.roll_rms_rad).Bind(12, r.pitch_rms_rad).Bind(13, r.energy_J);
-    s.Bind(14, r.n_decisions).Bind(15, r.n_solves).Bind(16, r.n_solve_failures).Bind(17, r.solve_time_median_ms);
-    if (r.failure_reason.empty()) s.BindNull(18);
-    else s.Bind(18, r.failure_reason);
-    s.Bind(19, ep.wall_time_s).Bind(20, UtcNowIso8601()).Bind(21, r.attitude_rms_rad).Bind(22, r.slip_m);
-    s.Run();
+    FieldInsert<EpisodeRecord> episode(*c_, "episode", EpisodeFields(), {"finished_utc"});
+    episode.Bind(":finished_utc", UtcNowIso8601());
+    episode.Run(ep);
     id = c_->LastInsertRowId();
   }
   {
-    Statement s = c_->Prepare(
-        "INSERT INTO decision (episode_id, step, t_s, beta_m, beta_s, beta_e, v_x_mps, omega_z_radps, body_height_m, "
-        "swing_height_m, gait_period_s, duty_factor, c_m, c_s, c_e, c_aux, c_posture, c_traction, reward, base_x_m, "
-        "base_y_m, base_yaw_rad, roll_rad, pitch_rad, goal_distance_m) "
-        "VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
-    for (const auto& d : ep.decisions) {
-      s.Bind(1, id).Bind(2, d.step).Bind(3, d.t_s).Bind(4, d.beta[0]).Bind(5, d.beta[1]).Bind(6, d.beta[2]);
-      s.Bind(7, d.theta.v_x_mps).Bind(8, d.theta.omega_z_radps).Bind(9, d.theta.body_height_m);
-      s.Bind(10, d.theta.swing_height_m).Bind(11, d.theta.gait_period_s).Bind(12, d.theta.duty_factor);
-      s.Bind(13, d.costs.c_motion).Bind(14, d.costs.c_stability).Bind(15, d.costs.c_energy).Bind(16, d.costs.c_aux);
-      s.Bind(17, d.costs.c_posture).Bind(18, d.costs.c_traction).Bind(19, d.costs.reward);
-      s.Bind(20, d.base_x_m).Bind(21, d.base_y_m).Bind(22, d.base_yaw_rad).Bind(23, d.roll_rad);
-      s.Bind(24, d.pitch_rad).Bind(25, d.goal_distance_m);
-      s.Run();
-    }
-  }
-  {
-    Statement s = c_->Prepare(
-        "INSERT INTO decision_response (episode_id, step, r_v_forward_mps, r_yaw_rate_radps, r_height_m, r_slip_mps, "
-        "r_power_W, r_sinkage_m, rhat_v_forward_mps, rhat_yaw_rate_radps, rhat_height_m, rhat_slip_mps, rhat_power_W, "
-        "rhat_sinkage_m, response_error, z_json, o_json) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
-    for (const auto& d : ep.decisions) {
-      s.Bind(1, id).Bind(2, d.step);
-      for (int i = 0; i < Response::kSize; ++i) {
-        s.Bind(3 + i, d.response.values[i]);
-        s.Bind(9 + i, d.prediction ? std::optional<double>(d.prediction->r_hat[i]) : std::nullopt);
-      }
-      s.Bind(15, d.response_error).Bind(16, nlohmann::json(d.z).dump()).Bind(17, ObservationToJson(d.observation));
-      s.Run();
+    FieldInsert<DecisionRecord> decision(*c_, "decision", DecisionFields(), {"episode_id"});
+    FieldInsert<DecisionRecord> response(*c_, "decision_response", DecisionResponseFields(), {"episode_id", "step"});
+    decision.Bind(":episode_id", id);
+    response.Bind(":episode_id", id);
+    for (const DecisionRecord& d : ep.decisions) {
+      decision.Run(d);
+      response.Bind(":step", std::int64_t{d.step});
+      response.Run(d);
     }
   }
   {
@@ -494,25 +548,19 @@ void ResultStore::WideCommitWindowForTests() {
 }
 
 MeanAction ResultStore::MeanActionOfFinishedEpisodes(std::int64_t experiment_id) {
-  Statement s = c_->Prepare(
-      "SELECT avg(d.v_x_mps) AS v_x, avg(d.omega_z_radps) AS omega_z, avg(d.body_height_m) AS h, "
-      "avg(d.swing_height_m) AS swing, avg(d.gait_period_s) AS period, avg(d.duty_factor) AS duty, count(*) AS n, "
-      "count(DISTINCT d.episode_id) AS episodes FROM decision d JOIN episode e USING (episode_id) "
-      "WHERE e.experiment_id = ? AND e.status = 'done'");
+  std::string means;
+  for (const ThetaComponent& c : kThetaComponents) means += "avg(d." + std::string(c.name) + ") AS " + std::string(c.name) + ", ";
+  Statement s = c_->Prepare("SELECT " + means +
+                            "count(*) AS n, count(DISTINCT d.episode_id) AS episodes FROM decision d JOIN episode e "
+                            "USING (episode_id) WHERE e.experiment_id = ? AND e.status = 'done'");
   s.Bind(1, experiment_id);
   MeanAction m;
   if (!s.Step() || s.Int("n") == 0) return m;
-  m.v_x_mps = s.Double("v_x");
-  m.omega_z_radps = s.Double("omega_z");
-  m.body_height_m = s.Double("h");
-  // avg() of a column that is NULL in every row is NULL.
-  auto optional = [&](const char* column) -> std::optional<double> {
-    if (s.ColumnType(s.Column(column)) == Statement::Type::kNull) return std::nullopt;
-    return s.Double(column);
-  };
-  m.swing_height_m = optional("swing");
-  m.gait_period_s = optional("period");
-  m.duty_factor = optional("duty");
+  // avg() of a column that is NULL in every row is NULL: the component stays unset.
+  for (const ThetaComponent& c : kThetaComponents) {
+    const int col = s.Column(c.name);
+    c.set(m.theta, s.ColumnType(col) == Statement::Type::kNull ? std::nullopt : std::optional<double>(s.ColumnDouble(col)));
+  }
   m.n_decisions = s.Int("n");
   m.n_episodes = s.Int("episodes");
   return m;

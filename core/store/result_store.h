@@ -15,7 +15,8 @@
 #include <vector>
 
 #include "core/layers/messages.h"
-#include "core/trial/records.h"
+#include "core/records/record_fields.h"
+#include "core/records/records.h"
 
 namespace tracer {
 
@@ -78,7 +79,9 @@ struct ExperimentIds {
 };
 
 /// A generic query result, for analysis code (no SQLite types leak out).
-using SqlValue = std::variant<std::monostate, std::int64_t, double, std::string>;
+/// A query result's value: NULL, an integer, a real or text (the values a
+/// record field holds, core/records/record_fields.h).
+using SqlValue = FieldValue;
 struct QueryResult {
   std::vector<std::string> columns;
   std::vector<std::vector<SqlValue>> rows;
@@ -87,10 +90,9 @@ struct QueryResult {
 /// The mean Strategy action Θ over every decision of an experiment's
 /// finished episodes (the Fixed baseline's command).
 struct MeanAction {
-  double v_x_mps = 0.0, omega_z_radps = 0.0, body_height_m = 0.0;
-  /// Means of the gait components over the decisions that carry them; empty
-  /// when none does (a 3-D Strategy).
-  std::optional<double> swing_height_m, gait_period_s, duty_factor;
+  /// Each component's mean over the decisions that carry it; an optional
+  /// component none carries (a 3-D Strategy's gait) is left unset.
+  StrategyAction theta;
   std::int64_t n_decisions = 0, n_episodes = 0;
 };
 

@@ -147,40 +147,6 @@ CREATE TABLE metric (
 CREATE INDEX episode_by_condition ON episode(experiment_id, condition_id);
 CREATE INDEX episode_by_context ON episode(experiment_id, context_id);
 
-CREATE VIEW v_episode AS
-SELECT e.episode_id,
-       x.name AS experiment,
-       k.name AS condition,
-       c.name AS context,
-       c.terrain_seed AS context_seed,
-       e.repeat_index,
-       e.status,
-       e.outcome,
-       e.completion_time_s,
-       e.roll_rms_rad,
-       e.pitch_rms_rad,
-       e.energy_J,
-       e.n_decisions,
-       e.wall_time_s
-FROM episode e
-JOIN experiment x ON x.experiment_id = e.experiment_id
-JOIN condition k ON k.condition_id = e.condition_id
-JOIN context c ON c.context_id = e.context_id;
-
-CREATE VIEW v_decision AS
-SELECT d.episode_id,
-       k.name AS condition,
-       c.name AS context,
-       d.step,
-       d.t_s,
-       d.beta_m, d.beta_s, d.beta_e,
-       d.v_x_mps, d.omega_z_radps, d.body_height_m,
-       d.c_m, d.c_s, d.c_e, d.c_aux,
-       d.reward
-FROM decision d
-JOIN episode e ON e.episode_id = d.episode_id
-JOIN condition k ON k.condition_id = e.condition_id
-JOIN context c ON c.context_id = e.context_id;
 )SQL";
 
 // Schema v2: the training curve of `tracer train` (docs/training.md).
@@ -234,83 +200,11 @@ CREATE TABLE training_rollout (
 ) STRICT, WITHOUT ROWID;
 )SQL";
 
-// Schema v4: outcomes that see Stability (attitude RMS, slip distance), and
-// views that carry the experiment, every decision column and the solver.
+// Schema v4: outcomes that see Stability (attitude RMS, slip distance).
 constexpr std::string_view kV4 = R"SQL(
 ALTER TABLE episode ADD COLUMN attitude_rms_rad REAL;
 ALTER TABLE episode ADD COLUMN slip_m REAL;
 
-DROP VIEW v_episode;
-CREATE VIEW v_episode AS
-SELECT e.episode_id,
-       e.experiment_id,
-       x.name AS experiment,
-       k.name AS condition,
-       c.name AS context,
-       c.terrain_seed AS context_seed,
-       e.repeat_index,
-       e.seed,
-       e.status,
-       e.outcome,
-       e.completion_time_s,
-       e.roll_rms_rad,
-       e.pitch_rms_rad,
-       e.attitude_rms_rad,
-       e.slip_m,
-       e.energy_J,
-       e.n_decisions,
-       e.n_solves,
-       e.n_solve_failures,
-       e.failure_reason,
-       e.wall_time_s
-FROM episode e
-JOIN experiment x ON x.experiment_id = e.experiment_id
-JOIN condition k ON k.condition_id = e.condition_id
-JOIN context c ON c.context_id = e.context_id;
-
-DROP VIEW v_decision;
-CREATE VIEW v_decision AS
-SELECT d.episode_id,
-       e.experiment_id,
-       x.name AS experiment,
-       k.name AS condition,
-       c.name AS context,
-       d.step,
-       d.t_s,
-       d.beta_m, d.beta_s, d.beta_e,
-       d.v_x_mps, d.omega_z_radps, d.body_height_m,
-       d.swing_height_m, d.gait_period_s, d.duty_factor,
-       d.c_m, d.c_s, d.c_e, d.c_aux,
-       d.c_posture, d.c_traction,
-       d.reward,
-       d.base_x_m, d.base_y_m, d.base_yaw_rad,
-       d.roll_rad, d.pitch_rad, d.goal_distance_m
-FROM decision d
-JOIN episode e ON e.episode_id = d.episode_id
-JOIN experiment x ON x.experiment_id = e.experiment_id
-JOIN condition k ON k.condition_id = e.condition_id
-JOIN context c ON c.context_id = e.context_id;
-
-CREATE VIEW v_solver AS
-SELECT e.episode_id,
-       e.experiment_id,
-       x.name AS experiment,
-       k.name AS condition,
-       c.name AS context,
-       count(s.seq) AS n_solves,
-       coalesce(sum(s.converged = 0), 0) AS n_not_converged,
-       coalesce(sum(s.used_fallback), 0) AS n_fallbacks,
-       avg(s.iterations) AS mean_iterations,
-       max(s.iterations) AS max_iterations,
-       avg(s.solve_time_ms) AS mean_solve_time_ms,
-       max(s.solve_time_ms) AS max_solve_time_ms,
-       avg(s.constraint_violation) AS mean_constraint_violation
-FROM episode e
-JOIN experiment x ON x.experiment_id = e.experiment_id
-JOIN condition k ON k.condition_id = e.condition_id
-JOIN context c ON c.context_id = e.context_id
-LEFT JOIN solver_stat s ON s.episode_id = e.episode_id
-GROUP BY e.episode_id;
 )SQL";
 
 // Schema v5: an experiment's identity by content — the hash of its spec
@@ -327,7 +221,6 @@ CREATE TABLE input_file (
   PRIMARY KEY (experiment_id, pointer)
 ) STRICT;
 )SQL";
-
 
 // Schema v6: the Interaction layer's signals per decision (docs/interaction.md):
 // the realised response r_t, the prediction r̂_t when the layer predicts,
@@ -360,35 +253,6 @@ CREATE TABLE decision_response (
   FOREIGN KEY (episode_id, step) REFERENCES decision(episode_id, step) ON DELETE CASCADE
 ) STRICT, WITHOUT ROWID;
 
-DROP VIEW v_decision;
-CREATE VIEW v_decision AS
-SELECT d.episode_id,
-       e.experiment_id,
-       x.name AS experiment,
-       k.name AS condition,
-       c.name AS context,
-       d.step,
-       d.t_s,
-       d.beta_m, d.beta_s, d.beta_e,
-       d.v_x_mps, d.omega_z_radps, d.body_height_m,
-       d.swing_height_m, d.gait_period_s, d.duty_factor,
-       d.c_m, d.c_s, d.c_e, d.c_aux,
-       d.c_posture, d.c_traction,
-       d.reward,
-       d.base_x_m, d.base_y_m, d.base_yaw_rad,
-       d.roll_rad, d.pitch_rad, d.goal_distance_m,
-       r.r_v_forward_mps, r.r_yaw_rate_radps, r.r_height_m, r.r_slip_mps, r.r_power_W, r.r_sinkage_m,
-       r.rhat_v_forward_mps, r.rhat_yaw_rate_radps, r.rhat_height_m, r.rhat_slip_mps, r.rhat_power_W,
-       r.rhat_sinkage_m,
-       r.response_error,
-       r.z_json,
-       r.o_json
-FROM decision d
-JOIN episode e ON e.episode_id = d.episode_id
-JOIN experiment x ON x.experiment_id = e.experiment_id
-JOIN condition k ON k.condition_id = e.condition_id
-JOIN context c ON c.context_id = e.context_id
-LEFT JOIN decision_response r ON r.episode_id = d.episode_id AND r.step = d.step;
 )SQL";
 
 // Schema v7: named per-decision signals the layers emit (Layer::EmitSignal,
@@ -405,23 +269,6 @@ CREATE TABLE decision_signal (
   FOREIGN KEY (episode_id, step) REFERENCES decision(episode_id, step) ON DELETE CASCADE
 ) STRICT, WITHOUT ROWID;
 
-CREATE VIEW v_decision_signal AS
-SELECT s.episode_id,
-       e.experiment_id,
-       x.name AS experiment,
-       k.name AS condition,
-       c.name AS context,
-       s.step,
-       d.t_s,
-       s.layer,
-       s.name,
-       s.value
-FROM decision_signal s
-JOIN decision d ON d.episode_id = s.episode_id AND d.step = s.step
-JOIN episode e ON e.episode_id = s.episode_id
-JOIN experiment x ON x.experiment_id = e.experiment_id
-JOIN condition k ON k.condition_id = e.condition_id
-JOIN context c ON c.context_id = e.context_id;
 )SQL";
 
 // Schema v8: what a reader of the database needs to find and trust the

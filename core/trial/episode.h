@@ -13,7 +13,7 @@
 #include "core/model/robot_model.h"
 #include "core/model/terrain.h"
 #include "core/trial/metrics.h"
-#include "core/trial/records.h"
+#include "core/records/records.h"
 
 namespace tracer {
 

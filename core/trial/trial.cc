@@ -7,7 +7,7 @@
 #include "core/common/json_params.h"
 #include "core/common/param_list.h"
 #include "core/model/robot_model.h"
-#include "core/trial/record_codec.h"
+#include "core/records/record_codec.h"
 #include "core/trial/worker_pool.h"
 
 namespace tracer {

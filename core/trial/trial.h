@@ -23,7 +23,7 @@
 #include "core/plugin/registry.h"
 #include "core/trial/episode.h"
 #include "core/trial/metrics.h"
-#include "core/trial/records.h"
+#include "core/records/records.h"
 
 namespace tracer {
 

@@ -110,7 +110,9 @@ TEST(KillResumeTest, TwentyKillsSomeInsideCommitsThenResumeEqualAnUninterruptedR
     EXPECT_EQ(WEXITSTATUS(Wait(StartRun(db, true, marker))), 1) << "the failed episodes are still failed";
     auto s = ResultStore::Open(db, ResultStore::Access::kReadOnly);
     EXPECT_EQ(std::get<std::string>(s->Query("PRAGMA integrity_check").rows[0][0]), "ok");
-    EXPECT_EQ(Tables(db), want);
+    const auto got = Tables(db);
+    for (const auto& [table, rows] : want)
+      EXPECT_TRUE(got.at(table) == rows) << "table " << table << " differs from the uninterrupted run's";
   }
   EXPECT_GE(killed_mid_run, 10) << "most kills should land while the run is still going";
   EXPECT_GE(killed_in_commit, 5) << "at least five kills must land inside an episode's commit";

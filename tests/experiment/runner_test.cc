@@ -8,7 +8,7 @@
 #include "core/common/error.h"
 #include "core/trial/episode.h"
 #include "core/trial/metrics.h"
-#include "core/trial/record_codec.h"
+#include "core/records/record_codec.h"
 #include "core/plugin/registry.h"
 #include "core/store/result_store.h"
 #include "tests/support/db_rows.h"

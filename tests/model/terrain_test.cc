@@ -216,6 +216,7 @@ class RecordingVisitor : public ParamVisitor {
   }
   void Visit(const ParamSpec& s, std::vector<double>&, std::size_t) override { Record(s, nullptr); }
   void VisitSimplex3(const ParamSpec& s, std::array<double, 3>&) override { Record(s, nullptr); }
+  void Visit(const ParamSpec& s, std::optional<double>&) override { Record(s, nullptr); }
   void BeginGroup(const std::string& name, const std::string&) override { prefix_.push_back(name); }
   void EndGroup() override { prefix_.pop_back(); }
   /// Records the array, then the element schema under /name/*/.

@@ -181,7 +181,7 @@ TEST(PolicyNetworkTest, BadActionComponentsAreRefusedWithThePath) {
   j["action_bounds"]["components"][4] = "stride_length_m";
   EXPECT_NE(ErrorOf(j).find("broken.json: /action_bounds/components: expected the Θ fields"), std::string::npos)
       << ErrorOf(j);
-  EXPECT_NE(ErrorOf(j).find("'stride_length_m' is not a field of Θ"), std::string::npos) << ErrorOf(j);
+  EXPECT_NE(ErrorOf(j).find("'stride_length_m' is not a component of Θ"), std::string::npos) << ErrorOf(j);
   j = good;
   std::swap(j["action_bounds"]["components"][3], j["action_bounds"]["components"][5]);
   EXPECT_NE(ErrorOf(j).find("out of the order"), std::string::npos) << ErrorOf(j);
@@ -190,6 +190,12 @@ TEST(PolicyNetworkTest, BadActionComponentsAreRefusedWithThePath) {
   j["action_bounds"]["lower"] = {0.0, 0.2, -0.5};
   j["action_bounds"]["upper"] = {0.5, 0.3, 0.5};
   EXPECT_NE(ErrorOf(j).find("component 1 must be omega_z_radps"), std::string::npos) << ErrorOf(j);
+  j = good;
+  j["action_bounds"]["upper"][5] = 0.99;  // duty factor beyond what every Execution accepts
+  EXPECT_NE(ErrorOf(j).find("component 'duty_factor' bounds [0.55, 0.99] outside the range every Execution accepts "
+                            "[0.3, 0.95]"),
+            std::string::npos)
+      << ErrorOf(j);
   j = good;
   j["action_bounds"]["lower"].erase(5);
   EXPECT_NE(ErrorOf(j).find("/action_bounds/lower: expected an array of 6 numbers"), std::string::npos) << ErrorOf(j);

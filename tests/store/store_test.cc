@@ -40,7 +40,7 @@ class StoreTest : public ::testing::Test {
     return s.InsertExperiment(e, {{"anchor", "objective", "1.0.0", "b", "/p/tracer_anchor.so", std::string(64, 'f')}},
                               {{"balanced", "anchor", "none", "constant", {1.0 / 3, 1.0 / 3, 1.0 / 3}, "{}"}},
                               {{"rough_1", "perlin", 11, 1.0, 0.0, "{}"}},
-                              {{"execution", "gain", "1.5", "1"}});
+                              {{"execution", "gain", "1.5", "1", {}}});
   }
 
   EpisodeRecord SmallEpisode(const ExperimentIds& ids) {

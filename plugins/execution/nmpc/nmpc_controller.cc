@@ -7,6 +7,7 @@
 
 #include "core/common/check.h"
 #include "core/common/error.h"
+#include "core/layers/theta.h"
 #include "core/model/robot_model.h"
 #include "core/model/rotation.h"
 #include "core/model/terrain.h"
@@ -32,13 +33,16 @@ Eigen::Vector3d TangentAlong(const Eigen::Vector3d& n, double heading_rad) {
 // The periodic gait and the swing apex used when Θ does not set them.
 void VisitGaitParams(ParamVisitor& v, NmpcParams& p) {
   v.Visit({.name = "gait", .unit = "", .description = "periodic gait"}, p.gait, {"trot", "pace", "crawl"});
-  v.Visit({.name = "gait_period_s", .unit = "s", .description = "cycle when Θ has none; 0 = the gait's nominal",
-           .min = 0.0, .max = 2.0},
+  // The ranges are Θ's (core/layers/theta.h): one valid range per component.
+  auto theta = [](const char* name) { return *FindThetaComponent(name); };
+  v.Visit({.name = "gait_period_s", .unit = "s", .description = "cycle when Θ has none; not set = the gait's nominal",
+           .min = theta("gait_period_s").min, .max = theta("gait_period_s").max},
           p.gait_period_s);
-  v.Visit({.name = "duty_factor", .unit = "1", .description = "stance fraction when Θ has none; 0 = nominal",
-           .min = 0.0, .max = 0.95},
+  v.Visit({.name = "duty_factor", .unit = "1", .description = "stance fraction when Θ has none; not set = nominal",
+           .min = theta("duty_factor").min, .max = theta("duty_factor").max},
           p.duty_factor);
-  v.Visit({.name = "swing_height_m", .unit = "m", .description = "swing apex when Θ has none", .min = 0.0, .max = 0.2},
+  v.Visit({.name = "swing_height_m", .unit = "m", .description = "swing apex when Θ has none",
+           .min = theta("swing_height_m").min, .max = theta("swing_height_m").max},
           p.swing_height_m);
 }
 
@@ -290,8 +294,8 @@ void NmpcController::DoConfigure(const LayerConfig& config) {
 
   m.gait_kind = ParseGaitKind(p.gait);
   m.nominal_timing = NominalTiming(m.gait_kind);
-  if (p.gait_period_s > 0.0) m.nominal_timing.period_s = p.gait_period_s;
-  if (p.duty_factor > 0.0) m.nominal_timing.duty_factor = p.duty_factor;
+  if (p.gait_period_s) m.nominal_timing.period_s = *p.gait_period_s;
+  if (p.duty_factor) m.nominal_timing.duty_factor = *p.duty_factor;
 
   m.shape = NlpShape{static_cast<int>(p.horizon_stages), p.stage_dt_s};
   m.steps_per_solve = std::max(1, static_cast<int>(std::lround(1.0 / (p.mpc_rate_hz * m.dt_sim_s))));
@@ -364,12 +368,14 @@ class ControlTick {
   }
 
  private:
-  // Gait timing: Θ's optional fields when present (kept sane), else nominal.
+  // Gait timing: Θ's optional components when present, else nominal. The
+  // Strategy layer's contract already keeps them inside their accepted
+  // ranges (core/layers/theta.h).
   void AdvanceGait() {
     GaitTiming timing = m_.nominal_timing;
-    if (theta_.gait_period_s) timing.period_s = std::clamp(*theta_.gait_period_s, 0.2, 2.0);
-    if (theta_.duty_factor) timing.duty_factor = std::clamp(*theta_.duty_factor, 0.3, 0.95);
-    swing_height_ = std::max(0.0, theta_.swing_height_m.value_or(params_.swing_height_m));
+    if (theta_.gait_period_s) timing.period_s = *theta_.gait_period_s;
+    if (theta_.duty_factor) timing.duty_factor = *theta_.duty_factor;
+    swing_height_ = theta_.swing_height_m.value_or(params_.swing_height_m);
     m_.gait.Advance(m_.tick == 0 ? 0.0 : m_.dt_sim_s, timing);
     swing_s_ = m_.gait.swing_duration_s();
   }

@@ -40,8 +40,8 @@ namespace tracer::nmpc {
 /// which gives units, descriptions and ranges).
 struct NmpcParams {
   std::string gait = "trot";
-  double gait_period_s = 0.0;   ///< 0: the gait's nominal (used when Θ has none)
-  double duty_factor = 0.0;     ///< 0: the gait's nominal (used when Θ has none)
+  std::optional<double> gait_period_s;  ///< used when Θ has none; not set: the gait's nominal
+  std::optional<double> duty_factor;    ///< used when Θ has none; not set: the gait's nominal
   double swing_height_m = 0.07; ///< used when Θ has none
   double mpc_rate_hz = 50.0;
   std::int64_t horizon_stages = 12;

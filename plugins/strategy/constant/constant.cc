@@ -1,15 +1,17 @@
 // Strategy plugin `constant`: Θ from parameters, ignoring the observation and
 // β. With Θ set to the mean Balanced command over the training contexts it
-// is the paper's Fixed baseline (IV-A).
+// is the paper's Fixed baseline (IV-A). Its parameters are the components of
+// Θ (core/layers/theta.h), each with the range every Execution accepts; the
+// optional ones are left to the Execution when not set.
 
-#include <cmath>
 #include <filesystem>
-#include <fstream>
 
 #include <nlohmann/json.hpp>
 
 #include "core/common/error.h"
-
+#include "core/common/json_file.h"
+#include "core/common/param_list.h"
+#include "core/layers/theta.h"
 #include "core/plugin/plugin_abi.h"
 
 namespace tracer::plugins {
@@ -17,24 +19,22 @@ namespace tracer::plugins {
 class ConstantStrategy final : public StrategyLayer {
  private:
   void DoVisitParams(ParamVisitor& v) override {
-    v.Visit({.name = "v_x_mps", .unit = "m/s", .description = "forward velocity command", .min = -1.0, .max = 1.0},
-            v_x_mps_);
-    v.Visit({.name = "omega_z_radps", .unit = "rad/s", .description = "yaw-rate command", .min = -2.0, .max = 2.0},
-            omega_z_radps_);
-    v.Visit({.name = "body_height_m", .unit = "m", .description = "trunk height above terrain", .min = 0.1, .max = 0.6},
-            body_height_m_);
-    v.Visit({.name = "swing_height_m", .unit = "m",
-             .description = "swing apex; 0 or absent = Execution's nominal", .min = 0.0, .max = 0.3},
-            swing_height_m_);
-    v.Visit({.name = "gait_period_s", .unit = "s",
-             .description = "gait cycle; 0 = Execution's nominal", .min = 0.0, .max = 2.0},
-            gait_period_s_);
-    v.Visit({.name = "duty_factor", .unit = "1",
-             .description = "stance fraction; 0 = Execution's nominal", .min = 0.0, .max = 0.95},
-            duty_factor_);
+    for (const ThetaComponent& c : kThetaComponents) {
+      ParamSpec spec{.name = std::string(c.name), .unit = std::string(c.unit), .description = std::string(c.meaning),
+                     .min = c.min, .max = c.max};
+      std::optional<double>& value = theta_[ThetaIndex(c.name)];
+      if (c.optional) {
+        spec.description += "; not set = the Execution's nominal";
+        v.Visit(spec, value);
+      } else {
+        double required = *value;
+        v.Visit(spec, required);
+        value = required;
+      }
+    }
     v.Visit({.name = "file", .unit = "",
-             .description = "JSON with v_x_mps, omega_z_radps, body_height_m and optionally swing_height_m, "
-                            "gait_period_s, duty_factor (e.g. `tracer baseline fixed`); overrides those params when set",
+             .description = "JSON with a value for each required component of Θ and optionally the optional ones "
+                            "(e.g. `tracer baseline fixed`); its values replace those parameters",
              .file = true},
             file_, {});
   }
@@ -42,46 +42,39 @@ class ConstantStrategy final : public StrategyLayer {
   void DoConfigure(const LayerConfig& config) override {
     if (file_.empty()) return;
     const std::filesystem::path path = config.ResolveFile(file_);
-    std::ifstream in(path);
-    if (!in) throw InputError(path.string() + ": cannot read constant command file");
-    const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
-    auto read = [&](const char* key, double& field) {
-      if (j.is_discarded() || !j.contains(key) || !j[key].is_number())
-        throw InputError(path.string() + ": /" + key + ": expected a number, found " +
-                         (j.is_discarded() ? std::string("invalid JSON") : j.value(key, nlohmann::json()).dump()));
-      field = j[key].get<double>();
-    };
-    read("v_x_mps", v_x_mps_);
-    read("omega_z_radps", omega_z_radps_);
-    read("body_height_m", body_height_m_);
-    // The gait variables are in the file when the policy it was derived from
-    // commands them (a Fixed command of a 6-D policy).
-    for (auto [key, field] : {std::pair{"swing_height_m", &swing_height_m_}, std::pair{"gait_period_s", &gait_period_s_},
-                              std::pair{"duty_factor", &duty_factor_}})
-      if (j.contains(key)) read(key, *field);
+    const std::string file = path.string();
+    const nlohmann::json j = json_io::ParseText(json_io::ReadText(path, "the constant command file"), file,
+                                                "a constant command file");
+    if (!j.is_object()) json_io::Bad(file, "", "an object of Θ components", j);
+    // A Fixed command of a 6-D policy has the gait components too.
+    for (const ThetaComponent& c : kThetaComponents) {
+      const std::string key(c.name);
+      if (!j.contains(key) && c.optional) continue;
+      const nlohmann::json& x = j.contains(key) ? j[key] : nlohmann::json();
+      if (!x.is_number() || !(x.get<double>() >= c.min && x.get<double>() <= c.max))
+        json_io::Bad(file, "/" + key,
+                     "a number in [" + FormatReal(c.min) + ", " + FormatReal(c.max) + "] " + std::string(c.unit), x);
+      theta_[ThetaIndex(c.name)] = x.get<double>();
+    }
   }
 
   StrategyAction DoAct(const Observation&, const Task&, const Conditioning&, const InteractionLatent&) override {
     StrategyAction a;
-    a.v_x_mps = v_x_mps_;
-    a.omega_z_radps = omega_z_radps_;
-    a.body_height_m = body_height_m_;
-    // 0 means "not part of this action": the Execution layer holds its nominal.
-    if (swing_height_m_ > 0.0) a.swing_height_m = swing_height_m_;
-    if (gait_period_s_ > 0.0) a.gait_period_s = gait_period_s_;
-    if (duty_factor_ > 0.0) a.duty_factor = duty_factor_;
+    for (const ThetaComponent& c : kThetaComponents) c.set(a, theta_[ThetaIndex(c.name)]);
     return a;
   }
 
+  // Not set: an optional component the Execution holds at its nominal.
+  std::array<std::optional<double>, kThetaComponents.size()> theta_ = [] {
+    std::array<std::optional<double>, kThetaComponents.size()> t{};
+    t[ThetaIndex("v_x_mps")] = 0.3;
+    t[ThetaIndex("omega_z_radps")] = 0.0;
+    t[ThetaIndex("body_height_m")] = 0.28;
+    return t;
+  }();
   std::string file_;
-  double v_x_mps_ = 0.3;
-  double omega_z_radps_ = 0.0;
-  double body_height_m_ = 0.28;
-  double swing_height_m_ = 0.0;
-  double gait_period_s_ = 0.0;
-  double duty_factor_ = 0.0;
 };
 
 }  // namespace tracer::plugins
 
-TRACER_REGISTER_PLUGIN(tracer::plugins::ConstantStrategy, "constant", "1.0.0")
+TRACER_REGISTER_PLUGIN(tracer::plugins::ConstantStrategy, "constant", "1.1.0")

@@ -1,4 +1,4 @@
-#include "core/trial/records.h"
+#include "core/records/records.h"
 
 #include <cmath>
 #include <limits>

@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "core/trial/records.h"
+#include "core/records/records.h"
 
 namespace tracer {
 
