@@ -1,14 +1,14 @@
 #include "analysis/commands.h"
 
-#include "analysis/calibration.h"
-#include "analysis/capability.h"
-#include "analysis/diagnose.h"
-#include "analysis/html_kit.h"
-#include "analysis/interaction.h"
-#include "analysis/pca.h"
-#include "analysis/report.h"
-#include "analysis/strategy.h"
-#include "analysis/table1.h"
+#include "analysis/calibration/calibration.h"
+#include "analysis/capability/capability.h"
+#include "analysis/diagnose/diagnose.h"
+#include "analysis/common/html_kit.h"
+#include "analysis/interaction/interaction.h"
+#include "analysis/pca/pca.h"
+#include "analysis/report/report.h"
+#include "analysis/strategy/strategy.h"
+#include "analysis/table1/table1.h"
 #include "core/common/error.h"
 
 namespace tracer::analysis {

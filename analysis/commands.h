@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "analysis/compare.h"
-#include "analysis/experiment.h"
-#include "analysis/report.h"
+#include "analysis/compare/compare.h"
+#include "analysis/common/experiment.h"
+#include "analysis/report/report.h"
 
 namespace tracer {
 class ResultStore;

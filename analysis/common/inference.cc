@@ -6,7 +6,7 @@
 #include <limits>
 #include <numeric>
 
-#include "analysis/stats.h"
+#include "analysis/common/stats.h"
 #include "core/common/check.h"
 
 namespace tracer::analysis {

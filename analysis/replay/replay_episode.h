@@ -21,7 +21,7 @@
 
 #include "analysis/replay/replay_data.h"
 #include "analysis/commands.h"
-#include "analysis/report.h"
+#include "analysis/report/report.h"
 
 namespace tracer {
 class PluginRegistry;

@@ -12,7 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "analysis/replay/replay_bundle.h"
-#include "analysis/svg.h"
+#include "analysis/common/svg.h"
 #include "core/common/error.h"
 #include "core/common/output_file.h"
 

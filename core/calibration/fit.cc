@@ -17,6 +17,7 @@
 #include "core/common/input_file.h"
 #include "core/common/json_file.h"
 #include "core/model/stored_context.h"
+#include "core/records/role.h"
 #include "core/model/terrain.h"
 #include "core/store/result_store.h"
 #include "core/store/sql_value.h"
@@ -35,19 +36,6 @@ Eigen::Vector2d GoalOf(const json& spec) {
   const double distance = task.value("goal_distance_m", 3.0);  // TaskSpec's defaults
   const double bearing = task.value("goal_bearing_rad", 0.0);
   return distance * Eigen::Vector2d(std::cos(bearing), std::sin(bearing));
-}
-
-std::array<double, 3> BetaOfCondition(const std::string& db, const std::string& name, const std::string& spec_json) {
-  const json c = json::parse(spec_json, nullptr, false);
-  const json objective = c.is_object() ? c.value("objective", json::object()) : json();
-  const json beta = objective.is_object() ? objective.value("params", json::object()).value("beta", json()) : json();
-  const bool numbers = beta.is_array() && beta.size() == 3 &&
-                       std::all_of(beta.begin(), beta.end(), [](const json& b) { return b.is_number(); });
-  if (!objective.is_object() || objective.value("plugin", json()) != "anchor" || !numbers)
-    throw InputError(db + ": condition '" + name +
-                     "': a calibration sweep's conditions must be `anchor` Objectives with params.beta (the candidate β), "
-                     "found " + (objective.is_object() ? objective.dump() : std::string("no objective")));
-  return {beta[0].get<double>(), beta[1].get<double>(), beta[2].get<double>()};
 }
 
 Eigen::VectorXd StandardisedRow(const RegretModel& m, const std::vector<double>& x) {
@@ -114,10 +102,27 @@ CalibrationTable LoadCalibrationTable(const std::filesystem::path& db) {
   t.identity_hash = SqlText(x[2]);
   const Eigen::Vector2d goal = GoalOf(json::parse(SqlText(x[3]), nullptr, false));
 
+  // Each condition is a candidate β: the β its Objective chose, which a
+  // calibration sweep holds fixed over every decision (min = max).
   std::map<std::string, std::size_t> cand_index;
-  for (const auto& row : store->Query("SELECT name, spec_json FROM condition WHERE experiment_id = :x ORDER BY condition_id", id).rows) {
-    cand_index[SqlText(row[0])] = t.candidates.size();
-    t.candidates.push_back({SqlText(row[0]), BetaOfCondition(label, SqlText(row[0]), SqlText(row[1]))});
+  std::optional<std::size_t> balanced;
+  for (const auto& row : store->Query(
+           "SELECT k.name, coalesce(k.role, ''), min(d.beta_m), min(d.beta_s), min(d.beta_e), "
+           "max(d.beta_m) - min(d.beta_m) + max(d.beta_s) - min(d.beta_s) + max(d.beta_e) - min(d.beta_e) "
+           "FROM condition k LEFT JOIN episode e ON e.condition_id = k.condition_id "
+           "LEFT JOIN decision d ON d.episode_id = e.episode_id WHERE k.experiment_id = :x "
+           "GROUP BY k.condition_id ORDER BY k.condition_id",
+           id).rows) {
+    const std::string name = SqlText(row[0]);
+    if (std::holds_alternative<std::monostate>(row[2]))
+      throw InputError(label + ": condition '" + name + "' has no stored decision, so its candidate β is unknown");
+    if (SqlReal(row[5]) != 0.0)
+      throw InputError(label + ": condition '" + name +
+                       "': the β its Objective chose varies across decisions; a calibration sweep's conditions hold β "
+                       "fixed (the anchor Objective)");
+    if (SqlText(row[1]) == RoleName(Role::kBalanced)) balanced = t.candidates.size();
+    cand_index[name] = t.candidates.size();
+    t.candidates.push_back({name, {SqlReal(row[2]), SqlReal(row[3]), SqlReal(row[4])}});
   }
   if (t.candidates.empty()) throw InputError(label + ": the experiment has no conditions");
 
@@ -152,11 +157,10 @@ CalibrationTable LoadCalibrationTable(const std::filesystem::path& db) {
                          SqlText(row[0]) + "): " + episodes.columns[k] + ": expected a finite number >= 0, found " +
                          DescribeStored(row[k]));
   }
-  const auto balanced = cand_index.find("balanced");
   for (const std::string& name : order) {
     const std::vector<PhysicalOutcome>& js = outcomes[name];
-    const std::optional<PhysicalOutcome> ref = ContextReference(
-        balanced == cand_index.end() ? std::nullopt : std::optional<PhysicalOutcome>(js[balanced->second]), js);
+    const std::optional<PhysicalOutcome> ref =
+        ContextReference(balanced ? std::optional<PhysicalOutcome>(js[*balanced]) : std::nullopt, js);
     if (!ref) continue;
     std::vector<NormalisedOutcome> row;
     for (const PhysicalOutcome& j : js) row.push_back(Normalise(j, *ref));

@@ -17,11 +17,12 @@
 namespace tracer::calibration {
 
 /// A calibration sweep read back from its database (one experiment whose
-/// conditions are all `anchor` Objectives: each condition is a candidate β,
-/// named as the condition). Ĵ per context uses ContextReference with the
-/// condition named "balanced" as the Balanced episode. Contexts where no
-/// episode reached the goal are left out (they carry no information).
-/// Throws InputError naming the database for anything else.
+/// conditions each hold β fixed: each condition is a candidate, the β its
+/// Objective chose in the stored decisions, named as the condition). Ĵ per
+/// context uses ContextReference with the condition whose role is
+/// `balanced` as the Balanced episode. Contexts where no episode reached the
+/// goal are left out (they carry no information). Throws InputError naming
+/// the database for anything else.
 CalibrationTable LoadCalibrationTable(const std::filesystem::path& db);
 
 /// The fit spec (JSON; errors name the file and the JSON pointer):

@@ -8,6 +8,7 @@
 #include "core/common/sha256.h"
 #include "core/experiment/spec.h"
 #include "core/layers/theta.h"
+#include "core/records/role.h"
 #include "core/plugin/registry.h"
 #include "core/store/result_store.h"
 
@@ -20,7 +21,8 @@ json FixedBaselineSpec(const json& training_spec, const fs::path& policy) {
   json doc = training_spec;
   // The same contexts, task and Execution as training; one condition with
   // the training spec's layers, Balanced preference and the policy.
-  json condition = {{"name", "balanced"}, {"preference", {1.0 / 3, 1.0 / 3, 1.0 / 3}}};
+  // Named after its role (the name keys the cache of rollouts: keep it).
+  json condition = {{"name", RoleName(Role::kBalanced)}, {"preference", {1.0 / 3, 1.0 / 3, 1.0 / 3}}};
   for (const char* layer : {"objective", "interaction", "strategy"}) {
     if (doc.contains(layer)) condition[layer] = doc[layer];
     doc.erase(layer);

@@ -34,7 +34,7 @@ struct FixedCommand {
   std::int64_t n_decisions = 0;
 };
 
-/// The derived sweep (one condition "balanced") as an in-memory spec document.
+/// The derived sweep (one Balanced condition) as an in-memory spec document.
 nlohmann::json FixedBaselineSpec(const nlohmann::json& training_spec, const std::filesystem::path& policy);
 
 /// Runs (or resumes) the Balanced rollouts and writes the Fixed command.

@@ -116,8 +116,10 @@ ExperimentIds StoreExperiment(ResultStore& store, const ExperimentSpec& spec, Pl
   AddPluginParams<ExecutionLayer>(params, "execution", registry, spec.execution, config, spec.input_files);
   std::vector<ConditionRecord> conditions;
   for (const ConditionSpec& c : spec.conditions) {
+    nlohmann::json bounds = nlohmann::json::object();
+    for (const ThetaBound& b : c.theta_bounds) bounds[b.name] = {b.lower, b.upper};
     conditions.push_back({c.name, c.objective.plugin, c.interaction.plugin, c.strategy.plugin, c.preference,
-                          c.json.dump()});
+                          c.json.dump(), RoleName(c.role), c.theta_bounds.empty() ? std::string() : bounds.dump()});
     used_plugins.insert({c.objective.plugin, c.interaction.plugin, c.strategy.plugin});
     const std::string scope = "condition/" + c.name + "/";
     AddPluginParams<ObjectiveLayer>(params, scope + "objective", registry, c.objective, config, spec.input_files);

@@ -14,7 +14,9 @@
 #include "core/common/search_path.h"
 #include "core/common/sha256.h"
 #include "core/common/json_params.h"
+#include "core/layers/theta.h"
 #include "core/model/robot_meshes.h"
+#include "core/records/role.h"
 #include "core/model/robot_model.h"
 #include "core/plugin/registry.h"
 #include "core/trial/trial.h"
@@ -72,7 +74,7 @@ class SpecParser {
   // The objective, interaction and strategy choices of an object (a
   // condition, or a training spec's top level).
   void ParseLayerChoices(const json& obj, const std::string& pointer, ConditionSpec& out);
-  void CheckInteractionFits(const ConditionSpec& cond, const std::string& pointer);
+  void CheckStrategy(ConditionSpec& cond, const std::string& pointer);
   void ParseContexts(const json& doc, ExperimentSpec& spec);
   void ParseConditions(const json& doc, ExperimentSpec& spec);
   bool CheckName(const json& obj, const std::string& pointer, std::set<std::string>& seen, std::string& out);
@@ -327,23 +329,35 @@ void SpecParser::ParseContexts(const json& doc, ExperimentSpec& spec) {
 }
 
 // Conditions: each merged over condition_defaults (an RFC 7386 merge patch).
-// A Strategy may refuse the z of the condition's Interaction layer (a policy
-// trained with another Interaction model): asked with the z of an empty
-// history, once both layers configure. Any other problem of either layer is
-// already an issue of its own.
-void SpecParser::CheckInteractionFits(const ConditionSpec& cond, const std::string& pointer) {
+// Once both layers configure, the Strategy is asked two things. Whether it
+// can read the z of the condition's Interaction layer (a policy trained with
+// another Interaction model cannot), with the z of an empty history. And
+// the bounds it commands Θ within, which must lie inside the range every
+// Execution accepts (core/layers/theta.h): one valid range per component.
+// Any other problem of either layer is already an issue of its own.
+void SpecParser::CheckStrategy(ConditionSpec& cond, const std::string& pointer) {
   if (robot_ == nullptr || cond.interaction.plugin.empty() || cond.strategy.plugin.empty()) return;
+  const std::string at = cond.strategy.pointer.empty() ? pointer + "/strategy" : cond.strategy.pointer;
   std::string problem;
   try {
     const LayerPtr<InteractionLayer> interaction = BuildLayer<InteractionLayer>(registry_, cond.interaction, layer_config_);
     const LayerPtr<StrategyLayer> strategy = BuildLayer<StrategyLayer>(registry_, cond.strategy, layer_config_);
     problem = strategy->InteractionProblem(interaction->Infer(InteractionHistory{}));
+    cond.theta_bounds = strategy->ThetaBounds();
   } catch (const std::exception&) {
     return;
   }
-  if (!problem.empty())
-    Issue(cond.strategy.pointer.empty() ? pointer + "/strategy" : cond.strategy.pointer,
-          "a Strategy that can read the z of " + pointer + "/interaction", problem);
+  if (!problem.empty()) Issue(at, "a Strategy that can read the z of " + pointer + "/interaction", problem);
+  for (const ThetaBound& b : cond.theta_bounds) {
+    const ThetaComponent* c = FindThetaComponent(b.name);
+    if (c == nullptr)
+      Issue(at, "a Strategy that commands components of Θ", "bounds for '" + b.name + "', not a component of Θ");
+    else if (!(b.lower >= c->min && b.upper <= c->max && b.lower <= b.upper))
+      Issue(at,
+            "a Strategy whose " + b.name + " stays inside the range every Execution accepts [" + FormatReal(c->min) +
+                ", " + FormatReal(c->max) + "] " + std::string(c->unit),
+            "bounds [" + FormatReal(b.lower) + ", " + FormatReal(b.upper) + "]");
+  }
 }
 
 void SpecParser::ParseConditions(const json& doc, ExperimentSpec& spec) {
@@ -353,7 +367,7 @@ void SpecParser::ParseConditions(const json& doc, ExperimentSpec& spec) {
     if (doc.contains("condition_defaults")) Issue("/condition_defaults", "no condition defaults in a training spec", "an object");
     spec.training_layers.name = "training";
     ParseLayerChoices(doc, "", spec.training_layers);
-    CheckInteractionFits(spec.training_layers, "");
+    CheckStrategy(spec.training_layers, "");
     return;
   }
   json defaults = json::object();
@@ -365,6 +379,7 @@ void SpecParser::ParseConditions(const json& doc, ExperimentSpec& spec) {
     Issue("/conditions", "a non-empty array of conditions", cond_it == doc.end() ? "nothing" : DescribeJson(*cond_it));
   } else {
     std::set<std::string> seen;
+    std::map<Role, std::string> by_role;  // one condition per role
     for (std::size_t i = 0; i < cond_it->size(); ++i) {
       const std::string p = "/conditions/" + std::to_string(i);
       const json& raw = (*cond_it)[i];
@@ -382,10 +397,21 @@ void SpecParser::ParseConditions(const json& doc, ExperimentSpec& spec) {
       reader.Visit({.name = "name", .description = "condition name"}, ignored_name, {});
       reader.VisitSimplex3({.name = "preference", .unit = "1", .description = "physical preference eta"},
                            cond.preference);
+      std::string role;
+      reader.Visit({.name = "role",
+                    .description = "what the condition stands for: the Fixed baseline, Balanced, or an objective's "
+                                   "anchor (reports find conditions by role)"},
+                   role, RoleNames());
+      cond.role = ParseRole(role).value_or(Role::kNone);
+      if (cond.role != Role::kNone) {
+        const auto [other, fresh] = by_role.emplace(cond.role, cond.name);
+        if (!fresh)
+          Issue(p + "/role", "a role no other condition has", "'" + role + "', the role of condition '" + other->second + "' too");
+      }
       for (const char* k : {"objective", "interaction", "strategy"}) reader.MarkKnown(k);
       reader.ReportUnknownKeys();
       ParseLayerChoices(merged, p, cond);
-      CheckInteractionFits(cond, p);
+      CheckStrategy(cond, p);
       spec.conditions.push_back(std::move(cond));
     }
   }

@@ -16,6 +16,8 @@
 #include "core/common/error.h"
 #include "core/common/param.h"
 #include "core/layers/layer.h"
+#include "core/layers/theta.h"
+#include "core/records/role.h"
 #include "core/trial/trial.h"
 #include "core/model/terrain.h"
 
@@ -30,9 +32,12 @@ class RobotModel;
 /// trainer runs (its β is drawn per rollout, not given).
 struct ConditionSpec {
   std::string name;
+  Role role = Role::kNone;  ///< what it stands for (reports find conditions by role)
   PluginChoice objective, interaction, strategy;
   std::array<double, 3> preference{1.0 / 3, 1.0 / 3, 1.0 / 3};  ///< η
   nlohmann::json json;  ///< the condition's effective JSON
+  /// The bounds its configured Strategy commands Θ within (StrategyLayer::ThetaBounds).
+  std::vector<ThetaBound> theta_bounds;
 };
 
 struct ContextSpec {

@@ -15,6 +15,7 @@
 
 #include "core/common/param.h"
 #include "core/layers/messages.h"
+#include "core/layers/theta.h"
 
 namespace tracer {
 
@@ -143,8 +144,16 @@ class StrategyLayer : public Layer {
   /// layer — e.g. a policy trained with another Interaction model — or ""
   /// (the spec validator asks with the z of an empty history).
   std::string InteractionProblem(const InteractionLatent& z) const { return DoInteractionProblem(z); }
+  /// The bounds this (configured) Strategy commands components of Θ within
+  /// — a policy's action space, a constant's values — in the order of
+  /// kThetaComponents; empty when it cannot say. The spec validator checks
+  /// them against the range every Execution accepts (core/layers/theta.h);
+  /// the store keeps them with the condition, and analysis normalises Θ by
+  /// them instead of assuming an action space.
+  std::vector<ThetaBound> ThetaBounds() const { return DoThetaBounds(); }
 
  private:
+  virtual std::vector<ThetaBound> DoThetaBounds() const { return {}; }
   virtual std::string DoInteractionProblem(const InteractionLatent& z) const {
     (void)z;
     return "";

@@ -25,12 +25,13 @@
 
 namespace tracer {
 
-/// Version of each layer interface; bumped when the layer's virtuals change.
+/// Version of each layer interface; bumped when that layer's virtuals
+/// change (the plugin ABI above counts what every plugin shares).
 constexpr std::uint32_t InterfaceVersion(LayerKind k) {
   switch (k) {
     case LayerKind::kObjective: return 1;
     case LayerKind::kInteraction: return 1;
-    case LayerKind::kStrategy: return 1;
+    case LayerKind::kStrategy: return 2;  // 2: ThetaBounds
     case LayerKind::kExecution: return 1;
   }
   return 0;

@@ -58,6 +58,8 @@ struct ConditionRecord {
   std::string name, objective_plugin, interaction_plugin, strategy_plugin;
   std::array<double, 3> eta{1.0 / 3, 1.0 / 3, 1.0 / 3};
   std::string spec_json;
+  std::string role;               ///< RoleName (core/records/role.h); empty: none
+  std::string theta_bounds_json;  ///< {"v_x_mps": [lower, upper], ...}; empty: unknown
 };
 
 struct ContextRecord {

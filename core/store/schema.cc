@@ -281,11 +281,21 @@ ALTER TABLE experiment ADD COLUMN spec_path TEXT;
 ALTER TABLE param ADD COLUMN sha256 TEXT CHECK (sha256 IS NULL OR length(sha256) = 64);
 )SQL";
 
+// Schema v9: what a condition stands for (core/records/role.h), so that
+// reports find conditions by role whatever they are named, and the bounds
+// its Strategy commands Θ within, so that analysis normalises Θ by them.
+constexpr std::string_view kV9 = R"SQL(
+ALTER TABLE condition ADD COLUMN role TEXT CHECK (role IS NULL OR role IN
+  ('fixed', 'balanced', 'anchor:motion', 'anchor:stability', 'anchor:energy'));
+ALTER TABLE condition ADD COLUMN theta_bounds_json TEXT CHECK (theta_bounds_json IS NULL OR json_valid(theta_bounds_json));
+CREATE UNIQUE INDEX condition_role ON condition(experiment_id, role) WHERE role IS NOT NULL;
+)SQL";
+
 }  // namespace
 
 const std::vector<Migration>& Migrations() {
-  static const std::vector<Migration> kAll = {{1, kV1}, {2, kV2}, {3, kV3}, {4, kV4},
-                                              {5, kV5}, {6, kV6}, {7, kV7}, {8, kV8}};
+  static const std::vector<Migration> kAll = {{1, kV1}, {2, kV2}, {3, kV3}, {4, kV4}, {5, kV5},
+                                              {6, kV6}, {7, kV7}, {8, kV8}, {9, kV9}};
   return kAll;
 }
 

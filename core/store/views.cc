@@ -70,12 +70,21 @@ std::string SignalView() {
          kEpisodeJoins + ";";
 }
 
+// The experiment-level tables as they are: what a report reads about the
+// experiment, its conditions, contexts, parameters, input files and
+// plugins (analysis reads views only). `*` is expanded when a query runs,
+// so a column added to the table shows here too.
+ViewDefinition TableView(const std::string& table) {
+  return {"v_" + table, "CREATE VIEW v_" + table + " AS SELECT * FROM " + table + ";"};
+}
+
 }  // namespace
 
 const std::vector<ViewDefinition>& CurrentViews() {
   static const std::vector<ViewDefinition> kViews = {
       {"v_episode", EpisodeView()}, {"v_decision", DecisionView()}, {"v_solver", SolverView()},
-      {"v_decision_signal", SignalView()}};
+      {"v_decision_signal", SignalView()}, TableView("experiment"), TableView("condition"), TableView("context"),
+      TableView("param"), TableView("input_file"), TableView("plugin")};
   return kViews;
 }
 

@@ -1,7 +1,7 @@
 // Capability: each context's (family, difficulty) from its stored spec, the
 // success rate and mean costs per family, condition and difficulty, and the
 // report on a sweep whose conditions are not Table I's.
-#include "analysis/capability.h"
+#include "analysis/capability/capability.h"
 
 #include <gtest/gtest.h>
 
@@ -10,7 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "analysis/commands.h"
-#include "analysis/report.h"
+#include "analysis/report/report.h"
 #include "chromium_probe.h"
 #include "core/experiment/runner.h"
 #include "core/plugin/registry.h"
@@ -183,7 +183,7 @@ TEST_F(CapabilityTest, CliWritesEveryFormatAndReportAllWorksWithoutTableIConditi
       tracer + " report all --db " + db_.string() + " --out " + (dir_ / "out").string(), dir_ / "all.log");
   ASSERT_EQ(rc_all, 0) << all;
   const std::string html = testing::ReadText(dir_ / "out/report.html");
-  EXPECT_NE(html.find("No Table I: experiment &#39;sweep&#39; has no condition named"), std::string::npos);
+  EXPECT_NE(html.find("No Table I: experiment &#39;sweep&#39; has no condition with role"), std::string::npos);
   EXPECT_NE(html.find("id=\"fig-capability\""), std::string::npos);
   EXPECT_TRUE(fs::exists(dir_ / "out/fig_capability.svg"));
   EXPECT_TRUE(fs::exists(dir_ / "out/capability.md"));
@@ -193,7 +193,7 @@ TEST_F(CapabilityTest, CliWritesEveryFormatAndReportAllWorksWithoutTableIConditi
     const auto [rc, out] = testing::Shell(tracer + " report table1 --format " + format + " --db " + db_.string(),
                                           dir_ / "t1.log");
     EXPECT_EQ(rc, 1) << out;
-    EXPECT_NE(out.find("has no condition named"), std::string::npos) << out;
+    EXPECT_NE(out.find("has no condition with role"), std::string::npos) << out;
   }
 }
 

@@ -2,12 +2,12 @@
 // outcomes only where every episode of both sides reached the goal (a fall
 // never passes for a short completion time), through ComputeComparisons,
 // Table I, plain SQL and `tracer report compare`, against counts made by hand.
-#include "analysis/compare.h"
+#include "analysis/compare/compare.h"
 
 #include <gtest/gtest.h>
 
-#include "analysis/stats.h"
-#include "analysis/table1.h"
+#include "analysis/common/stats.h"
+#include "analysis/table1/table1.h"
 #include "core/common/error.h"
 #include "synthetic_db.h"
 

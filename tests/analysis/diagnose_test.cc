@@ -8,7 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "analysis/diagnose.h"
+#include "analysis/diagnose/diagnose.h"
 #include "core/calibration/outcome.h"
 #include "core/common/error.h"
 #include "synthetic_db.h"

@@ -1,12 +1,12 @@
 // Selecting the experiment a report is about: by id, by spec hash prefix, by
 // a name only when it is unique, and never a selection without a finished
 // episode; through the library and through `tracer report`.
-#include "analysis/experiment.h"
+#include "analysis/common/experiment.h"
 
 #include <gtest/gtest.h>
 
-#include "analysis/cells.h"
-#include "analysis/table1.h"
+#include "analysis/common/cells.h"
+#include "analysis/table1/table1.h"
 #include "core/common/error.h"
 #include "synthetic_db.h"
 

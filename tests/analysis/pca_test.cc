@@ -1,6 +1,6 @@
 // PCA of the mean actions, pooled (the paper's) and centred per context,
 // against closed forms on constructed cells.
-#include "analysis/pca.h"
+#include "analysis/pca/pca.h"
 
 #include <gtest/gtest.h>
 
@@ -38,6 +38,15 @@ class PcaClosedFormTest : public ::testing::Test {
       put("motion", d);
       put("energy", -d);
       put("fixed", 0.1);
+    }
+    // The conditions Table I found by role.
+    t_.fixed = "fixed";
+    t_.balanced = "balanced";
+    for (const char* k : {"motion", "stability", "energy"}) {
+      ObjectiveRow row;
+      row.objective = k;
+      row.condition = k;
+      t_.rows.push_back(row);
     }
   }
   Table1 t_;

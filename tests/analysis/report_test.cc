@@ -1,7 +1,8 @@
 // `tracer report all`: the data it loads (trajectories, terrains, task), the
 // files it writes, the self-contained page, and - in headless Chromium - that
 // every figure of the page actually renders.
-#include "analysis/report.h"
+#include "analysis/report/report.h"
+#include "synthetic_db.h"
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -72,15 +73,15 @@ class ReportTest : public ::testing::Test {
     e.git_commit = "test";
     std::vector<ConditionRecord> conds;
     for (const char* k : {"fixed", "balanced", "motion", "stability", "energy"})
-      conds.push_back({k, "anchor", "none", "constant", {1.0 / 3, 1.0 / 3, 1.0 / 3}, "{}"});
+      conds.push_back(testing::Condition(k));
     const std::vector<ContextRecord> ctxs = {{"c0", "perlin", 5, 1.0, 0.0, ContextJson("c0", 5)},
                                              {"c1", "perlin", 6, 1.0, 0.0, ContextJson("c1", 6)}};
     const ExperimentIds ids = store->InsertExperiment(
         e, {}, conds, ctxs,
-        {{"timing", "dt_decision_s", "0.2", "s"},
-         {"task", "goal_distance_m", "2.0", "m"},
-         {"task", "goal_bearing_rad", "0.0", "rad"},
-         {"task", "success_radius_m", "0.25", "m"}});
+        {{"timing", "dt_decision_s", "0.2", "s", {}},
+         {"task", "goal_distance_m", "2.0", "m", {}},
+         {"task", "goal_bearing_rad", "0.0", "rad", {}},
+         {"task", "success_radius_m", "0.25", "m", {}}});
     const std::map<std::string, double> speed = {
         {"fixed", 0.25}, {"balanced", 0.3}, {"motion", 0.4}, {"stability", 0.2}, {"energy", 0.15}};
     auto put = [&](const std::string& k, const std::string& ctx, const std::string& status, double lateral) {
@@ -141,7 +142,7 @@ TEST_F(ReportTest, TrajectorySqlRunsInTheSqlite3ShellAndAgrees) {
   if (std::system("command -v sqlite3 >/dev/null 2>&1") != 0) GTEST_SKIP() << "sqlite3 shell not installed";
   const fs::path out = dir_ / "traj.txt";
   const std::string cmd = "sqlite3 -readonly " + db_.string() + " \".param set :experiment_id 1\" \".read " +
-                          std::string(TRACER_SOURCE_DIR) + "/analysis/sql/trajectories.sql\" > " + out.string();
+                          std::string(TRACER_SOURCE_DIR) + "/analysis/report/sql/trajectories.sql\" > " + out.string();
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   const std::string text = ReadFile(out);
   EXPECT_EQ(Count(text, "\n"), 2 * 5 * kDecisions);
@@ -293,7 +294,7 @@ TEST_F(ReportTest, NamesAreEscapedEverywhere) {
     e.constants_json = "{}";
     std::vector<ConditionRecord> conds;
     for (const char* k : {"fixed", "balanced", "motion", "stability", "energy"})
-      conds.push_back({k, "anchor", "none", "constant", {1.0 / 3, 1.0 / 3, 1.0 / 3}, "{}"});
+      conds.push_back(testing::Condition(k));
     const ExperimentIds ids =
         store->InsertExperiment(e, {}, conds, {{"a\"<b>", "perlin", 1, 1.0, 0.0, ContextJson("ab", 1)}}, {});
     for (const auto& [k, id] : ids.condition_id) {

@@ -1,5 +1,5 @@
 // Reading query results by column name, with NULL kept honest.
-#include "analysis/rows.h"
+#include "analysis/common/rows.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "analysis/stats.h"
+#include "analysis/common/stats.h"
 
 #include <gtest/gtest.h>
 

@@ -1,12 +1,12 @@
 // Strategy authority over every commanded component of Θ, against closed
 // forms on a database built by hand.
-#include "analysis/strategy.h"
+#include "analysis/strategy/strategy.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "analysis/cells.h"
+#include "analysis/common/cells.h"
 #include "core/common/error.h"
 #include "synthetic_db.h"
 

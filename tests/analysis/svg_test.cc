@@ -1,5 +1,5 @@
 // The report's own SVG writer: escaping, numbers, ticks, label markup.
-#include "analysis/svg.h"
+#include "analysis/common/svg.h"
 
 #include <gtest/gtest.h>
 

@@ -16,9 +16,9 @@
 #include <utility>
 #include <vector>
 
-#include "analysis/rows.h"
+#include "analysis/common/rows.h"
 #include "analysis/sql_sources.h"
-#include "analysis/table1.h"
+#include "analysis/table1/table1.h"
 #include "core/store/result_store.h"
 
 namespace tracer::analysis::testing {
@@ -30,6 +30,19 @@ inline const std::vector<std::string> kTable1Conditions = {"fixed", "balanced", 
 inline ContextRecord FlatContext(const std::string& name, const std::string& members = "") {
   return {name, "flat", 0, 1.0, 0.0,
           R"({"name":")" + name + R"(","terrain":{"type":"flat"})" + (members.empty() ? "" : "," + members) + "}"};
+}
+
+/// A condition of the anchor/constant kind; named like a Table I
+/// condition ("fixed", "balanced", "motion", "stability", "energy"), it
+/// carries that role, as the shipped specs' conditions do. Its Strategy's
+/// bounds are the 6-D policy's action space (policy::ActionSpace::Gait).
+inline ConditionRecord Condition(const std::string& name) {
+  ConditionRecord c{name, "anchor", "none", "constant", {1.0 / 3, 1.0 / 3, 1.0 / 3}, "{}", {},
+                    R"({"v_x_mps":[0,0.5],"omega_z_radps":[-0.5,0.5],"body_height_m":[0.22,0.32],)"
+                    R"("swing_height_m":[0.04,0.16],"gait_period_s":[0.35,0.65],"duty_factor":[0.55,0.75]})"};
+  if (name == "fixed" || name == "balanced") c.role = name;
+  if (name == "motion" || name == "stability" || name == "energy") c.role = "anchor:" + name;
+  return c;
 }
 
 /// Inserts an experiment named `name` whose spec hash is `hash_char`
@@ -48,9 +61,8 @@ inline ExperimentIds AddExperiment(ResultStore& store, const std::string& name, 
   e.tracer_version = "test";
   e.git_commit = "test";
   std::vector<ConditionRecord> conds;
-  for (const std::string& k : conditions)
-    conds.push_back({k, "anchor", "none", "constant", {1.0 / 3, 1.0 / 3, 1.0 / 3}, "{}"});
-  return store.InsertExperiment(e, {}, conds, contexts, {{"timing", "dt_decision_s", "0.2", "s"}});
+  for (const std::string& k : conditions) conds.push_back(Condition(k));
+  return store.InsertExperiment(e, {}, conds, contexts, {{"timing", "dt_decision_s", "0.2", "s", {}}});
 }
 
 /// One episode, every stored value chosen.
@@ -137,7 +149,7 @@ inline std::pair<int, std::string> Shell(const std::string& command, const std::
   return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, ReadText(log)};
 }
 
-/// analysis/sql/table1_counts.sql gives the very counts ComputeTable1 does:
+/// analysis/table1/sql/table1_counts.sql gives the very counts ComputeTable1 does:
 /// the reward side, the physical side and the excluded contexts.
 inline void ExpectSqlCountsEqualTable1(ResultStore& store, const ExperimentSelector& selector) {
   const Table1 t = ComputeTable1(store, selector);

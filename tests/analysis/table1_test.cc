@@ -1,18 +1,22 @@
 // Table I from a small database built by hand, with known answers, and the
-// plain-SQL counts in analysis/sql/table1_counts.sql agreeing with the report.
-#include "analysis/table1.h"
+// plain-SQL counts in analysis/table1/sql/table1_counts.sql agreeing with the report.
+#include "analysis/table1/table1.h"
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 
-#include "analysis/pca.h"
+#include "analysis/pca/pca.h"
 #include "analysis/sql_sources.h"
 #include "core/store/result_store.h"
+
+#include <nlohmann/json.hpp>
 #include "synthetic_db.h"
 
 namespace tracer::analysis {
@@ -41,10 +45,10 @@ class Table1Test : public ::testing::Test {
     e.constants_json = "{}";
     std::vector<ConditionRecord> conds;
     for (const char* k : {"fixed", "balanced", "motion", "stability", "energy"})
-      conds.push_back({k, "anchor", "none", "constant", {1.0 / 3, 1.0 / 3, 1.0 / 3}, "{}"});
+      conds.push_back(testing::Condition(k));
     std::vector<ContextRecord> ctxs;
     for (int i = 0; i < 3; ++i) ctxs.push_back({"c" + std::to_string(i), "perlin", i, 1.0, 0.0, "{}"});
-    const ExperimentIds ids = store->InsertExperiment(e, {}, conds, ctxs, {{"timing", "dt_decision_s", "0.2", "s"}});
+    const ExperimentIds ids = store->InsertExperiment(e, {}, conds, ctxs, {{"timing", "dt_decision_s", "0.2", "s", {}}});
     // Per context: balanced is the reference; motion is better in C̄_M in all
     // three contexts, faster by 0.5 s in c0, by 0.1 s (a tie) in c1, slower in
     // c2; stability better in C̄_S in c0 only; energy better in C̄_E in c0, c1.
@@ -129,7 +133,7 @@ TEST_F(Table1Test, SqlFilesRunInTheSqlite3Shell) {
   if (std::system("command -v sqlite3 >/dev/null 2>&1") != 0) GTEST_SKIP() << "sqlite3 shell not installed";
   const fs::path out = dir_ / "counts.txt";
   const std::string cmd = "sqlite3 -readonly " + db_.string() + " \".param set :experiment_id 1\" \".read " +
-                          std::string(TRACER_SOURCE_DIR) + "/analysis/sql/table1_counts.sql\" > " + out.string();
+                          std::string(TRACER_SOURCE_DIR) + "/analysis/table1/sql/table1_counts.sql\" > " + out.string();
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   std::ifstream in(out);
   std::stringstream ss;
@@ -153,6 +157,46 @@ TEST_F(Table1Test, PcaDirectionsFollowTheConstructedActions) {
   const ActionBounds b;
   const Eigen::Vector3d dm = (NormalizeAction({0.38, 0, 0.30}, b) - NormalizeAction({0.30, 0, 0.28}, b));
   EXPECT_NEAR((p.directions.at("motion") - dm).norm(), 0.0, 1e-12);
+}
+
+// Reports find conditions by role: the Table I study run with every
+// condition renamed gives the same Table I numbers (two of its contexts).
+TEST(Table1RolesTest, RenamingEveryConditionOfTheStudyGivesTheSameTableI) {
+  const fs::path dir = fs::temp_directory_path() / ("tracer_roles_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string tracer = std::string(TRACER_BINARY_DIR) + "/bin/tracer";
+  const std::string spec = std::string(TRACER_SOURCE_DIR) + "/experiments/table1.json";
+  std::string renamed;
+  for (int i = 0; i < 5; ++i) renamed += " --set conditions." + std::to_string(i) + ".name=cond_" + std::to_string(i);
+  nlohmann::json tables[2];
+  for (int k = 0; k < 2; ++k) {
+    const fs::path db = dir / (std::to_string(k) + ".sqlite"), out = dir / (std::to_string(k) + ".json");
+    const std::string run = tracer + " run " + spec + " --contexts heldout_1,heldout_2 -q --db " + db.string() +
+                            (k == 1 ? renamed : "") + " && " + tracer + " report table1 --format json --db " +
+                            db.string() + " > " + out.string();
+    ASSERT_EQ(std::system(run.c_str()), 0) << run;
+    std::ifstream in(out);
+    tables[k] = nlohmann::json::parse(in);
+  }
+  // Everything but the condition names the numbers are reported under.
+  std::function<nlohmann::json(const nlohmann::json&)> numbers = [&](const nlohmann::json& j) {
+    if (j.is_array()) {
+      nlohmann::json out = nlohmann::json::array();
+      for (const auto& x : j) out.push_back(numbers(x));
+      return out;
+    }
+    if (!j.is_object()) return j;
+    nlohmann::json out = nlohmann::json::object();
+    for (const auto& [key, value] : j.items())
+      if (key != "candidate" && key != "reference" && key != "condition") out[key] = numbers(value);
+    return out;
+  };
+  ASSERT_EQ(tables[0]["rows"].size(), 3u);
+  EXPECT_EQ(numbers(tables[0]["rows"]), numbers(tables[1]["rows"]));
+  EXPECT_EQ(numbers(tables[0]["balanced_vs_fixed"]), numbers(tables[1]["balanced_vs_fixed"]));
+  EXPECT_EQ(tables[1]["rows"][0]["physical"][0]["candidate"], "cond_2");  // the anchor:motion condition, by its name
+  fs::remove_all(dir);
 }
 
 }  // namespace

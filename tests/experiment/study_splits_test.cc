@@ -11,7 +11,7 @@
 #include <set>
 #include <utility>
 
-#include "analysis/context_spec.h"
+#include "analysis/common/context_spec.h"
 #include "core/experiment/spec.h"
 #include "core/plugin/registry.h"
 

@@ -9,7 +9,7 @@
 
 #include <filesystem>
 
-#include "analysis/interaction.h"
+#include "analysis/interaction/interaction.h"
 #include "core/experiment/runner.h"
 #include "core/interaction/dataset.h"
 #include "core/interaction/fit.h"

@@ -85,7 +85,10 @@ TEST_F(RegistryTest, RejectsPluginOfAnotherLayerThanRequested) {
 
 TEST_F(RegistryTest, RejectsOldInterfaceVersion) {
   const std::string msg = LoadError(registry_, "old_interface");
-  EXPECT_NE(msg.find("'interface_version': expected 1 for the strategy interface, found 0"), std::string::npos)
+  const std::uint32_t now = InterfaceVersion(LayerKind::kStrategy);
+  EXPECT_NE(msg.find("'interface_version': expected " + std::to_string(now) + " for the strategy interface, found " +
+                     std::to_string(now - 1)),
+            std::string::npos)
       << msg;
 }
 

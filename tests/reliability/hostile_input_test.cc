@@ -101,8 +101,9 @@ class HostileInputTest : public ::testing::Test {
                                       {{"name", "b"}, {"terrain", {{"type", "flat"}}}, {"friction", 0.8}}})},
             {"condition_defaults", {{"interaction", {{"plugin", "none"}}}, {"strategy", {{"plugin", "constant"}}}}},
             {"conditions",
-             json::array({{{"name", "balanced"}, {"objective", {{"plugin", "anchor"}, {"params", {{"beta", beta_bal}}}}}},
-                          {{"name", "motion"},
+             json::array({{{"name", "balanced"}, {"role", "balanced"},
+                           {"objective", {{"plugin", "anchor"}, {"params", {{"beta", beta_bal}}}}}},
+                          {{"name", "motion"}, {"role", "anchor:motion"},
                            {"objective", {{"plugin", "anchor"}, {"params", {{"beta", {0.7, 0.15, 0.15}}}}}}}})}};
   }
 

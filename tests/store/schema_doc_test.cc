@@ -77,6 +77,11 @@ std::map<std::string, Columns> Documented(const std::string& text, int* version)
   const std::regex view(R"(`(v_\w+)\(([^)]*)\)`)");
   for (auto it = std::sregex_iterator(view_text.begin(), view_text.end(), view); it != std::sregex_iterator(); ++it)
     for (const std::string& c : SplitNames((*it)[2])) doc[(*it)[1]].insert(c);
+  // A view named without a column list (`v_condition`) is its table as it is.
+  const std::regex table_view(R"(`v_(\w+)`)");
+  for (auto it = std::sregex_iterator(view_text.begin(), view_text.end(), table_view); it != std::sregex_iterator();
+       ++it)
+    if (doc.count((*it)[1])) doc["v_" + (*it)[1].str()] = doc[(*it)[1]];
   return doc;
 }
 

@@ -58,6 +58,13 @@ class ConstantStrategy final : public StrategyLayer {
     }
   }
 
+  std::vector<ThetaBound> DoThetaBounds() const override {
+    std::vector<ThetaBound> out;
+    for (const ThetaComponent& c : kThetaComponents)
+      if (const std::optional<double>& v = theta_[ThetaIndex(c.name)]) out.push_back({std::string(c.name), *v, *v});
+    return out;
+  }
+
   StrategyAction DoAct(const Observation&, const Task&, const Conditioning&, const InteractionLatent&) override {
     StrategyAction a;
     for (const ThetaComponent& c : kThetaComponents) c.set(a, theta_[ThetaIndex(c.name)]);

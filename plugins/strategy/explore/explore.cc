@@ -63,6 +63,10 @@ class ExploreStrategy final : public StrategyLayer {
     decisions_ = 0;
   }
 
+  std::vector<ThetaBound> DoThetaBounds() const override {
+    return {{"v_x_mps", v_min_, v_max_}, {"omega_z_radps", -omega_limit_, omega_limit_}, {"body_height_m", h_min_, h_max_}};
+  }
+
   StrategyAction DoAct(const Observation& o, const Task&, const Conditioning&, const InteractionLatent&) override {
     if (decisions_++ % hold_ == 0) {
       v_ = v_min_ + (v_max_ - v_min_) * rng_.Uniform01();

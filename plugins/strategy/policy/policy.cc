@@ -42,6 +42,12 @@ class PolicyStrategy final : public StrategyLayer, public learning::TrainableStr
     network_ = std::make_unique<policy::PolicyNetwork>(policy::PolicyNetwork::FromFile(config.ResolveFile(file_)));
     stats_ = learning::RunningStats(network_->num_inputs());
   }
+  std::vector<ThetaBound> DoThetaBounds() const override {
+    std::vector<ThetaBound> out;
+    if (network_)
+      for (const policy::ActionComponent& c : network_->action_space().components) out.push_back({c.name, c.lower, c.upper});
+    return out;
+  }
   std::string DoInteractionProblem(const InteractionLatent& z) const override {
     return network_ ? policy::InteractionMismatch(network_->interaction(), z) : std::string();
   }

@@ -1,0 +1,78 @@
+#pragma once
+// Paired comparisons of two conditions over an experiment's contexts, with
+// the exact sign test: the one piece of code behind Table I, Balanced vs
+// Fixed, and `tracer report compare` for any condition sets.
+//
+// A reward-side quantity (C̄_i) compares every context where both conditions
+// have completed episodes, whatever their outcome. A physical quantity
+// (completion time, RMS attitude, slip, energy) compares only contexts where
+// every stored episode of both conditions reached the goal: a context where
+// either side has a fall, timeout or failed episode is excluded and counted,
+// so a fall never counts as a shorter completion time.
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "analysis/common/cells.h"
+
+namespace tracer::analysis {
+
+/// A paired comparison over contexts: how often `candidate` is lower than
+/// `reference`, ties dropped, with the exact two-sided sign test.
+struct Comparison {
+  std::string candidate, reference, quantity;
+  double tie_band = 0.0;  ///< |difference| below this is a tie (0: only exact equality)
+  int better = 0, worse = 0, ties = 0, n_contexts = 0;  ///< n_contexts: compared
+  double p_value = 1.0;   ///< over the better + worse non-tied contexts
+  std::vector<std::string> better_contexts;
+  /// Physical quantities: contexts left out because a side has an episode
+  /// that did not reach the goal, and how many contexts have a fall, a
+  /// timeout or a failed episode on either side (a context may have several).
+  int excluded = 0, excluded_fall = 0, excluded_timeout = 0, excluded_failed = 0;
+  std::vector<std::string> excluded_contexts;
+};
+
+/// Compares `quantity` (a Quantities() name) of two conditions over the
+/// study's contexts; the tie band is one decision step for completion time, 0
+/// otherwise. Throws InputError for an unknown quantity.
+Comparison Compare(const Study& study, const std::string& candidate, const std::string& reference,
+                   const std::string& quantity);
+
+/// "better/n_contexts" of a comparison.
+std::string Fraction(const Comparison& c);
+
+/// Every field of a comparison as JSON (the table1.json and compare JSON rows).
+nlohmann::json ComparisonJson(const Comparison& c);
+
+/// "excluded: 3 contexts (fall 1, timeout 0, failed 2)", or "" when none was.
+std::string ExclusionNote(const Comparison& c);
+
+/// The quantities `tracer report compare` compares when none are named.
+inline const std::vector<std::string> kDefaultCompareQuantities = {
+    "cbar_m", "cbar_s", "cbar_e", "completion_time_s", "attitude_rms_rad", "slip_m", "energy_J"};
+
+/// Every candidate against one reference on every quantity.
+struct CompareRequest {
+  std::vector<std::string> candidates;
+  std::string reference;
+  std::vector<std::string> quantities;  ///< empty: kDefaultCompareQuantities
+};
+struct CompareReport {
+  ExperimentSummary experiment;
+  std::vector<std::string> contexts;
+  double dt_decision_s = 0.2;
+  std::vector<Comparison> rows;  ///< candidate-major, in the request's order
+};
+
+/// Throws InputError naming the experiment's conditions when a candidate or
+/// the reference is not one of them (or a candidate is the reference), and
+/// for an unknown quantity.
+CompareReport ComputeComparisons(const Study& study, const CompareRequest& request);
+
+std::string RenderCompareMarkdown(const CompareReport& r);
+std::string RenderCompareCsv(const CompareReport& r);
+std::string RenderCompareJson(const CompareReport& r);
+
+}  // namespace tracer::analysis

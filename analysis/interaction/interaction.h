@@ -1,0 +1,70 @@
+#pragma once
+// `tracer report interaction`: how well an Interaction layer predicts the
+// robot's response (docs/interaction.md). From the stored signals:
+//  - the mean normalised prediction error per condition and per context,
+//    and for two conditions the count of contexts where the first is lower
+//    (exact sign test);
+//  - around patch boundaries (a strip's x_from_m or x_to_m crossed by the
+//    base), the mean error against the time since the crossing, per
+//    condition: the spike and its decay;
+//  - a linear probe from z to the hidden ground and load (friction under
+//    the base, compliance 1/k, payload): R² with leave-one-context-out
+//    ridge fits, so each context's z is judged by a probe that never saw it.
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "analysis/common/palette.h"
+#include "analysis/common/cells.h"
+#include "analysis/common/experiment.h"
+
+namespace tracer {
+class ResultStore;
+}
+
+namespace tracer::analysis {
+
+struct InteractionContextRow {
+  std::string context;
+  std::map<std::string, double> mean_error;  ///< by condition
+};
+
+struct BoundaryCurve {
+  std::string condition;
+  std::vector<double> t_s;         ///< bin centres, time since the crossing
+  std::vector<double> mean_error;  ///< NaN where a bin is empty
+  std::vector<int> n;
+};
+
+struct ProbeResult {
+  std::string property, unit;
+  double r2 = 0.0;
+  std::size_t rows = 0;
+  int contexts_varying = 0;  ///< contexts where the property differs from the most common value
+};
+
+struct InteractionReport {
+  ExperimentSummary experiment;
+  std::vector<std::string> conditions;  ///< that predict, in spec order
+  ConditionPalette palette;             ///< how each condition is drawn
+  std::map<std::string, double> mean_error;
+  std::vector<InteractionContextRow> contexts;
+  // First condition against the second (when there are two or more).
+  int lower = 0, higher = 0, ties = 0;
+  double sign_p = 1.0;
+  int boundaries = 0;  ///< patch boundaries crossed, summed over episodes of the first condition
+  std::vector<BoundaryCurve> boundary;
+  std::string probe_condition;  ///< the condition whose z is probed (the first with a non-empty z)
+  std::vector<ProbeResult> probes;
+};
+
+/// The study gives the contexts (their stored specs) and Δt_HL; the store
+/// the decisions' signals.
+InteractionReport ComputeInteraction(ResultStore& store, const Study& study);
+std::string RenderInteractionMarkdown(const InteractionReport& r);
+std::string RenderInteractionJson(const InteractionReport& r);
+/// The boundary figure (SVG): mean error against time since a crossing.
+std::string RenderBoundaryFigure(const InteractionReport& r);
+
+}  // namespace tracer::analysis
