@@ -8,7 +8,7 @@
 #   tracer_calibration -> tracer_model    (regret model of the Objective; its fitting -> tracer_store)
 #   tracer_experiment -> all of the above (specs, episode loop, runner)
 #   tracer (CLI)  -> tracer_experiment, tracer_analysis
-foreach(dir common records model plugin sim store trial interaction calibration experiment learning submit)
+foreach(dir common records model plugin sim store trial fit interaction calibration experiment learning submit)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

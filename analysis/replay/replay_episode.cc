@@ -10,7 +10,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "analysis/common/rows.h"
 #include "analysis/replay/replay_page.h"
+#include "analysis/sql_sources.h"
 #include "core/common/error.h"
 #include "core/common/json_file.h"
 #include "core/common/sha256.h"
@@ -154,18 +156,25 @@ struct StoredEpisode {
 };
 
 StoredEpisode LoadStored(ResultStore& store, const std::string& db, std::int64_t episode_id) {
-  const QueryResult q = store.Query(
-      "SELECT e.experiment_id, e.experiment, e.condition, e.context, e.outcome, e.repeat_index, e.seed, "
-      "x.spec_file, x.spec_hash, coalesce(x.identity_hash, ''), x.overrides_json, coalesce(x.spec_path, ''), "
-      "e.status, coalesce(e.failure_reason, '') "
-      "FROM v_episode e JOIN experiment x ON x.experiment_id = e.experiment_id WHERE e.episode_id = :id",
-      {{":id", episode_id}});
-  if (q.rows.empty()) throw InputError(fmt::format("{}: no episode {} (tracer db info lists the experiments)", db, episode_id));
-  const auto& r = q.rows.front();
-  StoredEpisode s{SqlInt(r[0]), SqlText(r[1]), SqlText(r[2]), SqlText(r[3]), SqlText(r[4]), SqlText(r[7]),
-                  SqlText(r[8]), SqlText(r[9]), {}, static_cast<int>(SqlInt(r[5])), SqlInt(r[6]),
-                  SqlText(r[11]), SqlText(r[12]), SqlText(r[13])};
-  for (const auto& o : nlohmann::json::parse(SqlText(r[10]))) s.overrides.push_back(o.get<std::string>());
+  const QueryRows q = RunQuery(store, sql::k_replay_episode_sql, {{":episode_id", episode_id}});
+  if (q.size() == 0)
+    throw InputError(fmt::format("{}: no episode {} (tracer db info lists the experiments)", db, episode_id));
+  const QueryRows::Row r = q[0];
+  StoredEpisode s;
+  s.experiment_id = r.Int("experiment_id");
+  s.experiment = r.Text("experiment");
+  s.condition = r.Text("condition");
+  s.context = r.Text("context");
+  s.outcome = r.Text("outcome");
+  s.spec_file = r.Text("spec_file");
+  s.spec_hash = r.Text("spec_hash");
+  s.identity_hash = r.Text("identity_hash");
+  s.repeat = static_cast<int>(r.Int("repeat_index"));
+  s.seed = r.Int("seed");
+  s.spec_path = r.Text("spec_path");
+  s.status = r.Text("status");
+  s.failure_reason = r.Text("failure_reason");
+  for (const auto& o : nlohmann::json::parse(r.Text("overrides_json"))) s.overrides.push_back(o.get<std::string>());
   return s;
 }
 
@@ -184,11 +193,10 @@ std::filesystem::path SpecOf(const StoredEpisode& e, const ReplayOptions& o) {
 // today. Missing or changed ones are left to the search path (the decision
 // check then decides whether the episode is the same).
 void LoadRunPlugins(ResultStore& store, std::int64_t experiment_id, PluginRegistry& registry) {
-  for (const auto& row :
-       store.Query("SELECT path, sha256 FROM plugin WHERE experiment_id = :x", {{":x", experiment_id}}).rows) {
-    const std::filesystem::path path = SqlText(row[0]);
+  for (const QueryRows::Row row : RunQuery(store, sql::k_replay_plugins_sql, {{":experiment_id", experiment_id}})) {
+    const std::filesystem::path path = row.Text("path");
     std::error_code ec;
-    if (!std::filesystem::is_regular_file(path, ec) || Sha256FileHex(path) != SqlText(row[1])) continue;
+    if (!std::filesystem::is_regular_file(path, ec) || Sha256FileHex(path) != row.Text("sha256")) continue;
     try {
       registry.LoadFile(path);
     } catch (const PluginError&) {
@@ -204,14 +212,13 @@ void CheckSameInputs(ResultStore& store, const std::string& db, const StoredEpis
     throw InputError(fmt::format("{}: the spec {} is not the one episode's experiment ran (spec hash {}, stored {}); "
                                  "give the run's spec with --spec",
                                  db, spec.file, spec.hash, e.spec_hash));
-  for (const auto& row :
-       store.Query("SELECT pointer, sha256 FROM input_file WHERE experiment_id = :x", {{":x", e.experiment_id}}).rows) {
+  for (const QueryRows::Row row : RunQuery(store, sql::k_replay_inputs_sql, {{":experiment_id", e.experiment_id}})) {
+    const std::string pointer = row.Text("pointer"), stored = row.Text("sha256");
     const auto it = std::find_if(spec.input_files.begin(), spec.input_files.end(),
-                                 [&](const InputFile& f) { return f.pointer == SqlText(row[0]); });
-    if (it == spec.input_files.end() || it->sha256 != SqlText(row[1]))
+                                 [&](const InputFile& f) { return f.pointer == pointer; });
+    if (it == spec.input_files.end() || it->sha256 != stored)
       throw InputError(fmt::format("{}: the input file at {} changed since the run (stored SHA-256 {}, now {})", db,
-                                   SqlText(row[0]), SqlText(row[1]),
-                                   it == spec.input_files.end() ? std::string("absent") : it->sha256));
+                                   pointer, stored, it == spec.input_files.end() ? std::string("absent") : it->sha256));
   }
 }
 
@@ -297,17 +304,12 @@ EpisodeReplay ReplayWith(const ReplaySource& source, ResultStore& store, const s
   for (const ThetaComponent& c : kThetaComponents)
     series.emplace_back(std::string(c.name), c.unit == "1" ? std::string() : std::string(c.unit));
   for (const char* name : {"c_m", "c_s", "c_e", "response_error"}) series.emplace_back(name, "");
-  std::string columns;
-  for (const auto& [name, unit] : series) columns += ", " + name;
-  const QueryResult rows = store.Query(
-      "SELECT t_s" + columns + ", base_x_m, base_y_m FROM v_decision WHERE episode_id = :id ORDER BY step",
-      {{":id", episode_id}});
-  const std::size_t base_x = series.size() + 1, base_y = series.size() + 2;
+  const QueryRows rows = RunQuery(store, sql::k_replay_decisions_sql, {{":episode_id", episode_id}});
   for (const auto& [name, unit] : series) d.decisions.series.push_back({name, unit, {}});
-  for (const auto& r : rows.rows) {
-    d.decisions.t_s.push_back(SqlReal(r[0]));
+  for (const QueryRows::Row r : rows) {
+    d.decisions.t_s.push_back(r.Double("t_s"));
     for (std::size_t k = 0; k < series.size(); ++k) {
-      const double v = SqlReal(r[k + 1]);
+      const double v = r.Double(series[k].first);
       d.decisions.series[k].values.push_back(std::isfinite(v) ? std::optional<double>(v) : std::nullopt);
     }
   }
@@ -317,19 +319,18 @@ EpisodeReplay ReplayWith(const ReplaySource& source, ResultStore& store, const s
   });
 
   ReplayCheck& c = out.check;
-  if (again.decisions.size() != rows.rows.size())
+  if (again.decisions.size() != rows.size())
     throw InputError(fmt::format("{}: re-simulating episode {} gave {} decisions, the database holds {}: the replay "
                                  "would show another episode",
-                                 db_label, episode_id, again.decisions.size(), rows.rows.size()));
-  for (std::size_t i = 0; i < rows.rows.size(); ++i) {
-    const auto& r = rows.rows[i];
+                                 db_label, episode_id, again.decisions.size(), rows.size()));
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const QueryRows::Row r = rows[i];
     const StrategyAction& th = again.decisions[i].theta;
     double dtheta = 0.0;  // over every component the decision carries
-    for (std::size_t k = 0; k < kThetaComponents.size(); ++k)
-      if (const std::optional<double> v = kThetaComponents[k].get(th))
-        dtheta = std::max(dtheta, std::abs(*v - SqlReal(r[k + 1])));
-    const double dbase = std::hypot(again.decisions[i].base_x_m - SqlReal(r[base_x]),
-                                    again.decisions[i].base_y_m - SqlReal(r[base_y]));
+    for (const ThetaComponent& t : kThetaComponents)
+      if (const std::optional<double> v = t.get(th)) dtheta = std::max(dtheta, std::abs(*v - r.Double(t.name)));
+    const double dbase = std::hypot(again.decisions[i].base_x_m - r.Double("base_x_m"),
+                                    again.decisions[i].base_y_m - r.Double("base_y_m"));
     c.max_theta_difference = std::max(c.max_theta_difference, dtheta);
     c.max_base_difference_m = std::max(c.max_base_difference_m, dbase);
     if (dtheta > kDecisionTolerance || dbase > kDecisionTolerance)
@@ -355,16 +356,9 @@ std::vector<ReplayLink> WriteReportReplays(ResultStore& store, const std::string
                                            const ReplayOptions& options, PluginRegistry& registry,
                                            std::string* why_not) {
   std::vector<ReplayLink> links;
-  const QueryResult q = store.Query(
-      "SELECT e.condition, e.context, e.outcome, min(e.episode_id) FROM v_episode e "
-      "JOIN context c ON c.experiment_id = e.experiment_id AND c.name = e.context "
-      "JOIN condition k ON k.experiment_id = e.experiment_id AND k.name = e.condition "
-      "WHERE e.experiment_id = :x AND c.context_id = (SELECT min(context_id) FROM context WHERE experiment_id = :x) "
-      "GROUP BY e.condition ORDER BY min(k.condition_id)",
-      {{":x", experiment_id}});
   std::optional<ReplaySource> source;
-  for (const auto& r : q.rows) {
-    ReplayLink l{SqlText(r[0]), SqlText(r[1]), SqlText(r[2]), SqlInt(r[3]), {}, {}};
+  for (const QueryRows::Row r : RunQuery(store, sql::k_replay_links_sql, {{":experiment_id", experiment_id}})) {
+    ReplayLink l{r.Text("condition"), r.Text("context"), r.Text("outcome"), r.Int("episode_id"), {}, {}};
     l.page = std::filesystem::path("replay") / (l.condition + "_" + l.context) / "index.html";
     const StoredEpisode e = LoadStored(store, db_label, l.episode_id);
     if (!source) {

@@ -10,4 +10,4 @@ target_link_libraries(tracer_calibration PUBLIC tracer_core tracer_model Eigen3:
 # databases, so it sits above the store; kept apart so the plugin links no
 # SQLite.
 add_library(tracer_calibration_fit STATIC fit.cc)
-target_link_libraries(tracer_calibration_fit PUBLIC tracer_calibration tracer_store PRIVATE fmt::fmt)
+target_link_libraries(tracer_calibration_fit PUBLIC tracer_calibration tracer_store tracer_fit_spec PRIVATE fmt::fmt)

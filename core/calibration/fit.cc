@@ -175,11 +175,11 @@ CalibrationTable LoadCalibrationTable(const std::filesystem::path& db) {
 
 ObjectiveFitSpec LoadObjectiveFitSpec(const std::filesystem::path& path) {
   const std::string file = path.string();
-  const json_io::FitSpecHeader h =
-      json_io::ReadFitSpecHeader(path, "an objective fit spec", {"preferences", "candidates"}, kRegretModelFormat);
+  const FitSpecHeader h =
+      ReadFitSpecHeader(path, "an objective fit spec", {"preferences", "candidates"}, kRegretModelFormat);
   const json& j = h.json;
   ObjectiveFitSpec s;
-  static_cast<json_io::FitSpecPaths&>(s) = h.paths;
+  static_cast<FitSpecPaths&>(s) = h.paths;
 
   const json prefs = j.value("preferences", json());
   if (!prefs.is_array() || prefs.empty()) Bad(file, "/preferences", "a non-empty array of [η_M, η_S, η_E]", prefs);

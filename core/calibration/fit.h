@@ -13,6 +13,7 @@
 
 #include "core/calibration/regret_model.h"
 #include "core/common/json_file.h"
+#include "core/fit/fit_spec.h"
 
 namespace tracer::calibration {
 
@@ -30,7 +31,7 @@ CalibrationTable LoadCalibrationTable(const std::filesystem::path& db);
 ///    "preferences": [[η_M, η_S, η_E], ...]   the η the choice is scored on
 ///    "candidates": {"model_class": [...], "ridge_lambda": [...], "neighbours": [...]}}
 /// Paths are relative to the spec's folder.
-struct ObjectiveFitSpec : json_io::FitSpecPaths {
+struct ObjectiveFitSpec : FitSpecPaths {
   std::vector<std::array<double, 3>> preferences;
   std::vector<RegretModelChoice> candidates;
 };

@@ -9,6 +9,7 @@ add_library(tracer_core SHARED
   json_file.cc
   input_file.cc
   output_file.cc
+  range_checker.cc
   search_path.cc
   ../layers/layer.cc
   ../layers/messages.cc

@@ -291,6 +291,7 @@ RunSummary RunSweep(const ExperimentSpec& spec, PluginRegistry& registry, const 
   const TrialSetting setting{&robot, spec.task, spec.timing, spec.metrics, spec.dir, options.episode_budget_s};
   if (!options.db.parent_path().empty()) fs::create_directories(options.db.parent_path());
   auto store = ResultStore::Open(options.db, ResultStore::Access::kReadWrite);
+  store->ObserveCommits(options.commit_observer);
   std::optional<ExperimentIds> ids = store->FindExperiment(spec.hash);
   std::map<ResultStore::EpisodeKey, EpisodeStatus> stored;
   if (ids) {

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/experiment/spec.h"
+#include "core/store/result_store.h"
 
 namespace tracer {
 
@@ -55,6 +56,8 @@ struct RunOptions {
   int task_index = 0;
   int task_count = 1;
   std::function<void(const RunProgress&)> on_progress;  ///< called by the writer
+  /// Around every episode's commit (ResultStore::ObserveCommits); unset: nothing.
+  ResultStore::CommitObserver commit_observer;
 };
 
 struct RunSummary {

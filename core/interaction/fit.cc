@@ -158,11 +158,11 @@ ResponseErrors EvaluateResponseModel(const ResponseModel& model, const ResponseD
 
 InteractionFitSpec LoadInteractionFitSpec(const std::filesystem::path& path) {
   const std::string file = path.string();
-  const json_io::FitSpecHeader h =
-      json_io::ReadFitSpecHeader(path, "an interaction fit spec", {"seed", "candidates"}, kResponseModelFormat);
+  const FitSpecHeader h =
+      ReadFitSpecHeader(path, "an interaction fit spec", {"seed", "candidates"}, kResponseModelFormat);
   const json& j = h.json;
   InteractionFitSpec s;
-  static_cast<json_io::FitSpecPaths&>(s) = h.paths;
+  static_cast<FitSpecPaths&>(s) = h.paths;
   if (j.contains("seed")) s.seed = json_io::Integer(j["seed"], file, "/seed", INT64_MIN, INT64_MAX);
   const json c = j.value("candidates", json::object());
   if (!c.is_object()) Bad(file, "/candidates", "an object", c);

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/common/json_file.h"
+#include "core/fit/fit_spec.h"
 #include "core/interaction/dataset.h"
 #include "core/interaction/response_model.h"
 
@@ -36,7 +37,7 @@ ResponseErrors EvaluateResponseModel(const ResponseModel& model, const ResponseD
 ///   {"name", "train_db", "validation_db", "output", "seed",
 ///    "candidates": {"model_class": [...], "history_intervals": [...], "ridge_lambda": [...]}}
 /// Paths are relative to the spec's folder.
-struct InteractionFitSpec : json_io::FitSpecPaths {
+struct InteractionFitSpec : FitSpecPaths {
   std::int64_t seed = 1;
   std::vector<ResponseModelChoice> candidates;
 };

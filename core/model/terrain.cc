@@ -8,6 +8,7 @@
 
 #include "core/common/error.h"
 #include "core/common/param_list.h"
+#include "core/common/range_checker.h"
 #include "core/model/perlin_noise.h"
 #include "core/model/portable_random.h"
 
@@ -30,91 +31,6 @@ constexpr std::uint64_t kBlockStream = 0xb10c5ULL;
 constexpr const char* kTypes[] = {"flat", "perlin", "slope", "stairs", "blocks"};
 
 std::string Quoted(const std::string& s) { return "\"" + s + "\""; }
-
-/// Collects issues with pointers under one base.
-class IssueSink {
- public:
-  IssueSink(const std::string& file, const std::string& base, std::vector<ValidationIssue>* issues)
-      : file_(file), base_(base), issues_(issues) {}
-  void Add(const std::string& relative_pointer, std::string expected, std::string found, std::string hint = {}) {
-    issues_->push_back(
-        ValidationIssue{file_, base_ + relative_pointer, std::move(expected), std::move(found), std::move(hint)});
-  }
-
- private:
-  const std::string& file_;
-  const std::string& base_;
-  std::vector<ValidationIssue>* issues_;
-};
-
-/// Checks every visited value against its declared range and choices: the
-/// per-field checks the JSON reader makes, for contexts built in code. Inside
-/// an object array a NaN member counts as "not given" unless it is required.
-class RangeChecker final : public ParamVisitor {
- public:
-  explicit RangeChecker(IssueSink* sink) : sink_(sink) {}
-
-  void Visit(const ParamSpec& s, double& v) override {
-    if (std::isnan(v) && in_array_ > 0 && !s.required) return;
-    if (std::isnan(v) && s.required) return sink_->Add(Pointer(s.name), "required key '" + s.name + "'", "nothing");
-    if (!(v >= s.min && v <= s.max)) sink_->Add(Pointer(s.name), RangeText(s), FormatReal(v));
-  }
-  void Visit(const ParamSpec& s, std::int64_t& v) override {
-    const double d = static_cast<double>(v);
-    if (!(d >= s.min && d <= s.max)) sink_->Add(Pointer(s.name), RangeText(s), std::to_string(v));
-  }
-  void Visit(const ParamSpec&, bool&) override {}
-  void Visit(const ParamSpec& s, std::string& v, const std::vector<std::string>& choices) override {
-    if (choices.empty() || std::find(choices.begin(), choices.end(), v) != choices.end()) return;
-    std::string list;
-    for (const auto& c : choices) list += (list.empty() ? "" : " | ") + Quoted(c);
-    sink_->Add(Pointer(s.name), "one of " + list, Quoted(v));
-  }
-  void Visit(const ParamSpec& s, std::vector<double>& v, std::size_t length) override {
-    if (v.size() != length) sink_->Add(Pointer(s.name), std::to_string(length) + " numbers", std::to_string(v.size()));
-    for (std::size_t i = 0; i < v.size(); ++i)
-      if (!(v[i] >= s.min && v[i] <= s.max)) sink_->Add(Pointer(s.name) + "/" + std::to_string(i), RangeText(s), FormatReal(v[i]));
-  }
-  void VisitSimplex3(const ParamSpec&, std::array<double, 3>&) override {}
-  void Visit(const ParamSpec& s, std::optional<double>& v) override {
-    if (v && !(*v >= s.min && *v <= s.max)) sink_->Add(Pointer(s.name), RangeText(s), FormatReal(*v));
-  }
-  void BeginGroup(const std::string& name, const std::string&) override { prefix_.push_back(name); }
-  void EndGroup() override { prefix_.pop_back(); }
-  void VisitObjectArray(const ParamSpec& s, ParamObjectArray& items) override {
-    const double n = static_cast<double>(items.size());
-    if (!(n >= s.min && n <= s.max)) {
-      std::ostringstream os;
-      os << "at most " << FormatReal(s.max) << " elements";
-      sink_->Add(Pointer(s.name), os.str(), std::to_string(items.size()));
-    }
-    ++in_array_;
-    for (std::size_t i = 0; i < items.size(); ++i) {
-      prefix_.push_back(s.name);
-      prefix_.push_back(std::to_string(i));
-      items.VisitElement(i, *this);
-      prefix_.pop_back();
-      prefix_.pop_back();
-    }
-    --in_array_;
-  }
-
- private:
-  std::string Pointer(const std::string& key) const {
-    std::string p;
-    for (const auto& g : prefix_) p += "/" + g;
-    return p + "/" + key;
-  }
-  static std::string RangeText(const ParamSpec& s) {
-    std::ostringstream os;
-    os << "a value in [" << FormatReal(s.min) << ", " << FormatReal(s.max) << "]";
-    if (!s.unit.empty() && s.unit != "1") os << " " << s.unit;
-    return os.str();
-  }
-  IssueSink* sink_;
-  std::vector<std::string> prefix_;
-  int in_array_ = 0;
-};
 
 /// Perlin field of the perlin family with first-octave amplitude
 /// `amplitude_m` sampled at the grid nodes. `add` = false writes it

@@ -527,28 +527,10 @@ std::int64_t ResultStore::WriteEpisode(const EpisodeRecord& ep, IfStored if_stor
       s.Run();
     }
   }
-  WideCommitWindowForTests();
+  if (commit_observer_.before) commit_observer_.before();
   tx.Commit();
-  if (!commit_marker_.empty()) fs::remove(commit_marker_);
+  if (commit_observer_.after) commit_observer_.after();
   return id;
-}
-
-// Test hook (docs/reliability.md, "Kill and resume"): with
-// TRACER_TEST_COMMIT_DELAY_MS set, an episode's rows wait that long between
-// their inserts and the commit, and the file TRACER_TEST_COMMIT_MARKER (when
-// set) exists exactly while they wait, so a kill test can land kills inside
-// commits and tell that it did. Unset (always, outside tests): nothing.
-void ResultStore::WideCommitWindowForTests() {
-  static const int delay_ms = [] {
-    const char* v = std::getenv("TRACER_TEST_COMMIT_DELAY_MS");
-    return v ? std::atoi(v) : 0;
-  }();
-  if (delay_ms <= 0) return;
-  if (const char* m = std::getenv("TRACER_TEST_COMMIT_MARKER")) {
-    commit_marker_ = m;
-    std::ofstream(commit_marker_) << ::getpid() << "\n";
-  }
-  std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
 }
 
 MeanAction ResultStore::MeanActionOfFinishedEpisodes(std::int64_t experiment_id) {

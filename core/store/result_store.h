@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -182,12 +183,20 @@ class ResultStore {
   /// StoreError on SQL errors.
   QueryResult Query(const std::string& sql, const std::map<std::string, SqlValue>& params = {});
 
+  /// Called around the commit of every episode WriteEpisode writes: `before`
+  /// once its rows are inserted (inside the transaction), `after` once it is
+  /// committed. The kill-and-resume test uses them to land kills inside a
+  /// commit (tests/experiment/kill_resume_runner.cc); unset: nothing.
+  struct CommitObserver {
+    std::function<void()> before, after;
+  };
+  void ObserveCommits(CommitObserver observer) { commit_observer_ = std::move(observer); }
+
  private:
   ResultStore(std::unique_ptr<store::Connection> c, int version);
-  void WideCommitWindowForTests();
   std::unique_ptr<store::Connection> c_;
   int schema_version_;
-  std::filesystem::path commit_marker_;
+  CommitObserver commit_observer_;
 };
 
 /// "2026-12-14T19:53:00Z".

@@ -11,7 +11,12 @@ target_compile_definitions(faults_test PRIVATE FIXTURE_PLUGIN_DIR="${CMAKE_BINAR
 add_dependencies(faults_test fixture_faulty_strategy tracer_plugin_anchor tracer_plugin_none tracer_plugin_joint_pd)
 tracer_add_test(kill_resume_test SOURCES kill_resume_test.cc LIBS tracer_store tracer_model)
 target_compile_definitions(kill_resume_test PRIVATE FIXTURE_PLUGIN_DIR="${CMAKE_BINARY_DIR}/tests/fixture_plugins")
-add_dependencies(kill_resume_test tracer tracer_plugin_anchor tracer_plugin_none tracer_plugin_constant
+# The sweep it kills: `tracer run`'s library calls with a commit window
+# held open (the test hook lives in this executable, not in the store).
+add_executable(kill_resume_runner kill_resume_runner.cc)
+target_link_libraries(kill_resume_runner PRIVATE tracer_experiment)
+set_target_properties(kill_resume_runner PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+add_dependencies(kill_resume_test kill_resume_runner tracer tracer_plugin_anchor tracer_plugin_none tracer_plugin_constant
   tracer_plugin_nmpc fixture_faulty_strategy)
 tracer_add_test(baseline_test SOURCES baseline_test.cc LIBS tracer_experiment)
 add_dependencies(baseline_test tracer tracer_plugin_anchor tracer_plugin_none tracer_plugin_constant tracer_plugin_joint_pd tracer_plugin_policy tracer_plugin_identity)

@@ -25,22 +25,22 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kTracer = std::string(TRACER_BINARY_DIR) + "/bin/tracer";
+// The sweep of `tracer run` with a commit window a kill can aim at.
+const std::string kRunner = std::string(TRACER_BINARY_DIR) + "/tests/kill_resume_runner";
 const std::string kSpec = std::string(TRACER_SOURCE_DIR) + "/tests/fixtures/specs/equality_nmpc.json";
 const std::string kFaulty =
     "conditions.1.strategy.path=\"" + std::string(FIXTURE_PLUGIN_DIR) + "/tracer_faulty_strategy.so\"";
 
-// Runs `tracer run` on the spec (8 episodes) and returns the child's pid.
+// Runs the sweep on the spec (8 episodes, 2 workers; each commit held open
+// 60 ms with `marker` present) and returns the child's pid.
 pid_t StartRun(const fs::path& db, bool resume, const fs::path& marker) {
   const pid_t pid = ::fork();
   if (pid == 0) {
-    ::setenv("TRACER_TEST_COMMIT_DELAY_MS", "60", 1);
-    ::setenv("TRACER_TEST_COMMIT_MARKER", marker.c_str(), 1);
-    std::vector<const char*> argv = {kTracer.c_str(), "run", kSpec.c_str(), "--db", db.c_str(), "-j", "2", "-q",
+    std::vector<const char*> argv = {kRunner.c_str(), kSpec.c_str(), db.c_str(), marker.c_str(), "60",
                                      "--set", "repeats=2", "--set", kFaulty.c_str()};
     if (resume) argv.push_back("--resume");
     argv.push_back(nullptr);
-    ::execv(kTracer.c_str(), const_cast<char* const*>(argv.data()));
+    ::execv(kRunner.c_str(), const_cast<char* const*>(argv.data()));
     ::_exit(127);
   }
   return pid;

@@ -11,7 +11,7 @@
 
 #include "core/model/robot_model.h"
 #include "core/model/terrain.h"
-#include "plugins/execution/nmpc/nmpc_bench.h"
+#include "plugins/execution/nmpc/bench/nmpc_bench.h"
 
 namespace tracer::nmpc::testing {
 

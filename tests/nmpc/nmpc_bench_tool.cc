@@ -1,5 +1,5 @@
 // Runs the nmpc benchmarks the way `tracer bench nmpc|closed-loop` will once
-// the CLI wires them (plugins/execution/nmpc/nmpc_bench.h):
+// the CLI wires them (plugins/execution/nmpc/bench/nmpc_bench.h):
 //   build/tests/nmpc_bench_tool nmpc        [options] [--repeats N]
 //   build/tests/nmpc_bench_tool closed-loop [options] [--seconds S]
 // options: --robot go2|aliengo  --solver ldlt|mumps  --rate HZ
@@ -11,7 +11,7 @@
 #include <cstring>
 #include <string>
 
-#include "plugins/execution/nmpc/nmpc_bench.h"
+#include "plugins/execution/nmpc/bench/nmpc_bench.h"
 
 int main(int argc, char** argv) {
   using namespace tracer;

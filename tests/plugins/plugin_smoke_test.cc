@@ -1,5 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
+#include <nlohmann/json.hpp>
+
 #include <filesystem>
 #include <fstream>
 
@@ -89,6 +93,36 @@ TEST(PluginSmokeTest, EveryBuiltPluginConfiguresResetsAndRunsOneStep) {
       }
     }
   }
+}
+
+// A plugin links the layer interfaces and what its own job needs: the nmpc
+// plugin no simulator. Its simulator-linked benchmarks are the tool
+// `tracer-bench-nmpc`, which `tracer bench` finds next to itself and runs.
+TEST(BenchToolTest, TheNmpcBenchmarksRunThroughTheirToolAndThePluginLinksNoSimulator) {
+  const std::string plugin = std::string(TRACER_PLUGIN_DIR) + "/tracer_nmpc.so";
+  const std::string tracer = std::string(TRACER_BINARY_DIR) + "/bin/tracer";
+  auto output = [](const std::string& cmd) {
+    std::string out;
+    if (FILE* p = ::popen(cmd.c_str(), "r")) {
+      char buf[512];
+      while (std::fgets(buf, sizeof buf, p)) out += buf;
+      ::pclose(p);
+    }
+    return out;
+  };
+  const std::string needed = output("readelf -d " + plugin + " 2>&1");
+  ASSERT_NE(needed.find("NEEDED"), std::string::npos) << needed;
+  EXPECT_EQ(needed.find("Bullet"), std::string::npos) << needed;
+  EXPECT_EQ(needed.find("tracer_sim"), std::string::npos) << needed;
+  const std::string list = output(tracer + " bench --list");
+  EXPECT_NE(list.find("closed-loop    tracer-bench-nmpc"), std::string::npos) << list;
+  const nlohmann::json r = nlohmann::json::parse(
+      output(tracer + " bench closed-loop --seconds 0.4 --json --robot " + std::string(TRACER_SOURCE_DIR) +
+             "/experiments/robots/go2.urdf"),
+      nullptr, false);
+  ASSERT_TRUE(r.is_object()) << r.dump();
+  EXPECT_GT(r.value("realtime_factor", 0.0), 0.0) << r.dump();
+  EXPECT_EQ(r.value("sim_time_s", 0.0), 0.4) << r.dump();
 }
 
 }  // namespace

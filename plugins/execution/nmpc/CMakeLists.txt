@@ -42,12 +42,17 @@ set_target_properties(tracer_nmpc_core PROPERTIES CXX_VISIBILITY_PRESET hidden V
 add_dependencies(tracer_nmpc_core tracer_nmpc_ldlt)
 
 
+# The plugin: the layer interfaces and the controller, no simulator.
+tracer_add_plugin(NAME nmpc SOURCES nmpc_plugin.cc LIBS tracer_nmpc_core)
+
 # Closed-loop walks and the benchmarks behind `tracer bench nmpc` and
-# `tracer bench closed-loop` (needs the simulator; the plugin does not).
-add_library(tracer_nmpc_bench STATIC nmpc_bench.cc)
+# `tracer bench closed-loop`: they need the simulator, so they are a tool of
+# their own (bench/), next to `tracer`, which runs it.
+add_library(tracer_nmpc_bench STATIC bench/nmpc_bench.cc)
 target_link_libraries(tracer_nmpc_bench PUBLIC tracer_nmpc_core tracer::sim)
-# The plugin carries its benchmarks (TracerBench), hence the simulator link.
-tracer_add_plugin(NAME nmpc SOURCES nmpc_plugin.cc LIBS tracer_nmpc_bench fmt::fmt nlohmann_json::nlohmann_json)
+add_executable(tracer-bench-nmpc bench/bench_main.cc)
+target_link_libraries(tracer-bench-nmpc PRIVATE tracer_nmpc_bench fmt::fmt nlohmann_json::nlohmann_json)
+install(TARGETS tracer-bench-nmpc RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # Installed next to libtracer_core: the plugin finds the LDLᵀ library there
 # and needs the clock library through its RUNPATH.

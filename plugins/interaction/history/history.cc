@@ -2,7 +2,7 @@
 // model over the last K decision intervals, and r̂_t = f(z_t, o_t, Θ_t) for
 // the interval about to run (docs/interaction.md). Model file: `file`.
 
-#include "core/interaction/response_model_layer.h"
+#include "plugins/interaction/response_model_layer.h"
 #include "core/plugin/plugin_abi.h"
 
 namespace tracer::plugins {

@@ -2,7 +2,7 @@
 // the same model file's predictor fitted with z ≡ 0, so r̂_t = f(0, o_t, Θ_t)
 // uses no past interval (docs/interaction.md). z is empty.
 
-#include "core/interaction/response_model_layer.h"
+#include "plugins/interaction/response_model_layer.h"
 #include "core/plugin/plugin_abi.h"
 
 namespace tracer::plugins {

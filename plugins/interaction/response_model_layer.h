@@ -1,5 +1,6 @@
 #pragma once
-// The Interaction layer over a ResponseModel file, shared by the `history`
+// The Interaction layer over a ResponseModel file (core/interaction, the
+// reusable model), shared by the `history`
 // plugin (z = the encoder over the last K intervals) and the `no_history`
 // plugin (z ≡ 0: the baseline predictor of the same file). Both predict r̂
 // for every interval, so the episode stores the prediction error of either.

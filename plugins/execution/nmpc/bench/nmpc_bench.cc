@@ -1,4 +1,4 @@
-#include "plugins/execution/nmpc/nmpc_bench.h"
+#include "plugins/execution/nmpc/bench/nmpc_bench.h"
 
 #include <algorithm>
 #include <chrono>
