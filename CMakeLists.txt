@@ -9,6 +9,11 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
+# Release is -O2, not CMake's -O3: the same results bit for bit (no fast-math,
+# no FMA contraction on x86-64 without -march), a shorter build, and no
+# measurable difference in the closed loop (docs/reliability.md, "Build").
+set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG" CACHE STRING "Flags of Release builds" FORCE)
+set(CMAKE_C_FLAGS_RELEASE "-O2 -DNDEBUG" CACHE STRING "Flags of Release builds" FORCE)
 
 # Output layout: build/bin (executables), build/lib (libraries),
 # build/plugins (one .so per plugin; the registry's build-tree search path).
@@ -24,8 +29,11 @@ option(TRACER_BUILD_TESTS "Build the test suite" ON)
 add_compile_options(-Wall -Wextra)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   # GCC 12 reports false -Wrestrict warnings inside libstdc++ for
-  # `"literal" + std::string` (GCC bug 105651, fixed in 13).
-  add_compile_options(-Wno-restrict)
+  # `"literal" + std::string` (GCC bug 105651, fixed in 13), and at -O1/-O2
+  # the same construct gives false -Warray-bounds (GCC bug 105329), and a
+  # std::variant holding a std::string false -Wmaybe-uninitialized (GCC bug
+  # 107138); all three point into libstdc++'s headers, not at this code.
+  add_compile_options(-Wno-restrict -Wno-array-bounds -Wno-maybe-uninitialized)
 endif()
 if(TRACER_SANITIZE OR TRACER_FUZZ)
   # Any UBSan report fails the process (and so the test), like an ASan report.
@@ -73,6 +81,7 @@ set(TRACER_INSTALL_PLUGIN_DIR ${CMAKE_INSTALL_LIBDIR}/tracer/plugins)
 # Robot files shipped with tracer, found by name ("robot": "go2"; spec.h).
 set(TRACER_INSTALL_ROBOT_DIR ${CMAKE_INSTALL_DATADIR}/tracer/robots)
 install(DIRECTORY experiments/robots/ DESTINATION ${TRACER_INSTALL_ROBOT_DIR} FILES_MATCHING PATTERN "*.urdf")
+include(cmake/TracerPch.cmake)
 include(cmake/TracerPlugin.cmake)
 include(cmake/EmbedText.cmake)
 
@@ -80,6 +89,11 @@ add_subdirectory(core)
 add_subdirectory(plugins)
 add_subdirectory(analysis)
 add_subdirectory(core/cli)
+
+# What `./run.sh main` builds: the command, every plugin and the bench tool,
+# and the libraries they link; not the tests (`./run.sh test` builds all).
+get_property(_tracer_plugins GLOBAL PROPERTY TRACER_PLUGIN_TARGETS)
+add_custom_target(tracer_main DEPENDS tracer tracer-bench-nmpc ${_tracer_plugins})
 
 # Installed CMake package: headers and libraries a plugin builds against.
 include(CMakePackageConfigHelpers)
@@ -104,3 +118,6 @@ if(TRACER_BUILD_TESTS)
   include(GoogleTest)
   add_subdirectory(tests)
 endif()
+
+# Precompiled headers for every target defined above (cmake/TracerPch.cmake).
+tracer_precompile_targets(${CMAKE_SOURCE_DIR})

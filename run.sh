@@ -17,10 +17,15 @@ JOBS=${TRACER_JOBS:-$(nproc)}
 
 # TRACER_NO_BUILD=1: use the build (or TRACER_STUDY_BIN) as it is, e.g. for a
 # long study that must not pick up code being changed meanwhile.
+# The main job and the studies need the command and the plugins only
+# (target tracer_main); the tests are built by `./run.sh test` (and build).
 if [ "${TRACER_NO_BUILD:-0}" != 1 ]; then
   ./install_deps.sh
   cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release >/dev/null
-  cmake --build "$BUILD_DIR" -j "$JOBS"
+  case "${1:-main}" in
+    test|build) cmake --build "$BUILD_DIR" -j "$JOBS" ;;
+    *) cmake --build "$BUILD_DIR" -j "$JOBS" --target tracer_main ;;
+  esac
 fi
 
 # The --set overrides that run a sweep of the five Table I conditions with

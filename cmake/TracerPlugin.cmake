@@ -38,4 +38,7 @@ function(tracer_add_plugin)
     set(_build_id "${P_NAME}-${_build_time}")
   endif()
   target_compile_definitions(${target} PRIVATE TRACER_PLUGIN_BUILD_ID="${_build_id}")
+  # Every plugin of the tree, for the `tracer_main` target (what the main
+  # job needs: the command, the plugins, their libraries).
+  set_property(GLOBAL APPEND PROPERTY TRACER_PLUGIN_TARGETS ${target})
 endfunction()

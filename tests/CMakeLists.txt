@@ -1,9 +1,20 @@
+# Test code is compiled at -O1: the code under test is in the libraries
+# (Release flags); a test's own code is assertions and fixtures, and -O1
+# roughly halves the time to compile it. The tests' precompiled header host
+# (cmake/TracerPch.cmake) gets the same flags.
+function(tracer_test_compile_options target)
+  if(CMAKE_BUILD_TYPE STREQUAL "Release")
+    target_compile_options(${target} PRIVATE -O1)
+  endif()
+endfunction()
+
 # Tests mirror core/ and plugins/. Each subfolder with a CMakeLists.txt adds
 # its own gtest executables via tracer_add_test().
 # ENV: environment of every test of the executable (VAR=value;...).
 function(tracer_add_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS;ENV" ${ARGN})
   add_executable(${name} ${T_SOURCES})
+  tracer_test_compile_options(${name})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     TRACER_SOURCE_DIR="${CMAKE_SOURCE_DIR}"

@@ -149,6 +149,8 @@ Study LoadStudy(ResultStore& store, const ExperimentSummary& experiment) {
         if (b.is_array() && b.size() == 2 && b[0].is_number() && b[1].is_number())
           s.theta_bounds[name][component] = {b[0].get<double>(), b[1].get<double>()};
   }
+  for (const QueryRows::Row r : RunQuery(store, sql::k_episode_goals_sql, {{":experiment_id", id}}))
+    s.reached[r.Text("condition")][{r.Text("context"), static_cast<int>(r.Int("repeat_index"))}] = r.Int("reached") != 0;
   const QueryRows timing = RunQuery(store, sql::k_params_sql, {{":experiment_id", id}, {":scope", std::string("timing")}});
   for (const QueryRows::Row r : timing)
     if (r.Text("name") == "dt_decision_s") {

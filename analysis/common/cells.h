@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 
+#include "core/common/constants.h"
 #include "analysis/common/experiment.h"
 #include "core/records/role.h"
 
@@ -102,7 +103,10 @@ struct Study {
   /// and component (empty when the Strategy could not say).
   std::map<std::string, std::map<std::string, std::array<double, 2>>> theta_bounds;
   CellMap cells;
-  double dt_decision_s = 0.2;
+  /// Whether each stored episode reached the goal, by condition, then
+  /// (context, repeat): the goal rates and their paired comparisons.
+  std::map<std::string, std::map<std::pair<std::string, int>, bool>> reached;
+  double dt_decision_s = kDefaultDtDecision_s;
 
   /// The condition with `role`, or nullptr when none has it.
   const std::string* ConditionWith(Role role) const;

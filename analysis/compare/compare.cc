@@ -20,6 +20,7 @@ namespace {
 bool BothReachedGoal(const CellMeans& a, const CellMeans& b, const std::string& ctx, Comparison& c) {
   if (a.AllReachedGoal() && b.AllReachedGoal()) return true;
   ++c.excluded;
+  if (!a.AllReachedGoal()) ++c.candidate_failed;
   c.excluded_contexts.push_back(ctx);
   if (a.n_fall + b.n_fall > 0) ++c.excluded_fall;
   if (a.n_timeout + b.n_timeout > 0) ++c.excluded_timeout;
@@ -42,6 +43,9 @@ void Count(double d, const std::string& ctx, Comparison& c) {
 }  // namespace
 
 std::string Fraction(const Comparison& c) { return fmt::format("{}/{}", c.better, c.n_contexts); }
+std::string FailureAwareFraction(const Comparison& c) {
+  return fmt::format("{}/{}", c.better, c.n_contexts + c.candidate_failed);
+}
 
 std::string ExclusionNote(const Comparison& c) {
   if (c.excluded == 0) return "";
@@ -66,10 +70,19 @@ Comparison Compare(const Study& study, const std::string& candidate, const std::
     } else if (a->n_episodes == 0 || b->n_episodes == 0) {
       continue;
     }
-    Count(a->*(q.member) - b->*(q.member), ctx, c);
+    const double d = a->*(q.member) - b->*(q.member);
+    Count(d, ctx, c);
+    c.differences.push_back(d);
   }
   c.p_value = SignTestTwoSided(c.better, c.better + c.worse);
+  c.stats = ComparePaired(c.differences, c.tie_band);
   return c;
+}
+
+void AdjustHolm(const std::vector<Comparison*>& family) {
+  std::vector<PairedComparison*> rows;
+  for (Comparison* c : family) rows.push_back(&c->stats);
+  ApplyHolm(rows);
 }
 
 CompareReport ComputeComparisons(const Study& study, const CompareRequest& request) {
@@ -94,6 +107,10 @@ CompareReport ComputeComparisons(const Study& study, const CompareRequest& reque
     if (k == request.reference) throw InputError("candidate '" + k + "' is also the reference");
     for (const std::string& q : quantities) r.rows.push_back(Compare(study, k, request.reference, q));
   }
+  std::vector<Comparison*> family;
+  for (Comparison& c : r.rows) family.push_back(&c);
+  AdjustHolm(family);
+  for (const std::string& k : request.candidates) r.goals.push_back(CompareGoals(study, k, request.reference));
   return r;
 }
 
@@ -104,15 +121,27 @@ std::string RenderCompareMarkdown(const CompareReport& r) {
          "episodes; physical outcomes only contexts where every episode of both reached the goal (the others are "
          "excluded and counted). Completion times within " +
          fmt::format("{} s (one decision step) are ties.\n\n", r.dt_decision_s);
-  out += "| candidate | reference | quantity | better | worse | ties | n | excluded | sign test p |\n"
-         "|---|---|---|---|---|---|---|---|---|\n";
+  out += "Mean Δ is candidate − reference averaged over the compared contexts (negative: the candidate's is "
+         "lower), with its 95 % cluster-bootstrap interval over contexts (10 000 resamples, fixed seed); Wilcoxon p "
+         "is the two-sided signed-rank test, Holm p its adjustment over every row of this table, d_z the mean "
+         "difference in standard deviations of the differences.\n\n";
+  out += "| candidate | reference | quantity | better | worse | ties | n | excluded | sign test p | mean Δ [95 % CI] "
+         "| Wilcoxon p | Holm p | d_z |\n"
+         "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const Comparison& c : r.rows)
-    out += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {:.4f} |\n", c.candidate, c.reference,
+    out += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {:.4f} | {} | {} |\n", c.candidate, c.reference,
                        QuantityLabel(c.quantity), c.better, c.worse, c.ties, c.n_contexts,
                        c.excluded == 0 ? std::string("0")
                                        : fmt::format("{} (fall {}, timeout {}, failed {})", c.excluded,
                                                      c.excluded_fall, c.excluded_timeout, c.excluded_failed),
-                       c.p_value);
+                       c.p_value, FormatInterval(c.stats), FormatTests(c.stats));
+  out += "\nGoal rates (Clopper–Pearson 95 % intervals; McNemar's exact test over the episodes paired by context and "
+         "repeat):\n\n| candidate | reference | candidate goals | reference goals | discordant (only candidate / only "
+         "reference) | McNemar p |\n|---|---|---|---|---|---|\n";
+  for (const GoalComparison& g : r.goals)
+    out += fmt::format("| {} | {} | {} | {} | {} / {} | {:.4f} |\n", g.candidate.condition, g.reference.condition,
+                       FormatGoalRate(g.candidate), FormatGoalRate(g.reference), g.only_candidate, g.only_reference,
+                       g.mcnemar_p);
   return out;
 }
 
@@ -127,15 +156,85 @@ std::string RenderCompareCsv(const CompareReport& r) {
   return out;
 }
 
+namespace {
+// A JSON number, or null for NaN and infinities (JSON has neither).
+nlohmann::json Number(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+}  // namespace
+
+GoalRate GoalRateOf(const Study& study, const std::string& condition) {
+  GoalRate g;
+  g.condition = condition;
+  if (const auto it = study.reached.find(condition); it != study.reached.end())
+    for (const auto& [key, reached] : it->second) {
+      ++g.episodes;
+      g.goals += reached ? 1 : 0;
+    }
+  g.rate = g.episodes > 0 ? static_cast<double>(g.goals) / g.episodes : std::nan("");
+  g.ci95 = g.episodes > 0 ? ClopperPearson95(g.goals, g.episodes) : std::array<double, 2>{std::nan(""), std::nan("")};
+  return g;
+}
+
+GoalComparison CompareGoals(const Study& study, const std::string& candidate, const std::string& reference) {
+  GoalComparison g;
+  g.candidate = GoalRateOf(study, candidate);
+  g.reference = GoalRateOf(study, reference);
+  const auto a = study.reached.find(candidate), b = study.reached.find(reference);
+  if (a == study.reached.end() || b == study.reached.end()) return g;
+  for (const auto& [key, reached] : a->second) {
+    const auto other = b->second.find(key);
+    if (other == b->second.end()) continue;
+    ++g.pairs;
+    if (reached && !other->second) ++g.only_candidate;
+    if (!reached && other->second) ++g.only_reference;
+  }
+  g.mcnemar_p = McNemarExactP(g.only_candidate, g.only_reference);
+  return g;
+}
+
+nlohmann::json GoalRateJson(const GoalRate& g) {
+  return {{"condition", g.condition}, {"goals", g.goals}, {"episodes", g.episodes}, {"goal_rate", Number(g.rate)},
+          {"goal_rate_ci95", {Number(g.ci95[0]), Number(g.ci95[1])}}};
+}
+
+nlohmann::json GoalComparisonJson(const GoalComparison& g) {
+  return {{"candidate", GoalRateJson(g.candidate)}, {"reference", GoalRateJson(g.reference)},
+          {"pairs", g.pairs},
+          {"only_candidate", g.only_candidate},
+          {"only_reference", g.only_reference},
+          {"mcnemar_p", g.mcnemar_p}};
+}
+
+std::string FormatGoalRate(const GoalRate& g) {
+  if (g.episodes == 0) return "—";
+  return fmt::format("{}/{} ({:.0f} %, 95 % CI [{:.0f}, {:.0f}] %)", g.goals, g.episodes, 100.0 * g.rate,
+                     100.0 * g.ci95[0], 100.0 * g.ci95[1]);
+}
+
+std::string FormatInterval(const PairedComparison& s) {
+  if (s.n == 0) return "—";
+  return fmt::format("{:.4g} [{:.4g}, {:.4g}]", s.mean_difference, s.ci95[0], s.ci95[1]);
+}
+
+std::string FormatTests(const PairedComparison& s) {
+  if (s.n == 0) return "— | — | —";
+  return fmt::format("{:.4f} | {:.4f} | {}", s.wilcoxon_p, s.holm_p,
+                     std::isnan(s.effect_size) ? std::string("—") : fmt::format("{:.2f}", s.effect_size));
+}
+
 nlohmann::json ComparisonJson(const Comparison& c) {
-  return {{"candidate", c.candidate},         {"reference", c.reference},
+  return {{"mean_difference", Number(c.stats.mean_difference)},
+          {"ci95", {Number(c.stats.ci95[0]), Number(c.stats.ci95[1])}},
+          {"sign_p", c.p_value},              {"wilcoxon_p", c.stats.wilcoxon_p},
+          {"holm_p", c.stats.holm_p},         {"effect_size", Number(c.stats.effect_size)},
+          {"differences", c.differences},
+          {"candidate", c.candidate},         {"reference", c.reference},
           {"quantity", c.quantity},           {"tie_band", c.tie_band},
           {"better", c.better},               {"worse", c.worse},
           {"ties", c.ties},                   {"n_contexts", c.n_contexts},
           {"p_value", c.p_value},             {"better_contexts", c.better_contexts},
           {"excluded", c.excluded},           {"excluded_fall", c.excluded_fall},
           {"excluded_timeout", c.excluded_timeout}, {"excluded_failed", c.excluded_failed},
-          {"excluded_contexts", c.excluded_contexts}};
+          {"excluded_contexts", c.excluded_contexts}, {"candidate_failed", c.candidate_failed}};
 }
 
 std::string RenderCompareJson(const CompareReport& r) {
@@ -144,6 +243,8 @@ std::string RenderCompareJson(const CompareReport& r) {
   j["contexts"] = r.contexts;
   j["comparisons"] = nlohmann::json::array();
   for (const Comparison& c : r.rows) j["comparisons"].push_back(ComparisonJson(c));
+  j["goals"] = nlohmann::json::array();
+  for (const GoalComparison& g : r.goals) j["goals"].push_back(GoalComparisonJson(g));
   return j.dump(2);
 }
 

@@ -10,12 +10,15 @@
 // either side has a fall, timeout or failed episode is excluded and counted,
 // so a fall never counts as a shorter completion time.
 
+#include <array>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json_fwd.hpp>
 
+#include "core/common/constants.h"
 #include "analysis/common/cells.h"
+#include "analysis/common/inference.h"
 
 namespace tracer::analysis {
 
@@ -31,8 +34,24 @@ struct Comparison {
   /// that did not reach the goal, and how many contexts have a fall, a
   /// timeout or a failed episode on either side (a context may have several).
   int excluded = 0, excluded_fall = 0, excluded_timeout = 0, excluded_failed = 0;
+  /// Physical quantities, failure-aware: excluded contexts where the
+  /// candidate itself has an episode that did not reach the goal. Counted
+  /// as "not improved", they give better / (n_contexts + candidate_failed).
+  int candidate_failed = 0;
   std::vector<std::string> excluded_contexts;
+  /// The per-context differences candidate − reference (units of the
+  /// quantity; negative: the candidate's is lower), in context order, and
+  /// their statistics (analysis/common/inference.h): mean difference, 95 %
+  /// cluster-bootstrap interval over contexts, Wilcoxon signed-rank p, its
+  /// Holm adjustment over the comparisons of one table, effect size. The
+  /// unit is the context: repeats are averaged within a context first.
+  std::vector<double> differences;
+  PairedComparison stats;
 };
+
+/// Holm-adjusts the Wilcoxon p of every comparison given, as one family
+/// (the comparisons of one table).
+void AdjustHolm(const std::vector<Comparison*>& family);
 
 /// Compares `quantity` (a Quantities() name) of two conditions over the
 /// study's contexts; the tie band is one decision step for completion time, 0
@@ -42,6 +61,38 @@ Comparison Compare(const Study& study, const std::string& candidate, const std::
 
 /// "better/n_contexts" of a comparison.
 std::string Fraction(const Comparison& c);
+/// "better/(n_contexts + candidate_failed)": a physical comparison in which
+/// a failure on the candidate's side counts as not improved.
+std::string FailureAwareFraction(const Comparison& c);
+
+/// A condition's goal rate over its stored episodes, with the exact
+/// (Clopper–Pearson) 95 % interval.
+struct GoalRate {
+  std::string condition;
+  int goals = 0, episodes = 0;
+  double rate = 0.0;              ///< goals / episodes (NaN with none)
+  std::array<double, 2> ci95{};
+};
+GoalRate GoalRateOf(const Study& study, const std::string& condition);
+
+/// Goal reached or not, candidate against reference, over the episodes both
+/// have for one (context, repeat): the exact McNemar test on the discordant
+/// pairs.
+struct GoalComparison {
+  GoalRate candidate, reference;
+  int pairs = 0, only_candidate = 0, only_reference = 0;
+  double mcnemar_p = 1.0;
+};
+GoalComparison CompareGoals(const Study& study, const std::string& candidate, const std::string& reference);
+nlohmann::json GoalRateJson(const GoalRate& g);
+nlohmann::json GoalComparisonJson(const GoalComparison& g);
+/// "goals/episodes (rate %, 95 % CI [lo, hi] %)".
+std::string FormatGoalRate(const GoalRate& g);
+
+/// "mean [lo, hi]" of a comparison's statistics, "—" with no context.
+std::string FormatInterval(const PairedComparison& s);
+/// "wilcoxon p | holm p | effect size" as three Markdown cells.
+std::string FormatTests(const PairedComparison& s);
 
 /// Every field of a comparison as JSON (the table1.json and compare JSON rows).
 nlohmann::json ComparisonJson(const Comparison& c);
@@ -62,8 +113,9 @@ struct CompareRequest {
 struct CompareReport {
   ExperimentSummary experiment;
   std::vector<std::string> contexts;
-  double dt_decision_s = 0.2;
+  double dt_decision_s = kDefaultDtDecision_s;
   std::vector<Comparison> rows;  ///< candidate-major, in the request's order
+  std::vector<GoalComparison> goals;  ///< each candidate's goal rate against the reference's
 };
 
 /// Throws InputError naming the experiment's conditions when a candidate or

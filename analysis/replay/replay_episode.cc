@@ -274,17 +274,22 @@ EpisodeReplay ReplayWith(const ReplaySource& source, ResultStore& store, const s
   d.mesh_files = source.mesh_files;
   for (const JointData& j : robot.joints()) d.joint_names.push_back(j.name);
   const TerrainContext& ctx = spec.contexts[static_cast<std::size_t>(trial->context)].terrain;
+  // The terrain this repeat walked on: its perturbation may redraw the seed.
+  TerrainContext walked = ctx;
+  const PerturbationDraw draw = DrawPerturbation(ctx.perturbation, trial->perturbation_seed);
+  if (draw.redraw_terrain) walked.terrain.seed = draw.terrain_seed;
   const Eigen::Vector2d goal =
       spec.task.goal_distance_m * Eigen::Vector2d(std::cos(spec.task.goal_bearing_rad), std::sin(spec.task.goal_bearing_rad));
   d.goal_xy_m = {goal.x(), goal.y()};
   d.success_radius_m = spec.task.success_radius_m;
-  d.terrain = TerrainOf(ctx, goal);
+  d.terrain = TerrainOf(walked, goal);
 
   // Run the trial again in a worker process, watching the physics: a layer
   // that crashes or hangs ends the worker, not the replay.
   const ConditionSpec& cond = spec.conditions[static_cast<std::size_t>(trial->condition)];
   const TrialSetting setting{&robot, spec.task, spec.timing, spec.metrics, spec.dir, options.episode_budget_s};
-  const TrialInputs inputs{spec.LayersOf(cond), ctx, Preference(cond.preference), static_cast<std::uint64_t>(e.seed)};
+  const TrialInputs inputs{spec.LayersOf(cond), ctx, Preference(cond.preference), static_cast<std::uint64_t>(e.seed),
+                           trial->perturbation_seed};
   RecordFrames hooks;
   TrialResult result;
   RunTrials(registry, setting, {inputs}, {0}, TrialRunOptions{}, &hooks,

@@ -86,6 +86,16 @@ Table1 ComputeTable1(const Study& s) {
     t.rows.push_back(row);
   }
   for (const char* cost : {"cbar_m", "cbar_s", "cbar_e"}) t.balanced_vs_fixed.push_back(Compare(s, balanced, fixed, cost));
+  // Holm over every Wilcoxon test of the table: one family.
+  std::vector<Comparison*> family;
+  for (ObjectiveRow& r : t.rows) {
+    family.push_back(&r.reward_side);
+    for (Comparison& c : r.physical) family.push_back(&c);
+  }
+  for (Comparison& c : t.balanced_vs_fixed) family.push_back(&c);
+  AdjustHolm(family);
+  for (const ObjectiveRow& r : t.rows) t.goals.push_back(CompareGoals(s, r.condition, balanced));
+  t.goals.push_back(CompareGoals(s, balanced, fixed));
   return t;
 }
 
@@ -137,18 +147,44 @@ std::string RenderTable1Markdown(const Table1& t) {
   std::string out = fmt::format("# Table I — experiment '{}' (id {}), {} contexts\n\n", t.experiment,
                                 t.experiment_id, t.contexts.size());
   out += "## Interface I (β → Θ): objective conditioning vs Balanced\n\n";
-  out += "| objective | C̄_i(β^(i)) < C̄_i(β_bal) | ties | sign test p | β^(i) is argmin of the four anchors |\n";
-  out += "|---|---|---|---|---|\n";
+  out += "| objective | C̄_i(β^(i)) < C̄_i(β_bal) | ties | sign test p | mean Δ [95 % CI] | Wilcoxon p | Holm p | "
+         "d_z | β^(i) is argmin of the four anchors |\n";
+  out += "|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& r : t.rows)
-    out += fmt::format("| {} | {} | {} | {:.4f} | {}/{} |\n", r.objective, Fraction(r.reward_side), r.reward_side.ties,
-                       r.reward_side.p_value, r.argmin_count, r.argmin_n);
-  out += "\nBalanced vs Fixed (Balanced lower):\n\n| cost | Balanced < Fixed | ties | sign test p |\n|---|---|---|---|\n";
+    out += fmt::format("| {} | {} | {} | {:.4f} | {} | {} | {}/{} |\n", r.objective, Fraction(r.reward_side),
+                       r.reward_side.ties, r.reward_side.p_value, FormatInterval(r.reward_side.stats),
+                       FormatTests(r.reward_side.stats), r.argmin_count, r.argmin_n);
+  out += "\nBalanced vs Fixed (Balanced lower):\n\n| cost | Balanced < Fixed | ties | sign test p | mean Δ [95 % CI] | "
+         "Wilcoxon p | Holm p | d_z |\n|---|---|---|---|---|---|---|---|\n";
   for (const auto& c : t.balanced_vs_fixed)
-    out += fmt::format("| {} | {} | {} | {:.4f} |\n", QuantityLabel(c.quantity), Fraction(c), c.ties, c.p_value);
+    out += fmt::format("| {} | {} | {} | {:.4f} | {} | {} |\n", QuantityLabel(c.quantity), Fraction(c), c.ties,
+                       c.p_value, FormatInterval(c.stats), FormatTests(c.stats));
+  out += "\nMean Δ: candidate − reference, averaged over contexts (repeats are averaged within a context first), "
+         "with its 95 % cluster-bootstrap interval over contexts; Wilcoxon: two-sided signed-rank p; Holm: adjusted "
+         "over the table's ten tests; d_z: mean Δ / SD of the differences.\n";
+  out += "\n## Goal rates\n\n| condition | reference | goals | reference goals | discordant pairs "
+         "(only condition / only reference) | McNemar p |\n|---|---|---|---|---|---|\n";
+  for (const auto& g : t.goals)
+    out += fmt::format("| {} | {} | {} | {} | {} / {} | {:.4f} |\n", g.candidate.condition, g.reference.condition,
+                       FormatGoalRate(g.candidate), FormatGoalRate(g.reference), g.only_candidate, g.only_reference,
+                       g.mcnemar_p);
   out += "\n## Interface II (Θ → J): reward-side vs physical-outcome improvement relative to Balanced\n\n";
-  out += "| objective | reward-side improvement | physical-outcome improvement |\n|---|---|---|\n";
+  out += "| objective | reward-side improvement | physical-outcome improvement | failure-aware physical |\n"
+         "|---|---|---|---|\n";
+  for (const auto& r : t.rows) {
+    std::string aware;
+    for (const auto& c : r.physical)
+      aware += (aware.empty() ? "" : "; ") + FailureAwareFraction(c) + " " + QuantityLabel(c.quantity);
+    out += fmt::format("| {} | {} | {} | {} |\n", r.objective, Fraction(r.reward_side), PhysicalSummary(r), aware);
+  }
+  out += "\nPhysical mean Δ [95 % CI] (candidate − Balanced, contexts where both reached the goal): ";
+  std::string phys;
   for (const auto& r : t.rows)
-    out += fmt::format("| {} | {} | {} |\n", r.objective, Fraction(r.reward_side), PhysicalSummary(r));
+    for (const auto& c : r.physical)
+      phys += (phys.empty() ? "" : "; ") + fmt::format("{} {} {} (Wilcoxon p {:.4f}, Holm p {:.4f})", r.objective,
+                                                        QuantityLabel(c.quantity), FormatInterval(c.stats),
+                                                        c.stats.wilcoxon_p, c.stats.holm_p);
+  out += phys + ". Failure-aware: a context where the anchor did not reach the goal counts as not improved.\n";
   out += fmt::format("\nCompletion-time ties: |difference| < {} s (one decision step). Other outcomes tie only when "
                      "equal. The reward side counts every context where both have completed episodes; physical "
                      "outcomes count only contexts where every episode of both reached the goal (a fall, timeout or "
@@ -192,6 +228,8 @@ std::string RenderTable1Json(const Table1& t) {
     j["rows"].push_back(row);
   }
   for (const auto& c : t.balanced_vs_fixed) j["balanced_vs_fixed"].push_back(ComparisonJson(c));
+  j["goals"] = nlohmann::json::array();
+  for (const auto& g : t.goals) j["goals"].push_back(GoalComparisonJson(g));
   for (const auto& [ctx, row] : t.cells)
     for (const auto& [k, c] : row) j["cells"].push_back(CellJson(ctx, k, c));
   j["missing"] = t.missing;

@@ -40,6 +40,8 @@ struct Table1 {
   std::map<std::string, std::array<double, 2>> theta_bounds;
   std::vector<ObjectiveRow> rows;            ///< motion, stability, energy
   std::vector<Comparison> balanced_vs_fixed; ///< on cbar_m, cbar_s, cbar_e
+  /// Goal rates: each anchor against Balanced, then Balanced against Fixed.
+  std::vector<GoalComparison> goals;
   std::vector<std::string> missing;          ///< "context/condition" cells with no completed episode
 };
 

@@ -12,9 +12,14 @@ namespace tracer::cli {
 void AddPluginsCommand(CLI::App& app, Action& action) {
   auto* cmd = app.add_subcommand("plugins", "List the plugins found on the search path with their parameters");
   auto json_out = std::make_shared<bool>(false);
+  auto markdown_out = std::make_shared<bool>(false);
   cmd->add_flag("--json", *json_out, "Print JSON instead of text");
-  cmd->callback([&action, json_out] {
-    action = [json_out]() -> int {
+  cmd->add_flag("--markdown", *markdown_out,
+                "Print each plugin's parameter table as its README holds it (between the README's "
+                "'parameters' markers)")
+      ->excludes(cmd->get_option("--json"));
+  cmd->callback([&action, json_out, markdown_out] {
+    action = [json_out, markdown_out]() -> int {
       PluginRegistry registry;
       const std::vector<std::string> problems = registry.DiscoverAll();
       nlohmann::json out = nlohmann::json::array();
@@ -31,7 +36,11 @@ void AddPluginsCommand(CLI::App& app, Action& action) {
       ParamLister context_lister;
       context.VisitParams(context_lister);
       const nlohmann::json context_params = ParamEntriesJson(context_lister.entries());
-      if (*json_out) {
+      if (*markdown_out) {
+        for (const auto& p : out)
+          fmt::print("## {} ({})\n\n{}\n", p["name"].get<std::string>(), p["layer"].get<std::string>(),
+                     p["parameters"].empty() ? std::string("No parameters.\n") : ParamTableMarkdown(p["parameters"]));
+      } else if (*json_out) {
         fmt::print("{}\n", nlohmann::json{{"plugins", out}, {"context_parameters", context_params},
                                           {"problems", problems}}
                                .dump(2));

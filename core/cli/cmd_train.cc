@@ -15,6 +15,7 @@ void AddTrainCommand(CLI::App& app, Action& action) {
     std::vector<std::string> sets;
     int jobs = static_cast<int>(::sysconf(_SC_NPROCESSORS_ONLN));
     int task_index = -1, task_count = 0;
+    std::int64_t seed = -1;
     bool resume = false, quiet = false, gather = false;
   };
   auto a = std::make_shared<Args>();
@@ -24,6 +25,10 @@ void AddTrainCommand(CLI::App& app, Action& action) {
   cmd->add_option("-j,--jobs", a->jobs, "Worker processes")->check(CLI::Range(1, 256));
   cmd->add_flag("--resume", a->resume, "Continue from the checkpoint");
   cmd->add_option("--set", a->sets, "Override a spec value before validation: a.b.0.c=VALUE");
+  cmd->add_option("--seed", a->seed,
+                  "Training seed (the same as --set training.seed=S: part of the run's identity, recorded in the "
+                  "policy file's metadata)")
+      ->check(CLI::Range(std::int64_t{0}, std::int64_t{9000000000000000}));
   cmd->add_flag("-q,--quiet", a->quiet, "No progress on stderr");
   auto* index = cmd->add_option("--task-index", a->task_index,
                                 "Sharded ARS: evaluate only this task's rollouts (index % N == I) of the next "
@@ -40,7 +45,9 @@ void AddTrainCommand(CLI::App& app, Action& action) {
   cmd->callback([&action, a] {
     action = [a]() -> int {
       PluginRegistry registry;
-      const ExperimentSpec spec = LoadSpec(a->spec, a->sets, registry, SpecKind::kTraining);
+      std::vector<std::string> sets = a->sets;
+      if (a->seed >= 0) sets.push_back("training.seed=" + std::to_string(a->seed));
+      const ExperimentSpec spec = LoadSpec(a->spec, sets, registry, SpecKind::kTraining);
       const learning::TrainingOptions options = learning::ParseTrainingOptions(spec);
       learning::TrainRunOptions run;
       run.db = a->db.empty() ? std::filesystem::path("results") / ("train_" + spec.name + ".sqlite")

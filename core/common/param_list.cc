@@ -210,4 +210,34 @@ std::string FormatParamEntries(const nlohmann::json& params, const std::string& 
   return out;
 }
 
+namespace {
+// A table cell: bars escaped so that a description cannot split the row.
+std::string Cell(const std::string& text) {
+  std::string out;
+  for (char c : text) out += c == '|' ? std::string("\\|") : std::string(1, c);
+  return out;
+}
+
+void AppendParamRows(const nlohmann::json& params, const std::string& prefix, std::string& out) {
+  for (const auto& q : params) {
+    std::string range;
+    if (q.contains("range")) range = "[" + q["range"][0].get<std::string>() + ", " + q["range"][1].get<std::string>() + "]";
+    if (q.contains("choices")) {
+      for (const auto& c : q["choices"]) range += (range.empty() ? "`" : " \\| `") + c.get<std::string>() + "`";
+    }
+    const std::string name = prefix + q["name"].get<std::string>();
+    out += "| `" + name + "` | " + q["type"].get<std::string>() + " | " + Cell(q["unit"].get<std::string>()) +
+           " | " + Cell(q["default"].dump()) + " | " + range + " | " + Cell(q["description"].get<std::string>()) +
+           " |\n";
+    if (q.contains("fields")) AppendParamRows(q["fields"], name + "[]/", out);
+  }
+}
+}  // namespace
+
+std::string ParamTableMarkdown(const nlohmann::json& params) {
+  std::string out = "| param | type | unit | default | range | meaning |\n|---|---|---|---|---|---|\n";
+  AppendParamRows(params, "", out);
+  return out;
+}
+
 }  // namespace tracer

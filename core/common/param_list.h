@@ -62,5 +62,11 @@ nlohmann::json ParamEntriesJson(const std::vector<ParamEntry>& entries);
 /// object arrays indented below their array.
 std::string FormatParamEntries(const nlohmann::json& params, const std::string& indent);
 
+/// ParamEntriesJson's list as the Markdown table of a plugin's README
+/// (`tracer plugins --markdown`): | param | type | unit | default | range |
+/// meaning |, fields of object arrays as `array[]/field` rows. The READMEs
+/// hold this exact text, which a test compares with the plugin's own list.
+std::string ParamTableMarkdown(const nlohmann::json& params);
+
 
 }  // namespace tracer

@@ -47,7 +47,8 @@ std::vector<Trial> ExpandTrials(const ExperimentSpec& spec, const std::vector<st
     for (int c = 0; c < static_cast<int>(spec.contexts.size()); ++c)
       for (int r = 0; r < spec.repeats; ++r, ++index) {
         if (!keep(conditions, spec.conditions[k].name) || !keep(contexts, spec.contexts[c].name)) continue;
-        trials.push_back({index, k, c, r, EpisodeSeed(spec.seed, spec.conditions[k].name, spec.contexts[c].name, r)});
+        trials.push_back({index, k, c, r, EpisodeSeed(spec.seed, spec.conditions[k].name, spec.contexts[c].name, r),
+                          PerturbationSeed(spec.seed, spec.contexts[c].name, r)});
       }
   return trials;
 }
@@ -195,7 +196,7 @@ std::vector<TrialInputs> EngineInputs(const ExperimentSpec& spec, const std::vec
   for (const Trial& t : trials) {
     const ConditionSpec& cond = spec.conditions[t.condition];
     out.push_back({spec.LayersOf(cond), spec.contexts[t.context].terrain, Preference(cond.preference),
-                   static_cast<std::uint64_t>(t.seed)});
+                   static_cast<std::uint64_t>(t.seed), t.perturbation_seed});
   }
   return out;
 }
@@ -355,10 +356,14 @@ std::string Duration(double s) {
 
 std::string FormatTrialList(const ExperimentSpec& spec, const std::vector<Trial>& trials) {
   std::string o = fmt::format("{} trials of experiment '{}' (spec {}):\n", trials.size(), spec.name, spec.hash.substr(0, 12));
-  o += fmt::format("{:>5}  {:<16} {:<16} {:>6}  {}\n", "trial", "condition", "context", "repeat", "seed");
-  for (const Trial& t : trials)
-    o += fmt::format("{:>5}  {:<16} {:<16} {:>6}  {}\n", t.index, spec.conditions[t.condition].name,
-                     spec.contexts[t.context].name, t.repeat, t.seed);
+  o += fmt::format("{:>5}  {:<16} {:<16} {:>6}  {:<20} {}\n", "trial", "condition", "context", "repeat", "seed",
+                   "perturbation seed");
+  for (const Trial& t : trials) {
+    const bool perturbed = spec.contexts[t.context].terrain.perturbation.Any();
+    o += fmt::format("{:>5}  {:<16} {:<16} {:>6}  {:<20} {}\n", t.index, spec.conditions[t.condition].name,
+                     spec.contexts[t.context].name, t.repeat, t.seed,
+                     perturbed ? std::to_string(t.perturbation_seed) : std::string("(no perturbation)"));
+  }
   return o;
 }
 

@@ -23,6 +23,9 @@ struct Trial {
   int context = 0;         ///< index into spec.contexts
   int repeat = 0;
   std::int64_t seed = 0;   ///< EpisodeSeed(spec.seed, condition, context, repeat)
+  /// PerturbationSeed(spec.seed, context, repeat): the same for every
+  /// condition, so the conditions of one repeat stay paired.
+  std::int64_t perturbation_seed = 0;
 };
 
 /// Every trial of the spec in order (condition-major, then context, then

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "core/common/constants.h"
 #include "core/common/param.h"
 #include "core/layers/messages.h"
 #include "core/layers/theta.h"
@@ -29,8 +30,8 @@ const char* ToString(LayerKind k);
 /// What a layer learns once per run.
 struct LayerConfig {
   const RobotModel* robot = nullptr;  ///< never null when called by the runner
-  double dt_sim_s = 0.002;            ///< physics step
-  double dt_decision_s = 0.2;         ///< Strategy decision interval (paper: 0.2 s)
+  double dt_sim_s = kDefaultDtSim_s;            ///< physics step
+  double dt_decision_s = kDefaultDtDecision_s;  ///< Strategy decision interval (paper: 0.2 s)
   std::filesystem::path spec_dir;     ///< folder of the spec, for relative file params
   /// True when `tracer train` builds the layer: a trainable Strategy then
   /// gets its network from the trainer instead of its `file` parameter.

@@ -182,7 +182,8 @@ TrainingIterationRecord ArsTraining::Apply(TrainerState& st, const IterationPlan
   st.net.metadata() = {{"training_spec", spec_.file},       {"training_spec_hash", spec_.hash},
                        {"git_commit", Commit()},            {"algorithm", "ARS V2-t"},
                        {"iterations_done", st.iterations_done}, {"training_wall_time_s", wall},
-                       {"machine", MachineDescription()},   {"training_contexts", spec_.contexts.size()}};
+                       {"machine", MachineDescription()},   {"training_contexts", spec_.contexts.size()},
+                       {"training_seed", o_.seed}};
   WriteFileAtomically(spec_.dir / o_.output, st.net.ToJson().dump(1) + "\n", "the policy");
   WriteFileAtomically(checkpoint_, json{{"spec_hash", run_key_},
                                     {"iterations_done", st.iterations_done},

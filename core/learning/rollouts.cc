@@ -107,7 +107,10 @@ std::vector<RolloutResult> EvaluateRollouts(PluginRegistry& registry, const Roll
   for (const std::size_t i : which) {
     const Rollout& r = rollouts.at(i);
     trials.push_back({spec.LayersOf(spec.training_layers), spec.contexts.at(static_cast<std::size_t>(r.context)).terrain,
-                      Preference(r.beta), r.seed});
+                      Preference(r.beta), r.seed,
+                      // A training context's perturbation: drawn per rollout, the same
+                      // for the two sides of an antithetic pair (they share the seed).
+                      static_cast<std::int64_t>(static_cast<std::uint64_t>(r.seed) >> 1)});
     net_of.push_back(&nets.at(r.direction < 0 ? 0 : 1 + 2 * r.direction + (r.sign > 0 ? 0 : 1)));
   }
   std::vector<RolloutResult> results(which.size());

@@ -10,6 +10,7 @@ add_library(tracer_model SHARED
   urdf_body_tree.cc
   urdf_model_assembly.cc
   perlin_noise.cc
+  perturbation.cc
   terrain.cc
   stored_context.cc
   rotation.cc)

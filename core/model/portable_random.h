@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <string_view>
 
 namespace tracer {
 
@@ -67,5 +68,26 @@ inline std::uint64_t MixSeed(std::uint64_t a, std::uint64_t b) {
   g.Next();
   return g.Next();
 }
+
+/// How seeds are derived from names and numbers: one SplitMix64 mix of the
+/// base seed, then one mix per byte of each name and one per number, so
+/// every input changes every output bit. Used by the perturbation seeds and
+/// the `explore` Strategy's draws.
+class SeedChain {
+ public:
+  explicit SeedChain(std::uint64_t seed) : h_(SplitMix64::Mix(seed)) {}
+  SeedChain& Add(std::string_view name) {
+    for (unsigned char c : name) h_ = SplitMix64::Mix(h_ ^ c);
+    return *this;
+  }
+  SeedChain& Add(std::uint64_t x) {
+    h_ = SplitMix64::Mix(h_ ^ x);
+    return *this;
+  }
+  std::uint64_t value() const { return h_; }
+
+ private:
+  std::uint64_t h_;
+};
 
 }  // namespace tracer

@@ -196,7 +196,32 @@ void TerrainContext::VisitParams(ParamVisitor& v) {
                   .description = "strips x_from_m <= x < x_to_m with their own friction, stiffness or damping",
                   .min = 0, .max = 64},
                  patches);
+  v.BeginGroup("perturbation", "what differs between the repeats of this context (docs/spec_format.md)");
+  perturbation.VisitParams(v);
+  v.EndGroup();
 }
+
+namespace {
+// A start jitter must keep the robot on the map and, where features begin at
+// start_landing_m, its feet on the flat landing (0.3 m: the Go2's hips lie
+// 0.19 m ahead of the trunk origin, plus a foot's reach).
+void ValidatePerturbation(const TerrainContext& c, IssueSink& sink) {
+  const TerrainParams& t = c.terrain;
+  const double jitter = c.perturbation.start_xy_m;
+  if (!(jitter > 0.0)) return;
+  const double on_map = 0.5 * std::min(t.size_x_m, t.size_y_m) - 0.5;
+  if (t.type != "flat" && jitter > on_map)
+    sink.Add("/perturbation/start_xy_m",
+             "at most min(size_x_m, size_y_m) / 2 − 0.5 = " + FormatReal(on_map) + " m (the start must lie on the map)",
+             FormatReal(jitter));
+  const bool has_landing = t.type == "slope" || t.type == "stairs" || t.type == "blocks";
+  if (has_landing && jitter > t.start_landing_m - 0.3)
+    sink.Add("/perturbation/start_xy_m",
+             "at most start_landing_m − 0.3 = " + FormatReal(t.start_landing_m - 0.3) +
+                 " m (the feet must start on the flat landing)",
+             FormatReal(jitter));
+}
+}  // namespace
 
 void TerrainContext::Validate(const std::string& file, const std::string& base_pointer,
                               std::vector<ValidationIssue>* issues) const {
@@ -279,6 +304,8 @@ void TerrainContext::Validate(const std::string& file, const std::string& base_p
                FormatReal(t.start_landing_m));
     }
   }
+
+  ValidatePerturbation(*this, sink);
 
   if (contact_damping_Nspm > 0.0 && !(contact_stiffness_Npm > 0.0)) {
     sink.Add("/contact_damping_Nspm", "0 while contact_stiffness_Npm is 0 (rigid contact ignores damping)",

@@ -14,9 +14,11 @@
 
 #include <Eigen/Core>
 
+#include "core/common/constants.h"
 #include "core/common/error.h"
 #include "core/common/param.h"
 #include "core/layers/messages.h"
+#include "core/model/perturbation.h"
 
 namespace tracer {
 
@@ -124,7 +126,7 @@ struct SinkageBoundOptions {
   int min_support_feet = 2;
   /// Multiplies the static figure: dynamic load peaks during a gait.
   double safety_factor = 2.0;
-  double gravity_mps2 = 9.81;
+  double gravity_mps2 = kGravity_mps2;
 };
 
 /// Upper bound on how far a foot legitimately sinks below the rigid surface
@@ -150,9 +152,11 @@ struct TerrainContext {
   /// Strips along x with their own ground material (JSON "patches"; at most
   /// 64, not overlapping).
   std::vector<GroundPatch> patches;
+  /// What differs between repeats of this context (core/model/perturbation.h).
+  Perturbation perturbation;
 
-  /// Walks every field with unit, description and range; groups: "terrain";
-  /// object array: "patches".
+  /// Walks every field with unit, description and range; groups: "terrain",
+  /// "perturbation"; object array: "patches".
   void VisitParams(ParamVisitor& v);
 
   /// Range and cross-field checks (the ranges the visitor declares, for

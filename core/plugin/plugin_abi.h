@@ -29,9 +29,9 @@ namespace tracer {
 /// change (the plugin ABI above counts what every plugin shares).
 constexpr std::uint32_t InterfaceVersion(LayerKind k) {
   switch (k) {
-    case LayerKind::kObjective: return 1;
-    case LayerKind::kInteraction: return 1;
-    case LayerKind::kStrategy: return 2;  // 2: ThetaBounds
+    case LayerKind::kObjective: return 2;    // 2: ContextFeatures' lowest friction and largest compliance
+    case LayerKind::kInteraction: return 2;  // 2: DoPredict
+    case LayerKind::kStrategy: return 3;     // 2: TrainableStrategy's action space; 3: ThetaBounds
     case LayerKind::kExecution: return 1;
   }
   return 0;

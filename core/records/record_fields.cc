@@ -171,6 +171,13 @@ std::vector<EpisodeField> MakeEpisodeFields() {
                [](EpisodeRecord& r, const FieldValue& v) { r.wall_time_s = AsReal(v); }});
   f.push_back(ResultReal("attitude_rms_rad", "rad", "RMS tilt of the trunk from level", &EpisodeResult::attitude_rms_rad));
   f.push_back(ResultReal("slip_m", "m", "slip distance of stance contacts", &EpisodeResult::slip_m));
+  f.push_back({"perturbation_seed", FieldType::kInteger, "", true,
+               "the seed of the repeat's perturbation: from (experiment seed, context, repeat), the same for every "
+               "condition (NULL in databases written before it was stored)",
+               [](const EpisodeRecord& r) { return FieldValue(r.perturbation_seed); },
+               [](EpisodeRecord& r, const FieldValue& v) {
+                 r.perturbation_seed = std::holds_alternative<std::int64_t>(v) ? AsInteger(v) : 0;
+               }});
   return f;
 }
 

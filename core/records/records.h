@@ -70,6 +70,7 @@ struct EpisodeRecord {
   std::int64_t experiment_id = 0, condition_id = 0, context_id = 0;
   int repeat_index = 0;
   std::int64_t seed = 0;
+  std::int64_t perturbation_seed = 0;  ///< PerturbationSeed(experiment seed, context, repeat)
   EpisodeStatus status = EpisodeStatus::kDone;
   EpisodeResult result;
   double wall_time_s = 0.0;

@@ -1,5 +1,7 @@
 #include "core/sim/bullet_scene.h"
 
+#include "core/common/constants.h"
+
 namespace tracer::sim_internal {
 
 btQuaternion ToBt(const Eigen::Quaterniond& q) { return btQuaternion(q.x(), q.y(), q.z(), q.w()); }
@@ -103,7 +105,7 @@ BulletCore::BulletCore(const WorldOptions& options)
       broadphase(std::make_unique<btDbvtBroadphase>()),
       solver(std::make_unique<btMultiBodyConstraintSolver>()),
       world(std::make_unique<MaterialWorld>(dispatcher.get(), broadphase.get(), solver.get(), config.get())) {
-  world->setGravity(btVector3(0, 0, -9.81));  // Bullet's default is -10 along y
+  world->setGravity(btVector3(0, 0, -kGravity_mps2));  // Bullet's default is -10 along y
   btContactSolverInfo& si = world->getSolverInfo();
   si.m_numIterations = options.solver_iterations;
   si.m_erp2 = options.contact_erp;       // contacts

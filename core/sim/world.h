@@ -18,6 +18,7 @@
 
 #include <Eigen/Core>
 
+#include "core/common/constants.h"
 #include "core/layers/messages.h"
 #include "core/model/robot_model.h"
 #include "core/model/terrain.h"
@@ -39,7 +40,7 @@ struct StateNoiseOptions {
 
 /// Physics and sensing settings (see docs/simulation.md for the reasons).
 struct WorldOptions {
-  double dt_s = 0.002;               ///< physics step; keep <= 0.002 (the robot collapses at 5 ms)
+  double dt_s = kDefaultDtSim_s;     ///< physics step; keep <= 0.002 (the robot collapses at 5 ms)
   int solver_iterations = 10;        ///< Bullet sequential-impulse iterations per step
   double contact_erp = 0.2;          ///< contact penetration recovery per step (Bullet erp2)
   double joint_limit_erp = 0.2;      ///< joint-limit error recovery per step (Bullet erp)

@@ -99,15 +99,31 @@ class Stage {
   char* slot_ = nullptr;
 };
 
+// The physics settings of an episode: the time step, and the repeat's
+// state-estimate noise when its perturbation has any.
+WorldOptions WorldOptionsOf(const EpisodeInputs& in) {
+  WorldOptions o;
+  o.dt_s = in.timing.dt_sim_s;
+  const StateNoiseSpread& n = in.perturbation.state_noise;
+  if (n.Any()) {
+    o.state_noise = {.enabled = true, .seed = in.perturbation.noise_seed, .position_m = n.position_m,
+                     .orientation_rad = n.orientation_rad, .linear_velocity_mps = n.linear_velocity_mps,
+                     .angular_velocity_radps = n.angular_velocity_radps, .joint_position_rad = n.joint_position_rad,
+                     .joint_velocity_radps = n.joint_velocity_radps};
+  }
+  return o;
+}
+
 // The decision loop of one episode. Run() throws what a layer throws; the
 // caller turns it into a failed record.
 class EpisodeLoop {
  public:
   EpisodeLoop(const EpisodeInputs& in, const EpisodeLayers& layers, EpisodeRecord& rec, Stage& stage)
-      : in_(in), layers_(layers), rec_(rec), stage_(stage), world_(*in.robot, in.context, WorldOptions{in.timing.dt_sim_s}) {}
+      : in_(in), layers_(layers), rec_(rec), stage_(stage), world_(*in.robot, in.context, WorldOptionsOf(in)) {}
 
   void Run() {
-    world_.Reset(Eigen::Vector3d::Zero(), 0.0, in_.robot->home_q_rad());
+    const PerturbationDraw& p = in_.perturbation;
+    world_.Reset(Eigen::Vector3d(p.start_xy_m.x(), p.start_xy_m.y(), 0.0), p.start_yaw_rad, in_.robot->home_q_rad());
     if (in_.observer != nullptr) in_.observer->OnPhysicsStep(world_);
     const EpisodeSetup setup = MakeSetup();
     ResetLayers(setup);
@@ -124,9 +140,9 @@ class EpisodeLoop {
 
  private:
   EpisodeSetup MakeSetup() {
-    const RobotState x0 = world_.State();
-    task_.p_W_goal_m = x0.p_W_base_m.head<2>() +
-                       in_.task.goal_distance_m * Eigen::Vector2d(std::cos(in_.task.goal_bearing_rad),
+    // The goal lies at the task's distance and bearing from the nominal
+    // start, the origin: a perturbed start moves the robot, not the goal.
+    task_.p_W_goal_m = in_.task.goal_distance_m * Eigen::Vector2d(std::cos(in_.task.goal_bearing_rad),
                                                                   std::sin(in_.task.goal_bearing_rad));
     task_.success_radius_m = in_.task.success_radius_m;
     task_.timeout_s = in_.task.timeout_s;

@@ -8,12 +8,13 @@
 #include <cstdint>
 #include <string>
 
+#include "core/common/constants.h"
 #include "core/common/param.h"
 #include "core/layers/layer.h"
 #include "core/model/robot_model.h"
 #include "core/model/terrain.h"
-#include "core/trial/metrics.h"
 #include "core/records/records.h"
+#include "core/trial/metrics.h"
 
 namespace tracer {
 
@@ -27,8 +28,8 @@ struct TaskSpec {
 };
 
 struct TimingSpec {
-  double dt_sim_s = 0.002;
-  double dt_decision_s = 0.2;
+  double dt_sim_s = kDefaultDtSim_s;
+  double dt_decision_s = kDefaultDtDecision_s;
   void VisitParams(ParamVisitor& v);
 };
 
@@ -67,6 +68,9 @@ struct EpisodeInputs {
   MetricConstants metrics;
   Preference preference = Preference::Balanced();
   std::uint64_t seed = 0;
+  /// This repeat's start pose, state noise and (already applied to
+  /// `context`) terrain seed; all nominal by default.
+  PerturbationDraw perturbation;
   double wall_budget_s = 1800.0;  ///< wall-clock limit; exceeded -> status timeout
   /// Optional buffer of kStageSlotSize bytes that always holds the name of the
   /// code running now ("strategy layer", "simulation", ...), so a parent

@@ -106,6 +106,8 @@ TrialResult RunTrial(PluginRegistry& registry, const TrialSetting& setting, cons
     EpisodeInputs in;
     in.robot = setting.robot;
     in.context = trial.context;
+    in.perturbation = DrawPerturbation(trial.context.perturbation, trial.perturbation_seed);
+    if (in.perturbation.redraw_terrain) in.context.terrain.seed = in.perturbation.terrain_seed;
     in.task = setting.task;
     in.timing = setting.timing;
     in.metrics = setting.metrics;
@@ -121,6 +123,7 @@ TrialResult RunTrial(PluginRegistry& registry, const TrialSetting& setting, cons
     result.record.Fail(EpisodeStatus::kFailed, std::string(stage) + ": configure: " + e.what());
   }
   result.record.seed = static_cast<std::int64_t>(trial.seed);
+  result.record.perturbation_seed = trial.perturbation_seed;
   return result;
 }
 

@@ -85,6 +85,9 @@ struct TrialInputs {
   TerrainContext context;
   Preference preference = Preference::Balanced();
   std::uint64_t seed = 0;
+  /// The seed this repeat's perturbation (context.perturbation) is drawn
+  /// from: PerturbationSeed(experiment seed, context, repeat).
+  std::int64_t perturbation_seed = 0;
 };
 
 /// Optional hooks into a trial's layers, called in the process that runs the

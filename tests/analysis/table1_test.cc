@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -124,6 +125,63 @@ TEST_F(Table1Test, CountsMatchTheConstructedDatabase) {
   EXPECT_TRUE(t.missing.empty());
 }
 
+// The statistics of a row are those of its per-context differences,
+// checked against hand-computed values of the constructed cells: motion's
+// C̄_M differences are 0.20 − 0.30, 0.25 − 0.30, 0.28 − 0.30.
+TEST_F(Table1Test, EveryComparisonCarriesItsIntervalTestsAndEffectSize) {
+  auto store = ResultStore::Open(db_, ResultStore::Access::kReadOnly);
+  const Table1 t = ComputeTable1(*store, {});
+  const Comparison& m = t.rows[0].reward_side;
+  ASSERT_EQ(m.differences.size(), 3u);
+  EXPECT_NEAR(m.differences[0], -0.10, 1e-12);
+  EXPECT_NEAR(m.differences[1], -0.05, 1e-12);
+  EXPECT_NEAR(m.differences[2], -0.02, 1e-12);
+  EXPECT_NEAR(m.stats.mean_difference, -0.17 / 3.0, 1e-12);
+  // Three negative differences: the exact two-sided signed-rank p is 2/8.
+  EXPECT_NEAR(m.stats.wilcoxon_p, 0.25, 1e-12);
+  // Cohen's d_z = mean / sd (n − 1): sd = sqrt(0.0032666…/2).
+  EXPECT_NEAR(m.stats.effect_size, (-0.17 / 3.0) / std::sqrt((0.04333333333333333 * 0.04333333333333333 +
+                                                               0.00666666666666667 * 0.00666666666666667 +
+                                                               0.03666666666666667 * 0.03666666666666667) / 2.0),
+              1e-9);
+  // A bootstrap mean lies between the smallest and the largest difference.
+  EXPECT_GE(m.stats.ci95[0], -0.10 - 1e-12);
+  EXPECT_LE(m.stats.ci95[1], -0.02 + 1e-12);
+  EXPECT_LE(m.stats.ci95[0], m.stats.mean_difference);
+  EXPECT_GE(m.stats.ci95[1], m.stats.mean_difference);
+  // Holm over the table's ten tests: the smallest p is multiplied by ten.
+  std::vector<const Comparison*> all;
+  for (const ObjectiveRow& r : t.rows) {
+    all.push_back(&r.reward_side);
+    for (const Comparison& c : r.physical) all.push_back(&c);
+  }
+  for (const Comparison& c : t.balanced_vs_fixed) all.push_back(&c);
+  ASSERT_EQ(all.size(), 10u);
+  const Comparison* smallest = all[0];
+  for (const Comparison* c : all) {
+    EXPECT_GE(c->stats.holm_p, c->stats.wilcoxon_p);
+    if (c->stats.wilcoxon_p < smallest->stats.wilcoxon_p) smallest = c;
+  }
+  EXPECT_NEAR(smallest->stats.holm_p, std::min(1.0, 10.0 * smallest->stats.wilcoxon_p), 1e-12);
+  // Goal rates: every episode reached the goal; 3/3 has the exact lower
+  // bound 0.025^(1/3) and no discordant pair.
+  ASSERT_EQ(t.goals.size(), 4u);
+  for (const GoalComparison& g : t.goals) {
+    EXPECT_EQ(g.candidate.goals, 3);
+    EXPECT_EQ(g.candidate.episodes, 3);
+    EXPECT_NEAR(g.candidate.ci95[0], std::pow(0.025, 1.0 / 3.0), 1e-9);
+    EXPECT_EQ(g.candidate.ci95[1], 1.0);
+    EXPECT_EQ(g.pairs, 3);
+    EXPECT_EQ(g.mcnemar_p, 1.0);
+  }
+  // The JSON rows hold the keys a reader relies on.
+  const nlohmann::json j = nlohmann::json::parse(RenderTable1Json(t));
+  for (const char* key : {"mean_difference", "ci95", "sign_p", "wilcoxon_p", "holm_p", "effect_size"})
+    EXPECT_TRUE(j["rows"][0]["reward_side"].contains(key)) << key;
+  EXPECT_TRUE(j["goals"][0]["candidate"].contains("goal_rate_ci95"));
+  EXPECT_TRUE(j["goals"][0].contains("mcnemar_p"));
+}
+
 TEST_F(Table1Test, PlainSqlCountsAgreeWithTheReport) {
   auto store = ResultStore::Open(db_, ResultStore::Access::kReadOnly);
   testing::ExpectSqlCountsEqualTable1(*store, ExperimentSelector::Named("synthetic"));
@@ -172,7 +230,7 @@ TEST(Table1RolesTest, RenamingEveryConditionOfTheStudyGivesTheSameTableI) {
   nlohmann::json tables[2];
   for (int k = 0; k < 2; ++k) {
     const fs::path db = dir / (std::to_string(k) + ".sqlite"), out = dir / (std::to_string(k) + ".json");
-    const std::string run = tracer + " run " + spec + " --contexts heldout_1,heldout_2 -q --db " + db.string() +
+    const std::string run = tracer + " run " + spec + " --contexts heldout_1,heldout_2 --set repeats=1 -q --db " + db.string() +
                             (k == 1 ? renamed : "") + " && " + tracer + " report table1 --format json --db " +
                             db.string() + " > " + out.string();
     ASSERT_EQ(std::system(run.c_str()), 0) << run;

@@ -14,7 +14,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <string>
 #include <thread>
+#include <vector>
 
 #include "core/model/portable_random.h"
 #include "core/store/result_store.h"
@@ -59,6 +61,19 @@ std::map<std::string, std::string> Tables(const fs::path& db) {
   return out;
 }
 
+// The first line where `got` and `want` differ, with its number, for the
+// failure message (the tables are thousands of lines).
+std::string FirstDifference(const std::string& got, const std::string& want) {
+  std::size_t line = 1, i = 0;
+  while (i < got.size() && i < want.size() && got[i] == want[i]) line += got[i++] == '\n';
+  auto line_at = [&](const std::string& s) {
+    const std::size_t begin = s.rfind('\n', i == 0 ? 0 : i - 1);
+    const std::size_t from = begin == std::string::npos || i == 0 ? 0 : begin + 1;
+    return s.substr(from, s.find('\n', from) - from);
+  };
+  return "line " + std::to_string(line) + ": got  " + line_at(got) + "\n          want " + line_at(want);
+}
+
 // Sleeps until `marker` exists (an episode is between its inserts and its
 // commit) or `limit_s` passes; true when it appeared.
 bool WaitForCommitWindow(const fs::path& marker, double limit_s) {
@@ -86,6 +101,7 @@ TEST(KillResumeTest, TwentyKillsSomeInsideCommitsThenResumeEqualAnUninterruptedR
 
   SplitMix64 rng(2026);
   int killed_mid_run = 0, killed_in_commit = 0;
+  std::vector<fs::path> kept;  // databases that differ, left for inspection
   for (int trial = 0; trial < 20; ++trial) {
     SCOPED_TRACE(trial);
     const fs::path db = dir / ("t" + std::to_string(trial) + ".sqlite");
@@ -111,13 +127,19 @@ TEST(KillResumeTest, TwentyKillsSomeInsideCommitsThenResumeEqualAnUninterruptedR
     auto s = ResultStore::Open(db, ResultStore::Access::kReadOnly);
     EXPECT_EQ(std::get<std::string>(s->Query("PRAGMA integrity_check").rows[0][0]), "ok");
     const auto got = Tables(db);
-    for (const auto& [table, rows] : want)
-      EXPECT_TRUE(got.at(table) == rows) << "table " << table << " differs from the uninterrupted run's";
+    bool equal = true;
+    for (const auto& [table, rows] : want) {
+      EXPECT_TRUE(got.at(table) == rows) << "table " << table << " differs from the uninterrupted run's at "
+                                         << FirstDifference(got.at(table), rows);
+      equal = equal && got.at(table) == rows;
+    }
+    if (!equal) kept.push_back(db);
   }
   EXPECT_GE(killed_mid_run, 10) << "most kills should land while the run is still going";
   EXPECT_GE(killed_in_commit, 5) << "at least five kills must land inside an episode's commit";
   std::printf("kills: %d while running, %d of them inside a commit\n", killed_mid_run, killed_in_commit);
-  fs::remove_all(dir);
+  if (kept.empty()) fs::remove_all(dir);
+  else std::printf("kept for inspection: %s (reference: %s)\n", kept.front().c_str(), reference.c_str());
 }
 
 }  // namespace

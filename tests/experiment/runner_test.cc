@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "core/common/error.h"
+#include "core/model/perturbation.h"
 #include "core/trial/episode.h"
 #include "core/trial/metrics.h"
 #include "core/records/record_codec.h"
@@ -127,9 +128,10 @@ class RunnerTest : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
 
-  RunSummary Run(const fs::path& db, int jobs, bool resume = false, std::vector<std::string> contexts = {}) {
+  RunSummary Run(const fs::path& db, int jobs, bool resume = false, std::vector<std::string> contexts = {},
+                 const std::vector<std::string>& sets = {}) {
     PluginRegistry registry{{fs::path(TRACER_PLUGIN_DIR)}};
-    const ExperimentSpec spec = LoadSpec(kSpec, {}, registry);
+    const ExperimentSpec spec = LoadSpec(kSpec, sets, registry);
     RunOptions o;
     o.db = db;
     o.jobs = jobs;
@@ -197,6 +199,117 @@ TEST_F(RunnerTest, ResumeRunsOnlyWhatIsMissingAndEndsEqualToAFullRun) {
   EXPECT_EQ(rest.skipped, 2);
   EXPECT_EQ(rest.ran, 2);
   EXPECT_EQ(Dump(dir_ / "part.sqlite", kDecisionRows), Dump(dir_ / "full.sqlite", kDecisionRows));
+}
+
+// ---- perturbed repeats -----------------------------------------------------
+
+const std::vector<std::string> kPerturbed = {
+    "repeats=3",
+    "context_defaults.perturbation.start_xy_m=0.05",
+    "context_defaults.perturbation.start_yaw_rad=0.1",
+    "context_defaults.perturbation.redraw_terrain=true",
+    "context_defaults.perturbation.state_noise.position_m=0.002",
+    "context_defaults.perturbation.state_noise.joint_velocity_radps=0.05"};
+
+TEST(PerturbationTest, ASeedGivesItsOwnDrawWithinTheSpreadAndZeroSpreadGivesTheNominal) {
+  Perturbation p;
+  p.start_xy_m = 0.05;
+  p.start_yaw_rad = 0.1;
+  const PerturbationDraw a = DrawPerturbation(p, 17), b = DrawPerturbation(p, 18);
+  EXPECT_NE(a.start_xy_m, b.start_xy_m);
+  EXPECT_LE(a.start_xy_m.cwiseAbs().maxCoeff(), 0.05);
+  EXPECT_LE(std::abs(a.start_yaw_rad), 0.1);
+  EXPECT_EQ(DrawPerturbation(p, 17).start_xy_m, a.start_xy_m);  // a function of the seed
+  // Enabling the terrain redraw leaves the start pose's draw as it was.
+  Perturbation q = p;
+  q.redraw_terrain = true;
+  EXPECT_EQ(DrawPerturbation(q, 17).start_xy_m, a.start_xy_m);
+  EXPECT_EQ(DrawPerturbation(q, 17).start_yaw_rad, a.start_yaw_rad);
+  const PerturbationDraw none = DrawPerturbation(Perturbation{}, 17);
+  EXPECT_EQ(none.start_xy_m, Eigen::Vector2d::Zero());
+  EXPECT_EQ(none.start_yaw_rad, 0.0);
+  EXPECT_FALSE(none.redraw_terrain);
+  EXPECT_FALSE(none.state_noise.Any());
+  // The seed is the experiment's, the context's and the repeat's only.
+  EXPECT_EQ(PerturbationSeed(7, "c1", 2), PerturbationSeed(7, "c1", 2));
+  EXPECT_NE(PerturbationSeed(7, "c1", 2), PerturbationSeed(7, "c1", 1));
+  EXPECT_NE(PerturbationSeed(7, "c1", 2), PerturbationSeed(7, "c2", 2));
+  EXPECT_NE(PerturbationSeed(7, "c1", 2), PerturbationSeed(8, "c1", 2));
+}
+
+TEST_F(RunnerTest, PerturbedRepeatsDifferArePairedAcrossConditionsAndReproduce) {
+  Run(dir_ / "a.sqlite", 2, false, {}, kPerturbed);
+  Run(dir_ / "b.sqlite", 0, false, {}, kPerturbed);
+  EXPECT_EQ(Dump(dir_ / "a.sqlite", kDecisionRows), Dump(dir_ / "b.sqlite", kDecisionRows));
+  EXPECT_EQ(Dump(dir_ / "a.sqlite", kEpisodeRows), Dump(dir_ / "b.sqlite", kEpisodeRows));
+
+  auto store = ResultStore::Open(dir_ / "a.sqlite", ResultStore::Access::kReadOnly);
+  // Every condition of one (context, repeat) has the same perturbation seed,
+  // the one derived from (experiment seed 7, context, repeat).
+  const auto seeds = store->Query(
+      "SELECT context, repeat_index, count(DISTINCT perturbation_seed), min(perturbation_seed), count(*) "
+      "FROM v_episode GROUP BY context, repeat_index ORDER BY context, repeat_index").rows;
+  ASSERT_EQ(seeds.size(), 6u);
+  for (const auto& row : seeds) {
+    EXPECT_EQ(std::get<std::int64_t>(row[2]), 1);
+    EXPECT_EQ(std::get<std::int64_t>(row[4]), 2);  // both conditions
+    EXPECT_EQ(std::get<std::int64_t>(row[3]),
+              PerturbationSeed(7, std::get<std::string>(row[0]), static_cast<int>(std::get<std::int64_t>(row[1]))));
+  }
+  // The repeats of one cell differ from each other (start pose, terrain,
+  // noise): three distinct trajectories per (condition, context).
+  const auto distinct = store->Query(
+      "SELECT condition, context, count(DISTINCT base_x_m || ',' || base_y_m || ',' || base_yaw_rad) "
+      "FROM v_decision WHERE step = 0 GROUP BY condition, context").rows;
+  ASSERT_EQ(distinct.size(), 4u);
+  for (const auto& row : distinct) EXPECT_EQ(std::get<std::int64_t>(row[2]), 3) << std::get<std::string>(row[0]);
+
+  // The start pose is the draw's: the trunk begins where the draw puts it
+  // and the first decision's pose is near it (a standing robot drifts
+  // millimetres in 0.2 s).
+  const auto first = store->Query(
+      "SELECT e.context, e.repeat_index, d.base_x_m, d.base_y_m, d.base_yaw_rad FROM v_decision d "
+      "JOIN v_episode e USING (episode_id) WHERE d.step = 0 AND e.condition = 'balanced'").rows;
+  Perturbation p;
+  p.start_xy_m = 0.05;
+  p.start_yaw_rad = 0.1;
+  for (const auto& row : first) {
+    const PerturbationDraw draw = DrawPerturbation(
+        p, PerturbationSeed(7, std::get<std::string>(row[0]), static_cast<int>(std::get<std::int64_t>(row[1]))));
+    EXPECT_NEAR(std::get<double>(row[2]), draw.start_xy_m.x(), 0.05);
+    EXPECT_NEAR(std::get<double>(row[3]), draw.start_xy_m.y(), 0.05);
+    EXPECT_NEAR(std::get<double>(row[4]), draw.start_yaw_rad, 0.05);
+  }
+}
+
+TEST_F(RunnerTest, WithoutAPerturbationEveryRepeatIsTheSameEpisode) {
+  Run(dir_ / "r.sqlite", 1, false, {}, {"repeats=2"});
+  auto store = ResultStore::Open(dir_ / "r.sqlite", ResultStore::Access::kReadOnly);
+  const auto distinct = store->Query(
+      "SELECT count(DISTINCT base_x_m || ',' || base_y_m || ',' || roll_rad) FROM v_decision "
+      "WHERE step = 4 GROUP BY condition, context").rows;
+  ASSERT_EQ(distinct.size(), 4u);
+  for (const auto& row : distinct) EXPECT_EQ(std::get<std::int64_t>(row[0]), 1);
+}
+
+TEST(PerturbationSpecTest, ABadPerturbationIsASpecErrorWithItsJsonPointer) {
+  PluginRegistry registry{{fs::path(TRACER_PLUGIN_DIR)}};
+  auto problem = [&](const std::string& set) {
+    try {
+      LoadSpec(kSpec, {set}, registry);
+    } catch (const ValidationError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  const std::string negative = problem("context_defaults.perturbation.state_noise.position_m=-0.01");
+  EXPECT_NE(negative.find("/contexts/0/perturbation/state_noise/position_m"), std::string::npos) << negative;
+  EXPECT_NE(negative.find("valid_minimal.json"), std::string::npos) << negative;
+  // The fixture's terrain is 4 m square: a start 1.8 m off centre is off the map.
+  const std::string off_map = problem("contexts.1.perturbation.start_xy_m=1.8");
+  EXPECT_NE(off_map.find("/contexts/1/perturbation/start_xy_m"), std::string::npos) << off_map;
+  EXPECT_NE(off_map.find("on the map"), std::string::npos) << off_map;
+  EXPECT_EQ(problem("context_defaults.perturbation.start_xy_m=0.1"), "accepted");
 }
 
 }  // namespace

@@ -15,15 +15,18 @@ cmake --build "$WORK/build" >/dev/null
 test -f "$WORK/build/tracer_slow_walk.so" || { echo "FAIL: plugin not built"; exit 1; }
 
 out=$(TRACER_PLUGIN_PATH="$WORK/build" "$WORK/prefix/bin/tracer" plugins --json)
-echo "$out" | grep -q '"name": "slow_walk"' || { echo "FAIL: slow_walk not listed"; echo "$out"; exit 1; }
-echo "$out" | grep -q '"name": "top_speed_mps"' || { echo "FAIL: parameter not listed"; exit 1; }
+# Here-strings, not `echo | grep -q`: grep -q stops reading at the first
+# match, and under pipefail the echo's SIGPIPE on a long listing would fail
+# the check.
+grep -q '"name": "slow_walk"' <<<"$out" || { echo "FAIL: slow_walk not listed"; echo "$out"; exit 1; }
+grep -q '"name": "top_speed_mps"' <<<"$out" || { echo "FAIL: parameter not listed"; exit 1; }
 # The installed tracer also finds its own plugins in the install prefix.
-echo "$out" | grep -q '"name": "anchor"' || { echo "FAIL: installed plugins not found"; exit 1; }
+grep -q '"name": "anchor"' <<<"$out" || { echo "FAIL: installed plugins not found"; exit 1; }
 # Every shipped plugin loads from the install, including those linking the
 # project's shared libraries (nmpc: libtracer_nmpc_ipopt_clock, libtracer_core):
 # the installed plugins' run path must lead from lib/tracer/plugins to lib.
 for name in anchor identity none history no_history constant explore policy joint_pd nmpc; do
-  echo "$out" | grep -q "\"name\": \"$name\"" || { echo "FAIL: installed plugin $name not loaded"; exit 1; }
+  grep -q "\"name\": \"$name\"" <<<"$out" || { echo "FAIL: installed plugin $name not loaded"; exit 1; }
 done
 # Robot files are installed and found by name by the installed tracer, from
 # a spec in a folder holding no robot file.

@@ -54,6 +54,8 @@ TEST(TrainerTest, WritesCurveCheckpointsAndResumes) {
   EXPECT_EQ(std::get<std::int64_t>(q.rows[0][3]), 3 * 2 * 2);
   const policy::PolicyNetwork p = policy::PolicyNetwork::FromFile(dir / "policy.json");
   EXPECT_EQ(p.metadata().at("iterations_done"), 3);
+  EXPECT_EQ(p.metadata().at("training_seed"), ParseTrainingOptions(LoadSpec(spec_file, {out}, registry,
+                                                                             SpecKind::kTraining)).seed);
   EXPECT_EQ(p.metadata().at("algorithm"), "ARS V2-t");
   EXPECT_TRUE(p.metadata().contains("training_spec_hash"));
   EXPECT_TRUE(p.metadata().contains("git_commit"));

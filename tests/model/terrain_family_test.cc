@@ -439,7 +439,10 @@ TEST(GroundPatchTest, ListerWritesThePatchesAsJsonAndTheElementSchema) {
   TerrainContext none;
   ParamLister empty;
   none.VisitParams(empty);
-  EXPECT_EQ(empty.entries().back().value, "[]");
+  const auto no_patches = std::find_if(empty.entries().begin(), empty.entries().end(),
+                                       [](const ParamEntry& e) { return e.path == "patches"; });
+  ASSERT_NE(no_patches, empty.entries().end());
+  EXPECT_EQ(no_patches->value, "[]");
 }
 
 // ---------------------------------------------------------------------------

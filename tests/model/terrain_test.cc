@@ -253,12 +253,17 @@ TEST(TerrainContextTest, VisitorSeesEveryFieldWithUnitsAndRanges) {
       "/terrain/slope_rad", "/terrain/step_height_m", "/terrain/step_depth_m", "/terrain/block_height_m",
       "/terrain/block_size_m", "/friction", "/contact_stiffness_Npm", "/contact_damping_Nspm", "/payload_kg",
       "/patches", "/patches/*/x_from_m", "/patches/*/x_to_m", "/patches/*/friction",
-      "/patches/*/contact_stiffness_Npm", "/patches/*/contact_damping_Nspm"};
+      "/patches/*/contact_stiffness_Npm", "/patches/*/contact_damping_Nspm", "/perturbation/start_xy_m",
+      "/perturbation/start_yaw_rad", "/perturbation/redraw_terrain", "/perturbation/state_noise/position_m",
+      "/perturbation/state_noise/orientation_rad", "/perturbation/state_noise/linear_velocity_mps",
+      "/perturbation/state_noise/angular_velocity_radps", "/perturbation/state_noise/joint_position_rad",
+      "/perturbation/state_noise/joint_velocity_radps"};
   std::set<std::string> seen;
   for (const auto& [path, spec] : v.specs) {
     seen.insert(path);
     EXPECT_FALSE(spec.description.empty()) << path;
-    if (path != "/name" && path != "/terrain/type" && path != "/terrain/seed" && path != "/patches") {
+    if (path != "/name" && path != "/terrain/type" && path != "/terrain/seed" && path != "/patches" &&
+        path != "/perturbation/redraw_terrain") {  // a label, a choice, an integer, an array, a boolean
       EXPECT_FALSE(spec.unit.empty()) << path;
       EXPECT_TRUE(std::isfinite(spec.min) && std::isfinite(spec.max)) << path;
     }

@@ -17,15 +17,10 @@ target_link_libraries(nmpc_solver_test PRIVATE dmumps_seq mumps_common_seq mpise
 tracer_add_test(nmpc_closed_loop_test SOURCES nmpc_closed_loop_test.cc LIBS tracer_nmpc_bench)
 target_include_directories(nmpc_closed_loop_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
-# ... and the full closed-loop grids, built but not registered (run by hand).
-add_executable(nmpc_closed_loop_grid nmpc_closed_loop_grid.cc)
+# ... and the full closed-loop grids, not registered and not built by
+# default (run by hand: cmake --build build --target nmpc_closed_loop_grid).
+add_executable(nmpc_closed_loop_grid EXCLUDE_FROM_ALL nmpc_closed_loop_grid.cc)
 target_link_libraries(nmpc_closed_loop_grid PRIVATE tracer_nmpc_bench GTest::gtest GTest::gtest_main)
 target_include_directories(nmpc_closed_loop_grid PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(nmpc_closed_loop_grid PRIVATE TRACER_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 set_target_properties(nmpc_closed_loop_grid PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
-
-# The two benchmarks as a command-line tool (until `tracer bench` wires them).
-add_executable(nmpc_bench_tool nmpc_bench_tool.cc)
-target_link_libraries(nmpc_bench_tool PRIVATE tracer_nmpc_bench)
-target_compile_definitions(nmpc_bench_tool PRIVATE TRACER_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-set_target_properties(nmpc_bench_tool PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)

@@ -6,6 +6,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <string>
 
 #include "core/common/param_list.h"
 #include "core/common/json_params.h"
@@ -98,6 +100,38 @@ TEST(PluginSmokeTest, EveryBuiltPluginConfiguresResetsAndRunsOneStep) {
 // A plugin links the layer interfaces and what its own job needs: the nmpc
 // plugin no simulator. Its simulator-linked benchmarks are the tool
 // `tracer-bench-nmpc`, which `tracer bench` finds next to itself and runs.
+// The parameter table between a README's markers, or "" when it has none.
+std::string DocumentedParamTable(const fs::path& readme) {
+  std::ifstream in(readme);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string begin = "<!-- parameters: tracer plugins --markdown -->\n";
+  const std::string end = "<!-- end of parameters -->";
+  const std::size_t b = text.find(begin);
+  const std::size_t e = text.find(end, b == std::string::npos ? 0 : b);
+  if (b == std::string::npos || e == std::string::npos) return "";
+  return text.substr(b + begin.size(), e - b - begin.size());
+}
+
+TEST(PluginReadmeTest, EveryPluginsReadmeHoldsTheParameterTableThePluginLists) {
+  PluginRegistry registry{{fs::path(TRACER_PLUGIN_DIR)}};
+  registry.DiscoverAll();
+  int checked = 0;
+  for (const PluginDescriptor& d : registry.Loaded()) {
+    SCOPED_TRACE(d.name);
+    const fs::path readme = fs::path(TRACER_SOURCE_DIR) / "plugins" / ToString(d.layer) / d.name / "README.md";
+    ASSERT_TRUE(fs::exists(readme)) << "every shipped plugin has a README: " << readme;
+    ParamLister lister;
+    registry.Create(d.name)->VisitParams(lister);
+    const nlohmann::json params = ParamEntriesJson(lister.entries());
+    const std::string want = params.empty() ? "No parameters.\n" : ParamTableMarkdown(params);
+    EXPECT_EQ(DocumentedParamTable(readme), want)
+        << readme << " must hold, between '<!-- parameters: tracer plugins --markdown -->' and "
+        << "'<!-- end of parameters -->', what `tracer plugins --markdown` prints for " << d.name;
+    ++checked;
+  }
+  EXPECT_GE(checked, 10);
+}
+
 TEST(BenchToolTest, TheNmpcBenchmarksRunThroughTheirToolAndThePluginLinksNoSimulator) {
   const std::string plugin = std::string(TRACER_PLUGIN_DIR) + "/tracer_nmpc.so";
   const std::string tracer = std::string(TRACER_BINARY_DIR) + "/bin/tracer";

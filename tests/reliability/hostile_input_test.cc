@@ -357,7 +357,7 @@ class HostileReplayTest : public HostileInputTest {
     json spec = json::parse(ReadFile(dir_ / "faults_src.json"));
     spec["robot"] = "go2.urdf";
     for (json& c : spec["conditions"])
-      c["strategy"]["path"] = std::string(TRACER_BINARY_DIR) + "/tests/fixture_plugins/tracer_faulty_strategy.so";
+      c["strategy"]["path"] = (fs::path(TRACER_BINARY_DIR) / "tests/fixture_plugins/tracer_faulty_strategy.so").string();
     WriteFile(dir_ / "faults.json", spec.dump(1));
     ASSERT_EQ(Tracer("run faults.json --db faults.sqlite -q --episode-budget-s 2", dir_).rc, 1);
   }

@@ -1,6 +1,7 @@
 #pragma once
 // Shared fixtures for the simulation tests.
 
+#include <filesystem>
 #include <string>
 
 #include "core/model/robot_model.h"
@@ -11,7 +12,7 @@ namespace tracer::test {
 
 inline const RobotModel& Go2() {
   static const RobotModel m =
-      RobotModel::FromUrdfFile(std::string(TRACER_SOURCE_DIR) + "/experiments/robots/go2.urdf");
+      RobotModel::FromUrdfFile(std::filesystem::path(TRACER_SOURCE_DIR) / "experiments/robots/go2.urdf");
   return m;
 }
 

@@ -121,5 +121,57 @@ TEST(SchemaDocTest, EveryDocumentedTableAndViewHasExactlyTheDatabasesColumns) {
   for (const auto& [name, columns] : doc) EXPECT_TRUE(actual.count(name)) << "documented but absent: " << name;
 }
 
+std::string ReadText(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+TEST(ReadmeDocTest, TheReadmeNamesTheCurrentSchemaVersion) {
+  const std::string readme = ReadText(fs::path(TRACER_SOURCE_DIR) / "README.md");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(readme, m, std::regex(R"(schema v(\d+))"))) << "README.md names no schema version";
+  EXPECT_EQ(std::stoi(m[1]), store::CurrentSchemaVersion()) << "README.md names schema v" << m[1];
+}
+
+// docs/architecture.md's folder table lists exactly the folders of core/.
+TEST(ArchitectureDocTest, TheFolderTableListsEveryFolderOfCore) {
+  const std::string doc = ReadText(fs::path(TRACER_SOURCE_DIR) / "docs/architecture.md");
+  std::set<std::string> documented, actual;
+  const std::regex row(R"(\| \d+ \| `(core/\w+)` \|)");
+  for (auto it = std::sregex_iterator(doc.begin(), doc.end(), row); it != std::sregex_iterator(); ++it)
+    documented.insert((*it)[1]);
+  for (const auto& e : fs::directory_iterator(fs::path(TRACER_SOURCE_DIR) / "core"))
+    if (e.is_directory()) actual.insert("core/" + e.path().filename().string());
+  EXPECT_EQ(documented, actual);
+}
+
+// Every query of analysis/ reads views only (docs/architecture.md): a name
+// after FROM or JOIN is a view (v_…), a pragma function or a name the
+// query defines itself (WITH name AS …).
+TEST(ArchitectureDocTest, EveryAnalysisQueryReadsViewsOnly) {
+  int files = 0;
+  for (const auto& e : fs::recursive_directory_iterator(fs::path(TRACER_SOURCE_DIR) / "analysis")) {
+    if (e.path().extension() != ".sql") continue;
+    ++files;
+    std::string sql;  // without its comments
+    std::stringstream lines(ReadText(e.path()));
+    for (std::string line; std::getline(lines, line);) sql += line.substr(0, line.find("--")) + "\n";
+    std::set<std::string> defined;
+    const std::regex cte(R"((?:WITH|,)\s+(\w+)\s*(?:\([^)]*\))?\s+AS\s*\()", std::regex::icase);
+    for (auto it = std::sregex_iterator(sql.begin(), sql.end(), cte); it != std::sregex_iterator(); ++it)
+      defined.insert((*it)[1]);
+    const std::regex source(R"(\b(?:FROM|JOIN)\s+(\w+))", std::regex::icase);
+    for (auto it = std::sregex_iterator(sql.begin(), sql.end(), source); it != std::sregex_iterator(); ++it) {
+      const std::string name = (*it)[1];
+      EXPECT_TRUE(name.rfind("v_", 0) == 0 || name.rfind("pragma_", 0) == 0 || defined.count(name) ||
+                  name.rfind("json_", 0) == 0)
+          << e.path() << " reads " << name << ", which is not a view";
+    }
+  }
+  EXPECT_GT(files, 10);
+}
+
 }  // namespace
 }  // namespace tracer

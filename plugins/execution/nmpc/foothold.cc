@@ -5,12 +5,12 @@
 
 #include <Eigen/Geometry>
 
+#include "core/common/constants.h"
 #include "core/model/terrain.h"
 
 namespace tracer::nmpc {
 namespace {
 
-constexpr double kGravity = 9.81;
 
 Eigen::Vector2d ClipNorm(const Eigen::Vector2d& v, double max_norm) {
   const double n = v.norm();
@@ -47,7 +47,7 @@ Eigen::Vector2d FootholdPlanner::PlanXY(const FootholdQuery& q) const {
 
   // Capture-point term: steps into the direction of a velocity error.
   const Eigen::Vector2d v_ref_now = q.v_x_ref_mps * Eigen::Vector2d(std::cos(q.yaw_rad), std::sin(q.yaw_rad));
-  const double t_capture = std::sqrt(std::max(q.height_m, 0.0) / kGravity);
+  const double t_capture = std::sqrt(std::max(q.height_m, 0.0) / kGravity_mps2);
   const Eigen::Vector2d capture =
       ClipNorm(params_.capture_gain * t_capture * (q.v_W_xy_mps - v_ref_now), params_.max_capture_offset_m);
 

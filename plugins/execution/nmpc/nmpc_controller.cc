@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 
 #include "core/common/check.h"
+#include "core/common/constants.h"
 #include "core/common/error.h"
 #include "core/layers/theta.h"
 #include "core/model/robot_model.h"
@@ -216,7 +217,7 @@ struct LegMemory {
 struct NmpcController::Impl {
   // Run (Configure).
   const RobotModel* robot = nullptr;
-  double dt_sim_s = 0.002;
+  double dt_sim_s = kDefaultDtSim_s;
   Eigen::Vector3d p_B_com = Eigen::Vector3d::Zero();
   std::array<Eigen::Vector2d, kNumLegs> hip_xy_B;
   std::array<double, kNumLegs> foot_radius_m{};

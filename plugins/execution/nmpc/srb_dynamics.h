@@ -25,6 +25,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "core/common/constants.h"
+
 namespace tracer::nmpc {
 
 inline constexpr int kNumLegs = 4;
@@ -45,7 +47,7 @@ using StateJacobian = Eigen::Matrix<double, kStateSize, kStateSize>;
 struct SrbParams {
   double mass_kg = 15.0;
   Eigen::Matrix3d inertia_B_kgm2 = Eigen::Matrix3d::Identity() * 0.1;  ///< about the CoM, body axes
-  Eigen::Vector3d gravity_W_mps2{0.0, 0.0, -9.81};
+  Eigen::Vector3d gravity_W_mps2{0.0, 0.0, -kGravity_mps2};
 };
 
 /// Rotation matrix R_WB of ZYX Euler angles (roll, pitch, yaw).

@@ -56,8 +56,7 @@ class ExploreStrategy final : public StrategyLayer {
   void DoReset(const EpisodeSetup& episode) override {
     std::uint64_t s = episode.seed;
     if (seed_ > 0) {
-      s = SplitMix64::Mix(static_cast<std::uint64_t>(seed_));
-      for (unsigned char c : episode.context.name) s = SplitMix64::Mix(s ^ c);
+      s = SeedChain(static_cast<std::uint64_t>(seed_)).Add(episode.context.name).value();
     }
     rng_ = SplitMix64(s ^ 0x6578706c6f7265ULL);  // "explore"
     decisions_ = 0;

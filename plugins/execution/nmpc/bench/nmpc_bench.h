@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/common/constants.h"
 #include "core/layers/messages.h"
 #include "core/model/robot_model.h"
 #include "core/model/terrain.h"
@@ -22,7 +23,7 @@ struct WalkOptions {
   double duration_s = 11.0;
   double settle_s = 1.0;          ///< tracking errors are averaged after this
   double stop_after_distance_m = 0.0;  ///< > 0: end once the base travelled this far (x-y)
-  double dt_sim_s = 0.002;
+  double dt_sim_s = kDefaultDtSim_s;
 };
 
 struct WalkResult {

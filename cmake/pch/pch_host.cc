@@ -1,0 +1,2 @@
+// The translation unit a precompiled header is built with
+// (cmake/TracerPch.cmake); it defines nothing of its own.

@@ -1,0 +1,6 @@
+// tracer_pch.h and GoogleTest, for the test executables.
+#pragma once
+
+#include "tracer_pch.h"
+
+#include <gtest/gtest.h>
