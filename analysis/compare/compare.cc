@@ -138,10 +138,7 @@ std::string RenderCompareMarkdown(const CompareReport& r) {
   out += "\nGoal rates (Clopper–Pearson 95 % intervals; McNemar's exact test over the episodes paired by context and "
          "repeat):\n\n| candidate | reference | candidate goals | reference goals | discordant (only candidate / only "
          "reference) | McNemar p |\n|---|---|---|---|---|---|\n";
-  for (const GoalComparison& g : r.goals)
-    out += fmt::format("| {} | {} | {} | {} | {} / {} | {:.4f} |\n", g.candidate.condition, g.reference.condition,
-                       FormatGoalRate(g.candidate), FormatGoalRate(g.reference), g.only_candidate, g.only_reference,
-                       g.mcnemar_p);
+  out += GoalRateRows(r.goals);
   return out;
 }
 
@@ -202,6 +199,15 @@ nlohmann::json GoalComparisonJson(const GoalComparison& g) {
           {"only_candidate", g.only_candidate},
           {"only_reference", g.only_reference},
           {"mcnemar_p", g.mcnemar_p}};
+}
+
+std::string GoalRateRows(const std::vector<GoalComparison>& goals) {
+  std::string out;
+  for (const GoalComparison& g : goals)
+    out += fmt::format("| {} | {} | {} | {} | {} / {} | {:.4f} |\n", g.candidate.condition, g.reference.condition,
+                       FormatGoalRate(g.candidate), FormatGoalRate(g.reference), g.only_candidate, g.only_reference,
+                       g.mcnemar_p);
+  return out;
 }
 
 std::string FormatGoalRate(const GoalRate& g) {

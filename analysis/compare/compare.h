@@ -46,6 +46,8 @@ struct Comparison {
   /// Holm adjustment over the comparisons of one table, effect size. The
   /// unit is the context: repeats are averaged within a context first.
   std::vector<double> differences;
+  /// Its better/worse/ties follow inference.h (d > 0 counts as "better"),
+  /// the opposite of this struct's: the reported counts are the ones above.
   PairedComparison stats;
 };
 
@@ -86,6 +88,9 @@ struct GoalComparison {
 GoalComparison CompareGoals(const Study& study, const std::string& candidate, const std::string& reference);
 nlohmann::json GoalRateJson(const GoalRate& g);
 nlohmann::json GoalComparisonJson(const GoalComparison& g);
+/// One Markdown row per comparison: | candidate | reference | its goals |
+/// the reference's | only candidate / only reference | McNemar p |.
+std::string GoalRateRows(const std::vector<GoalComparison>& goals);
 /// "goals/episodes (rate %, 95 % CI [lo, hi] %)".
 std::string FormatGoalRate(const GoalRate& g);
 

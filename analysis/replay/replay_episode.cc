@@ -275,9 +275,7 @@ EpisodeReplay ReplayWith(const ReplaySource& source, ResultStore& store, const s
   for (const JointData& j : robot.joints()) d.joint_names.push_back(j.name);
   const TerrainContext& ctx = spec.contexts[static_cast<std::size_t>(trial->context)].terrain;
   // The terrain this repeat walked on: its perturbation may redraw the seed.
-  TerrainContext walked = ctx;
-  const PerturbationDraw draw = DrawPerturbation(ctx.perturbation, trial->perturbation_seed);
-  if (draw.redraw_terrain) walked.terrain.seed = draw.terrain_seed;
+  const TerrainContext walked = WalkedContext(ctx, DrawPerturbation(ctx.perturbation, trial->perturbation_seed));
   const Eigen::Vector2d goal =
       spec.task.goal_distance_m * Eigen::Vector2d(std::cos(spec.task.goal_bearing_rad), std::sin(spec.task.goal_bearing_rad));
   d.goal_xy_m = {goal.x(), goal.y()};

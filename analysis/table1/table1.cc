@@ -164,10 +164,7 @@ std::string RenderTable1Markdown(const Table1& t) {
          "over the table's ten tests; d_z: mean Δ / SD of the differences.\n";
   out += "\n## Goal rates\n\n| condition | reference | goals | reference goals | discordant pairs "
          "(only condition / only reference) | McNemar p |\n|---|---|---|---|---|---|\n";
-  for (const auto& g : t.goals)
-    out += fmt::format("| {} | {} | {} | {} | {} / {} | {:.4f} |\n", g.candidate.condition, g.reference.condition,
-                       FormatGoalRate(g.candidate), FormatGoalRate(g.reference), g.only_candidate, g.only_reference,
-                       g.mcnemar_p);
+  out += GoalRateRows(t.goals);
   out += "\n## Interface II (Θ → J): reward-side vs physical-outcome improvement relative to Balanced\n\n";
   out += "| objective | reward-side improvement | physical-outcome improvement | failure-aware physical |\n"
          "|---|---|---|---|\n";

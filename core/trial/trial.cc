@@ -94,6 +94,12 @@ TrialResult CrashResult(const TrialInputs& trial, const WorkerCrash& crash, doub
 
 }  // namespace
 
+TerrainContext WalkedContext(const TerrainContext& context, const PerturbationDraw& draw) {
+  TerrainContext walked = context;
+  if (draw.redraw_terrain) walked.terrain.seed = draw.terrain_seed;
+  return walked;
+}
+
 TrialResult RunTrial(PluginRegistry& registry, const TrialSetting& setting, const TrialInputs& trial, int index,
                      TrialHooks* hooks, char* stage_slot) {
   TrialResult result;
@@ -105,9 +111,8 @@ TrialResult RunTrial(PluginRegistry& registry, const TrialSetting& setting, cons
     if (hooks) hooks->BeforeEpisode(index, layers.view());
     EpisodeInputs in;
     in.robot = setting.robot;
-    in.context = trial.context;
     in.perturbation = DrawPerturbation(trial.context.perturbation, trial.perturbation_seed);
-    if (in.perturbation.redraw_terrain) in.context.terrain.seed = in.perturbation.terrain_seed;
+    in.context = WalkedContext(trial.context, in.perturbation);
     in.task = setting.task;
     in.timing = setting.timing;
     in.metrics = setting.metrics;

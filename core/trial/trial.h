@@ -90,6 +90,11 @@ struct TrialInputs {
   std::int64_t perturbation_seed = 0;
 };
 
+/// The context a repeat walks on: `context` with the terrain seed `draw`
+/// gives it when the perturbation redraws the terrain (the episode and the
+/// replay's terrain both use this).
+TerrainContext WalkedContext(const TerrainContext& context, const PerturbationDraw& draw);
+
 /// Optional hooks into a trial's layers, called in the process that runs the
 /// trial (a worker when jobs > 0). Training uses them to give the Strategy
 /// its network and to collect what the Strategy saw.
