@@ -9,6 +9,8 @@
 #   ./run.sh strategy     train the heterogeneous policy's candidates and its
 #                         ablations from scratch, evaluate every stage on
 #                         validation (≈ 1.5 h on two cores)
+#   ./run.sh seeds        several training seeds of the chosen candidate,
+#                         each evaluated on validation and test
 set -euo pipefail
 cd "$(dirname "$0")"
 
@@ -193,6 +195,38 @@ case "${1:-main}" in
         "$TRACER" report table1 --db "$DB"
       done
     done ;;
+  seeds)
+    # Several training seeds of the chosen heterogeneous candidate (6-D Θ + z,
+    # timeout penalty 2, 60 iterations; docs/training.md "Training seeds"):
+    # each seed trained from scratch, given its Fixed command and evaluated on
+    # the validation split (three perturbed repeats: where a seed would be
+    # chosen) and the test split (three perturbed repeats: the spread that is
+    # reported). Seed 7 is the shipped policy's. TRACER_SEEDS picks the seeds,
+    # TRACER_STUDY_BIN a frozen install as for the strategy study.
+    # ≈ 25 min per seed on two cores.
+    TRACER=${TRACER_STUDY_BIN:-$BUILD_DIR/bin/tracer}
+    OUT=results/strategy/seeds
+    mkdir -p "$OUT"
+    REPLICATED=(--set "context_defaults.perturbation=$(cat experiments/hetero/perturbation.json)")
+    for SEED in ${TRACER_SEEDS:-7 8 9}; do
+      POLICY=$(pwd)/$OUT/go2_hetero_seed$SEED.json
+      "$TRACER" train experiments/hetero/train.json --seed "$SEED" --set training.iterations=60 \
+        --set training.output="$POLICY" --db "$OUT/train_seed$SEED.sqlite" --checkpoints "$OUT/train_seed$SEED" \
+        --resume -j "$JOBS" -q
+      "$TRACER" baseline fixed --spec experiments/hetero/train.json --policy "$POLICY" \
+        --out "$OUT/go2_hetero_seed${SEED}_fixed.json" --db "$OUT/fixed_seed$SEED.sqlite" -j "$JOBS"
+      policy_overrides "$POLICY" "$OUT/go2_hetero_seed${SEED}_fixed.json"
+      for SPLIT in validation:3 test:3; do
+        DB=$OUT/${SPLIT%:*}_seed$SEED.sqlite
+        rm -f "$DB" "$DB-wal" "$DB-shm"
+        rc=0
+        "$TRACER" run "experiments/hetero/${SPLIT%:*}.json" "${SET_FILES[@]}" "${REPLICATED[@]}" \
+          --set repeats="${SPLIT#*:}" --db "$DB" -q -j "$JOBS" || rc=$?
+        [ "$rc" -le 1 ] || exit "$rc"
+        echo "== seed $SEED on the ${SPLIT%:*} split"
+        "$TRACER" report table1 --db "$DB"
+      done
+    done ;;
   *)
-    echo "usage: ./run.sh [main|test|build|hetero|interaction|strategy]" >&2; exit 2 ;;
+    echo "usage: ./run.sh [main|test|build|hetero|interaction|calibration|strategy|seeds]" >&2; exit 2 ;;
 esac

@@ -1,7 +1,12 @@
 #include "analysis/commands.h"
 
+#include <algorithm>
+
+#include <fmt/core.h>
+
 #include "analysis/calibration/calibration.h"
 #include "analysis/capability/capability.h"
+#include "analysis/compare/join.h"
 #include "analysis/diagnose/diagnose.h"
 #include "analysis/common/html_kit.h"
 #include "analysis/interaction/interaction.h"
@@ -34,8 +39,27 @@ ReportText PcaReportText(ResultStore& store, const ExperimentSelector& selector,
 }
 
 ReportText CompareReportText(ResultStore& store, const ExperimentSelector& selector, const CompareRequest& request,
-                             const std::string& format) {
-  const CompareReport r = ComputeComparisons(LoadStudy(store, SelectExperiment(store, selector)), request);
+                             const std::string& format, const std::optional<CompareAgainst>& against) {
+  const Study first = LoadStudy(store, SelectExperiment(store, selector));
+  CompareReport r;
+  if (against) {
+    const Study second = LoadStudy(*against->store, SelectExperiment(*against->store, against->selector));
+    const JoinedStudy joined = JoinStudies(first, second);
+    CompareRequest across = request;
+    across.reference = joined.second_prefix + request.reference;
+    for (const std::string& k : request.candidates)
+      if (std::find(first.conditions.begin(), first.conditions.end(), k) == first.conditions.end())
+        throw InputError(fmt::format("experiment '{}' (the candidates' side) has no condition named '{}'",
+                                     first.experiment.name, k));
+    if (std::find(second.conditions.begin(), second.conditions.end(), request.reference) == second.conditions.end())
+      throw InputError(fmt::format("experiment '{}' (the reference's side) has no condition named '{}'",
+                                   second.experiment.name, request.reference));
+    r = ComputeComparisons(joined.study, across);
+    r.join = CompareReport::Join{first.experiment.name, second.experiment.name, joined.matched, joined.only_first,
+                                 joined.only_second};
+  } else {
+    r = ComputeComparisons(first, request);
+  }
   if (format == "csv") return {"compare.csv", RenderCompareCsv(r)};
   if (format == "json") return {"compare.json", RenderCompareJson(r) + "\n"};
   return {"compare.md", RenderCompareMarkdown(r)};

@@ -4,6 +4,7 @@
 // command prints (or writes with --out), so the CLI only parses and prints.
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -32,8 +33,15 @@ ReportText PcaReportText(ResultStore& store, const ExperimentSelector& selector,
 
 /// `tracer report compare`: every candidate against the reference on each
 /// quantity; format md | csv | json.
+/// With `against`, the candidates come from the selected experiment and the
+/// reference from `against`'s (in the same or another database), over the
+/// contexts the two share by content (analysis/compare/join.h).
+struct CompareAgainst {
+  ResultStore* store = nullptr;
+  ExperimentSelector selector;
+};
 ReportText CompareReportText(ResultStore& store, const ExperimentSelector& selector, const CompareRequest& request,
-                             const std::string& format);
+                             const std::string& format, const std::optional<CompareAgainst>& against = std::nullopt);
 
 /// `tracer report capability`: format md | json | html | svg.
 ReportText CapabilityReportText(ResultStore& store, const ExperimentSelector& selector, const std::string& format,

@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "analysis/common/inference.h"
 #include "analysis/common/text.h"
 
 namespace tracer::analysis {
@@ -37,6 +38,7 @@ CapabilityPoint Pool(const Study& s, const std::string& condition, double diffic
   }
   const double nan = std::numeric_limits<double>::quiet_NaN();
   p.success_rate = p.n_stored > 0 ? static_cast<double>(p.n_goal) / p.n_stored : nan;
+  p.success_ci95 = p.n_stored > 0 ? ClopperPearson95(p.n_goal, p.n_stored) : std::array<double, 2>{nan, nan};
   p.cbar_m = p.n_done > 0 ? sum_m / p.n_done : nan;
   p.cbar_s = p.n_done > 0 ? sum_s / p.n_done : nan;
   p.cbar_e = p.n_done > 0 ? sum_e / p.n_done : nan;
@@ -111,15 +113,16 @@ std::string RenderCapabilityMarkdown(const CapabilityReport& r) {
     out += "\nNo family has two or more difficulty values: this experiment is not a capability sweep.\n";
   for (const CapabilityFamily& f : r.families) {
     out += fmt::format("\n## {} ({} [{}])\n\nSuccess: stored episodes that reached the goal (rate = goal / stored); "
-                       "C̄: means over completed episodes.\n\n| {} | condition | contexts | success | rate | C̄_M | "
-                       "C̄_S | C̄_E |\n"
-                       "|---|---|---|---|---|---|---|---|\n",
+                       "rate 95 % CI: Clopper–Pearson over the stored episodes; C̄: means over completed episodes.\n\n"
+                       "| {} | condition | contexts | success | rate | rate 95 % CI | C̄_M | C̄_S | C̄_E |\n"
+                       "|---|---|---|---|---|---|---|---|---|\n",
                        f.family, f.parameter, f.unit, f.parameter);
     for (const CapabilityCurve& c : f.curves)
       for (const CapabilityPoint& p : c.points)
-        out += fmt::format("| {} | {} | {} | {}/{} | {} | {} | {} | {} |\n", p.difficulty, c.condition,
-                           p.contexts.size(), p.n_goal, p.n_stored, FixedOrDash(p.success_rate, 3), FixedOrDash(p.cbar_m, 4),
-                           FixedOrDash(p.cbar_s, 4), FixedOrDash(p.cbar_e, 4));
+        out += fmt::format("| {} | {} | {} | {}/{} | {} | {} | {} | {} | {} |\n", p.difficulty, c.condition,
+                           p.contexts.size(), p.n_goal, p.n_stored, FixedOrDash(p.success_rate, 3),
+                           FormatBounds(p.success_ci95), FixedOrDash(p.cbar_m, 4), FixedOrDash(p.cbar_s, 4),
+                           FixedOrDash(p.cbar_e, 4));
   }
   return out;
 }
@@ -143,6 +146,7 @@ std::string RenderCapabilityJson(const CapabilityReport& r) {
       for (const CapabilityPoint& p : c.points)
         cj["points"].push_back({{"difficulty", p.difficulty}, {"contexts", p.contexts}, {"n_stored", p.n_stored},
                                 {"n_done", p.n_done}, {"n_goal", p.n_goal}, {"success_rate", p.success_rate},
+                                {"success_rate_ci95", p.success_ci95},
                                 {"cbar_m", p.cbar_m}, {"cbar_s", p.cbar_s}, {"cbar_e", p.cbar_e}});
       fj["curves"].push_back(std::move(cj));
     }

@@ -2,7 +2,8 @@
 // Capability: how each condition copes as one difficulty rises, per terrain
 // family. Each context's (family, difficulty) comes from its stored spec
 // (context_spec.h); per family, condition and difficulty value the report
-// gives the success rate (goal reached) and the mean rollout costs.
+// gives the success rate (goal reached) with its exact 95 % interval and the
+// mean rollout costs.
 
 #include <map>
 #include <string>
@@ -23,6 +24,9 @@ struct CapabilityPoint {
   int n_done = 0;    ///< completed episodes: the C̄ means are over these
   int n_goal = 0;
   double success_rate = 0;  ///< n_goal / n_stored
+  /// Clopper–Pearson 95 % interval of the success rate over the stored
+  /// episodes ([NaN, NaN] with none).
+  std::array<double, 2> success_ci95{};
   double cbar_m = 0, cbar_s = 0, cbar_e = 0;  ///< means over completed episodes (NaN: none)
 };
 struct CapabilityCurve {

@@ -194,6 +194,25 @@ std::array<double, 2> BootstrapMeanCi95(const std::vector<double>& per_context_v
   return {PercentileOfSorted(means, 2.5), PercentileOfSorted(means, 97.5)};
 }
 
+std::array<double, 2> BootstrapCi95(std::size_t n_clusters,
+                                    const std::function<double(const std::vector<std::size_t>&)>& statistic,
+                                    std::uint64_t seed, int resamples) {
+  TRACER_CHECK(resamples >= 1);
+  if (n_clusters == 0) return {kNaN, kNaN};
+  SplitMix64 rng(seed);
+  std::vector<std::size_t> picked(n_clusters);
+  std::vector<double> values;
+  values.reserve(static_cast<std::size_t>(resamples));
+  for (int r = 0; r < resamples; ++r) {
+    for (std::size_t& i : picked) i = rng.UniformBelow(n_clusters);
+    const double v = statistic(picked);
+    if (std::isfinite(v)) values.push_back(v);
+  }
+  if (values.empty()) return {kNaN, kNaN};
+  std::sort(values.begin(), values.end());
+  return {PercentileOfSorted(values, 2.5), PercentileOfSorted(values, 97.5)};
+}
+
 std::vector<double> HolmAdjust(const std::vector<double>& p) {
   for (double v : p) TRACER_CHECK_MSG(v >= 0.0 && v <= 1.0, "p-value " << v << " outside [0, 1]");
   const std::size_t m = p.size();

@@ -12,7 +12,9 @@
 // caller so that d > 0 means "first is better".
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 namespace tracer::analysis {
@@ -81,6 +83,19 @@ double PercentileType7(std::vector<double> values, double q_percent);
 std::array<double, 2> BootstrapMeanCi95(const std::vector<double>& per_context_values,
                                         std::uint64_t seed = kBootstrapSeed,
                                         int resamples = 10000);
+
+/// Percentile-bootstrap 95 % interval of any statistic of `n_clusters`
+/// clusters (contexts): each resample draws n_clusters indices with
+/// replacement exactly as BootstrapMeanCi95 does (one SplitMix64(seed) for
+/// the run, UniformBelow(n) per draw) and evaluates `statistic` on them; the
+/// interval is the 2.5th and 97.5th PercentileType7 of the finite values
+/// (a resample on which the statistic is undefined, e.g. a PCA of identical
+/// points, is left out). For the mean of per-cluster values this is
+/// BootstrapMeanCi95 up to the rounding of the sum. n_clusters = 0, or no
+/// finite value, returns [NaN, NaN].
+std::array<double, 2> BootstrapCi95(std::size_t n_clusters,
+                                    const std::function<double(const std::vector<std::size_t>&)>& statistic,
+                                    std::uint64_t seed = kBootstrapSeed, int resamples = 10000);
 
 /// Holm step-down adjusted p-values, returned in the input order: with the
 /// p sorted ascending (ties keep input order), p_(k) × (m − k + 1) for

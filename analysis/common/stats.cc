@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 #include <Eigen/SVD>
 
+#include "analysis/common/inference.h"
 #include "core/common/check.h"
 
 namespace tracer::analysis {
@@ -63,6 +65,26 @@ double Cosine(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
   const double na = a.norm(), nb = b.norm();
   if (na == 0.0 || nb == 0.0) return 0.0;
   return a.dot(b) / (na * nb);
+}
+
+std::array<double, 2> BootstrapPc1ShareCi95(const std::vector<Eigen::MatrixXd>& rows_by_cluster) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (rows_by_cluster.size() < 2) return {nan, nan};
+  const Eigen::Index cols = rows_by_cluster.front().cols();
+  for (const Eigen::MatrixXd& m : rows_by_cluster) TRACER_CHECK(m.cols() == cols);
+  return BootstrapCi95(rows_by_cluster.size(), [&](const std::vector<std::size_t>& picked) {
+    Eigen::Index rows = 0;
+    for (std::size_t c : picked) rows += rows_by_cluster[c].rows();
+    if (rows < 2) return nan;
+    Eigen::MatrixXd data(rows, cols);
+    Eigen::Index at = 0;
+    for (std::size_t c : picked) {
+      data.middleRows(at, rows_by_cluster[c].rows()) = rows_by_cluster[c];
+      at += rows_by_cluster[c].rows();
+    }
+    const Eigen::VectorXd ratio = Pca(data).explained_ratio;
+    return ratio.size() > 0 && ratio.sum() > 0 ? ratio(0) : nan;  // no variance: no PC1
+  });
 }
 
 }  // namespace tracer::analysis

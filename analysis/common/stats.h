@@ -3,6 +3,7 @@
 // test, PCA of mean actions, cosines between directions. Checked against
 // closed forms in tests/analysis/.
 
+#include <array>
 #include <vector>
 
 #include <Eigen/Core>
@@ -29,6 +30,15 @@ struct PcaResult {
 /// (for [v_x, ω_z, h_body], PC1 points towards faster walking); a zero first
 /// entry falls back to the largest-magnitude entry being positive.
 PcaResult Pca(const Eigen::MatrixXd& data);
+
+/// Percentile-bootstrap 95 % interval of PC1's explained share over
+/// clusters: `rows_by_cluster[c]` holds cluster c's observations (one per
+/// row, the same number of columns in every cluster); whole clusters are
+/// resampled (BootstrapCi95, default seed and 10 000 resamples) and the PCA
+/// refitted on their stacked rows. With contexts as clusters this is the
+/// interval of the paper's PC1 share over the contexts a study could have
+/// drawn. Fewer than two clusters returns [NaN, NaN].
+std::array<double, 2> BootstrapPc1ShareCi95(const std::vector<Eigen::MatrixXd>& rows_by_cluster);
 
 /// cos ∠(a, b); 0 when either vector is zero.
 double Cosine(const Eigen::VectorXd& a, const Eigen::VectorXd& b);

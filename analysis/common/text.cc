@@ -25,6 +25,16 @@ std::string FixedOrDash(double v, int decimals) {
   return std::isfinite(v) ? fmt::format("{:.{}f}", v, decimals) : "—";
 }
 
+std::string FormatBounds(const std::array<double, 2>& ci, int decimals) {
+  if (!std::isfinite(ci[0]) || !std::isfinite(ci[1])) return "—";
+  return fmt::format("[{:.{}f}, {:.{}f}]", ci[0], decimals, ci[1], decimals);
+}
+
+std::string FormatPercentInterval(const std::array<double, 2>& ci) {
+  if (!std::isfinite(ci[0]) || !std::isfinite(ci[1])) return "—";
+  return fmt::format("[{:.2f} %, {:.2f} %]", 100 * ci[0], 100 * ci[1]);
+}
+
 std::string FormatP(double p) { return p >= 0.0001 ? fmt::format("{:.4f}", p) : fmt::format("{:.1e}", p); }
 
 }  // namespace tracer::analysis

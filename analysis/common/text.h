@@ -2,6 +2,7 @@
 // Small text renderings shared by the report's outputs: shell words, CSV
 // fields and p-values.
 
+#include <array>
 #include <string>
 #include <string_view>
 
@@ -20,6 +21,14 @@ std::string CsvNumber(double v);
 
 /// Fixed-point with `decimals` decimals; "—" for NaN or infinity.
 std::string FixedOrDash(double v, int decimals);
+
+/// "[0.812, 0.967]": an interval with `decimals` decimals; "—" when either
+/// bound is not finite.
+std::string FormatBounds(const std::array<double, 2>& ci, int decimals = 3);
+
+/// "[91.20 %, 95.31 %]": a share's interval in percent; "—" when either
+/// bound is not finite.
+std::string FormatPercentInterval(const std::array<double, 2>& ci);
 
 /// "0.0039", or "1.2e-05" below 0.0001.
 std::string FormatP(double p);

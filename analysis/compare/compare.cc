@@ -125,6 +125,20 @@ std::string RenderCompareMarkdown(const CompareReport& r) {
          "lower), with its 95 % cluster-bootstrap interval over contexts (10 000 resamples, fixed seed); Wilcoxon p "
          "is the two-sided signed-rank test, Holm p its adjustment over every row of this table, d_z the mean "
          "difference in standard deviations of the differences.\n\n";
+  if (r.join) {
+    out += fmt::format("Across two experiments: candidates from '{}', the reference from '{}', over the {} contexts they "
+                       "share by content (a context's stored spec without its name); repeats paired by index.\n\n",
+                       r.join->first, r.join->second, r.join->matched.size());
+    out += "| context | in the second experiment |\n|---|---|\n";
+    for (const auto& [a, b] : r.join->matched) out += fmt::format("| {} | {} |\n", a, b);
+    auto list = [](const std::vector<std::string>& v) {
+      std::string s;
+      for (const std::string& c : v) s += (s.empty() ? "" : ", ") + c;
+      return s.empty() ? std::string("none") : s;
+    };
+    out += fmt::format("\nWithout a match: in '{}' {}; in '{}' {}.\n\n", r.join->first, list(r.join->only_first),
+                       r.join->second, list(r.join->only_second));
+  }
   out += "| candidate | reference | quantity | better | worse | ties | n | excluded | sign test p | mean Δ [95 % CI] "
          "| Wilcoxon p | Holm p | d_z |\n"
          "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
@@ -227,6 +241,16 @@ std::string FormatTests(const PairedComparison& s) {
                      std::isnan(s.effect_size) ? std::string("—") : fmt::format("{:.2f}", s.effect_size));
 }
 
+nlohmann::json PairedComparisonJson(const PairedComparison& s) {
+  return {{"n_contexts", s.n},
+          {"mean_difference", Number(s.mean_difference)},
+          {"ci95", {Number(s.ci95[0]), Number(s.ci95[1])}},
+          {"sign_p", s.sign_p},
+          {"wilcoxon_p", s.wilcoxon_p},
+          {"holm_p", s.holm_p},
+          {"effect_size", Number(s.effect_size)}};
+}
+
 nlohmann::json ComparisonJson(const Comparison& c) {
   return {{"mean_difference", Number(c.stats.mean_difference)},
           {"ci95", {Number(c.stats.ci95[0]), Number(c.stats.ci95[1])}},
@@ -251,6 +275,11 @@ std::string RenderCompareJson(const CompareReport& r) {
   for (const Comparison& c : r.rows) j["comparisons"].push_back(ComparisonJson(c));
   j["goals"] = nlohmann::json::array();
   for (const GoalComparison& g : r.goals) j["goals"].push_back(GoalComparisonJson(g));
+  if (r.join) {
+    j["join"] = {{"first", r.join->first}, {"second", r.join->second}, {"only_first", r.join->only_first},
+                 {"only_second", r.join->only_second}, {"matched", nlohmann::json::array()}};
+    for (const auto& [a, b] : r.join->matched) j["join"]["matched"].push_back({{"first", a}, {"second", b}});
+  }
   return j.dump(2);
 }
 

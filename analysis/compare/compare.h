@@ -11,6 +11,7 @@
 // so a fall never counts as a shorter completion time.
 
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -99,6 +100,11 @@ std::string FormatInterval(const PairedComparison& s);
 /// "wilcoxon p | holm p | effect size" as three Markdown cells.
 std::string FormatTests(const PairedComparison& s);
 
+/// A PairedComparison's statistics as JSON, the keys every report uses:
+/// n_contexts, mean_difference, ci95, sign_p, wilcoxon_p, holm_p,
+/// effect_size (a non-finite number as null).
+nlohmann::json PairedComparisonJson(const PairedComparison& s);
+
 /// Every field of a comparison as JSON (the table1.json and compare JSON rows).
 nlohmann::json ComparisonJson(const Comparison& c);
 
@@ -121,6 +127,14 @@ struct CompareReport {
   double dt_decision_s = kDefaultDtDecision_s;
   std::vector<Comparison> rows;  ///< candidate-major, in the request's order
   std::vector<GoalComparison> goals;  ///< each candidate's goal rate against the reference's
+  /// Set for a comparison across two experiments (JoinStudies): which
+  /// contexts matched by content, by their names in each, and which did not.
+  struct Join {
+    std::string first, second;
+    std::vector<std::pair<std::string, std::string>> matched;
+    std::vector<std::string> only_first, only_second;
+  };
+  std::optional<Join> join;
 };
 
 /// Throws InputError naming the experiment's conditions when a candidate or

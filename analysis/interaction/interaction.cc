@@ -15,6 +15,8 @@
 #include "analysis/common/rows.h"
 #include "analysis/common/stats.h"
 #include "analysis/common/svg.h"
+#include "analysis/common/text.h"
+#include "analysis/compare/compare.h"
 #include "core/common/error.h"
 #include "analysis/sql_sources.h"
 
@@ -99,7 +101,6 @@ ProbeResult Probe(const std::string& name, const std::string& unit, const std::v
   return p;
 }
 
-std::string Fixed(double v, int decimals) { return std::isfinite(v) ? fmt::format("{:.{}f}", v, decimals) : "—"; }
 
 }  // namespace
 
@@ -148,8 +149,10 @@ InteractionReport ComputeInteraction(ResultStore& store, const Study& study) {
       if (!row.mean_error.count(r.conditions[0]) || !row.mean_error.count(r.conditions[1])) continue;
       const double a = row.mean_error.at(r.conditions[0]), b = row.mean_error.at(r.conditions[1]);
       (a < b ? r.lower : a > b ? r.higher : r.ties)++;
+      r.differences.push_back(a - b);
     }
     r.sign_p = SignTestTwoSided(r.lower, r.lower + r.higher);
+    r.first_minus_second = ComparePaired(r.differences, 0.0);
   }
   // Patch boundaries: per episode, the first decision whose interval ends
   // past the boundary is offset 0.
@@ -218,20 +221,23 @@ std::string RenderInteractionMarkdown(const InteractionReport& r) {
   o << "\n";
   auto ratio = [&](const std::map<std::string, double>& m) {
     if (r.conditions.size() < 2 || !m.count(r.conditions[0]) || !m.count(r.conditions[1])) return std::string();
-    return " " + Fixed(m.at(r.conditions[0]) / m.at(r.conditions[1]), 3) + " |";
+    return " " + FixedOrDash(m.at(r.conditions[0]) / m.at(r.conditions[1]), 3) + " |";
   };
   for (const InteractionContextRow& row : r.contexts) {
     o << "| " << row.context << " |";
-    for (const std::string& c : r.conditions) o << " " << Fixed(row.mean_error.count(c) ? row.mean_error.at(c) : kNaN, 4) << " |";
+    for (const std::string& c : r.conditions) o << " " << FixedOrDash(row.mean_error.count(c) ? row.mean_error.at(c) : kNaN, 4) << " |";
     o << ratio(row.mean_error) << "\n";
   }
   o << "| **all decisions** |";
-  for (const std::string& c : r.conditions) o << " **" << Fixed(r.mean_error.at(c), 4) << "** |";
+  for (const std::string& c : r.conditions) o << " **" << FixedOrDash(r.mean_error.at(c), 4) << "** |";
   o << ratio(r.mean_error) << "\n\n";
   if (r.conditions.size() >= 2)
     o << r.conditions[0] << " lower than " << r.conditions[1] << " in " << r.lower << "/"
-      << (r.lower + r.higher + r.ties) << " contexts (ties " << r.ties << "; sign test p " << Fixed(r.sign_p, 4)
-      << ").\n\n";
+      << (r.lower + r.higher + r.ties) << " contexts (ties " << r.ties << "; sign test p " << FixedOrDash(r.sign_p, 4)
+      << "). Mean difference of the context means (" << r.conditions[0] << " − " << r.conditions[1] << ") "
+      << FormatInterval(r.first_minus_second) << " (95 % cluster-bootstrap CI over contexts), Wilcoxon p "
+      << FormatP(r.first_minus_second.wilcoxon_p) << ", effect size " << FixedOrDash(r.first_minus_second.effect_size, 2)
+      << ".\n\n";
   o << "## Around patch boundaries\n\n";
   if (r.boundaries == 0) {
     o << "No patch boundary was crossed.\n\n";
@@ -243,8 +249,8 @@ std::string RenderInteractionMarkdown(const InteractionReport& r) {
     for (std::size_t i = 0; i < r.boundary.size(); ++i) o << "---|";
     o << "\n";
     for (std::size_t k = 0; k < r.boundary[0].t_s.size(); ++k) {
-      o << "| " << Fixed(r.boundary[0].t_s[k], 1) << " |";
-      for (const BoundaryCurve& c : r.boundary) o << " " << Fixed(c.mean_error[k], 4) << " (" << c.n[k] << ") |";
+      o << "| " << FixedOrDash(r.boundary[0].t_s[k], 1) << " |";
+      for (const BoundaryCurve& c : r.boundary) o << " " << FixedOrDash(c.mean_error[k], 4) << " (" << c.n[k] << ") |";
       o << "\n";
     }
     o << "\n";
@@ -258,7 +264,7 @@ std::string RenderInteractionMarkdown(const InteractionReport& r) {
       << "| property | unit | R² (leave one context out) | decisions | contexts off the common value |\n"
       << "|---|---|---|---|---|\n";
     for (const ProbeResult& p : r.probes)
-      o << "| " << p.property << " | " << p.unit << " | " << Fixed(p.r2, 3) << " | " << p.rows << " | "
+      o << "| " << p.property << " | " << p.unit << " | " << FixedOrDash(p.r2, 3) << " | " << p.rows << " | "
         << p.contexts_varying << " |\n";
   }
   return o.str();
@@ -273,6 +279,10 @@ std::string RenderInteractionJson(const InteractionReport& r) {
   for (const InteractionContextRow& row : r.contexts) ctx.push_back({{"context", row.context}, {"mean_error", row.mean_error}});
   j["contexts"] = ctx;
   j["first_lower"] = {{"lower", r.lower}, {"higher", r.higher}, {"ties", r.ties}, {"sign_p", r.sign_p}};
+  if (r.conditions.size() >= 2) {
+    j["first_minus_second"] = PairedComparisonJson(r.first_minus_second);
+    j["first_minus_second"]["differences"] = r.differences;
+  }
   nlohmann::json b = nlohmann::json::array();
   for (const BoundaryCurve& c : r.boundary) {
     nlohmann::json e = nlohmann::json::array();

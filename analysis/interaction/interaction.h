@@ -3,7 +3,8 @@
 // robot's response (docs/interaction.md). From the stored signals:
 //  - the mean normalised prediction error per condition and per context,
 //    and for two conditions the count of contexts where the first is lower
-//    (exact sign test);
+//    (exact sign test) with the mean difference, its cluster-bootstrap
+//    interval and the Wilcoxon test;
 //  - around patch boundaries (a strip's x_from_m or x_to_m crossed by the
 //    base), the mean error against the time since the crossing, per
 //    condition: the spike and its decay;
@@ -18,6 +19,7 @@
 #include "analysis/common/palette.h"
 #include "analysis/common/cells.h"
 #include "analysis/common/experiment.h"
+#include "analysis/common/inference.h"
 
 namespace tracer {
 class ResultStore;
@@ -53,6 +55,12 @@ struct InteractionReport {
   // First condition against the second (when there are two or more).
   int lower = 0, higher = 0, ties = 0;
   double sign_p = 1.0;
+  /// The per-context differences first − second of the mean error (negative:
+  /// the first predicts better) and their statistics: mean difference, 95 %
+  /// cluster-bootstrap interval over contexts, Wilcoxon p, effect size (a
+  /// family of one test, so holm_p = wilcoxon_p).
+  std::vector<double> differences;
+  PairedComparison first_minus_second;
   int boundaries = 0;  ///< patch boundaries crossed, summed over episodes of the first condition
   std::vector<BoundaryCurve> boundary;
   std::string probe_condition;  ///< the condition whose z is probed (the first with a non-empty z)

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "analysis/common/stats.h"
+#include "analysis/common/text.h"
 #include "core/common/error.h"
 
 namespace tracer::analysis {
@@ -79,6 +80,27 @@ Eigen::Vector3d NormalizeAction(const Eigen::Vector3d& a, const ActionBounds& b)
   return (2.0 * (a - b.lower).array() / (b.upper - b.lower).array() - 1.0).matrix();
 }
 
+namespace {
+// The fit's points as one block of rows per context, contexts in order of
+// first appearance: the clusters of the PC1-share bootstrap.
+std::vector<Eigen::MatrixXd> RowsByContext(const std::vector<PcaReport::Point>& points) {
+  std::vector<std::string> order;
+  std::map<std::string, std::vector<Eigen::Vector3d>> rows;
+  for (const PcaReport::Point& pt : points) {
+    if (rows.find(pt.context) == rows.end()) order.push_back(pt.context);
+    rows[pt.context].push_back(pt.action);
+  }
+  std::vector<Eigen::MatrixXd> out;
+  for (const std::string& ctx : order) {
+    const std::vector<Eigen::Vector3d>& r = rows[ctx];
+    Eigen::MatrixXd m(static_cast<Eigen::Index>(r.size()), 3);
+    for (std::size_t i = 0; i < r.size(); ++i) m.row(static_cast<Eigen::Index>(i)) = r[i].transpose();
+    out.push_back(std::move(m));
+  }
+  return out;
+}
+}  // namespace
+
 PcaReport ComputePca(const Table1& t, PcaCentring centring, const ActionBounds& bounds) {
   PcaReport p;
   p.centring = centring;
@@ -106,6 +128,7 @@ PcaReport ComputePca(const Table1& t, PcaCentring centring, const ActionBounds& 
   p.pc1 = r.components.col(0);
   p.mean = r.mean;
   for (auto& pt : p.points) pt.scores = r.components.transpose() * (pt.action - r.mean);
+  p.pc1_share_ci95 = BootstrapPc1ShareCi95(RowsByContext(p.points));
   for (const auto& [ctx, offset] : contexts)
     if (const CellMeans* c = FindCell(t.cells, ctx, t.fixed)) {
       const Eigen::Vector3d a = NormalizeAction(c->mean_action, bounds) - offset;
@@ -131,15 +154,16 @@ std::string RenderPcaMarkdown(const PcaAnalysis& a) {
   std::string out = "# PCA of mean normalised actions [v_x, ω_z, h_body] (paper IV-E)\n\n";
   out += fmt::format("{} (context, condition) points over conditions balanced, motion, stability, energy.\n\n",
                      p.n_points);
-  out += "| | PC1 | PC2 | PC3 | PC1 loading [v_x, ω_z, h_body] |\n|---|---|---|---|---|\n";
+  out += "| | PC1 | PC1 95 % CI | PC2 | PC3 | PC1 loading [v_x, ω_z, h_body] |\n|---|---|---|---|---|---|\n";
   auto row = [&](const char* label, const PcaReport& r) {
-    out += fmt::format("| {} | {:.2f} % | {:.2f} % | {:.2f} % | [{:.3f}, {:.3f}, {:.3f}] |\n", label,
-                       100 * r.explained_ratio(0), 100 * r.explained_ratio(1), 100 * r.explained_ratio(2), r.pc1(0),
-                       r.pc1(1), r.pc1(2));
+    out += fmt::format("| {} | {:.2f} % | {} | {:.2f} % | {:.2f} % | [{:.3f}, {:.3f}, {:.3f}] |\n", label,
+                       100 * r.explained_ratio(0), FormatPercentInterval(r.pc1_share_ci95), 100 * r.explained_ratio(1),
+                       100 * r.explained_ratio(2), r.pc1(0), r.pc1(1), r.pc1(2));
   };
   row("pooled (the paper's)", p);
   if (a.centred) row(fmt::format("centred per context ({} contexts)", a.centred->contexts.size()).c_str(), *a.centred);
-  out += "\nExplained variance per component; loading sign: v_x component positive. Centred per context: each "
+  out += "\nExplained variance per component; PC1 95 % CI: cluster bootstrap over contexts (10 000 resamples, "
+         "each context's points resampled together and the PCA refitted); loading sign: v_x component positive. Centred per context: each "
          "context's mean over the four anchors is subtracted before the fit, so context differences do not count as "
          "objective-induced variation.\n";
   if (!a.centred) out += "Centred per context: not computed (" + a.centred_note + ").\n";
@@ -157,6 +181,7 @@ nlohmann::json FitJson(const PcaReport& p) {
   j["contexts"] = p.contexts;
   j["n_points"] = p.n_points;
   j["explained_ratio"] = {p.explained_ratio(0), p.explained_ratio(1), p.explained_ratio(2)};
+  j["pc1_share_ci95"] = p.pc1_share_ci95;
   j["pc1"] = {p.pc1(0), p.pc1(1), p.pc1(2)};
   j["cos"] = {{"motion_stability", p.cos_m_s}, {"motion_energy", p.cos_m_e}, {"stability_energy", p.cos_s_e}};
   for (const auto& [k, d] : p.directions) j["directions"][k] = {d(0), d(1), d(2)};

@@ -10,6 +10,7 @@
 // the objectives induce. The directions d_i and their cosines are the same
 // in both (they are differences within a context).
 
+#include <array>
 #include <map>
 #include <optional>
 #include <string>
@@ -42,6 +43,10 @@ struct PcaReport {
   std::vector<std::string> contexts;        ///< which contexts did
   int n_points = 0;
   Eigen::Vector3d explained_ratio = Eigen::Vector3d::Zero();
+  /// 95 % cluster-bootstrap interval of explained_ratio(0), contexts
+  /// resampled whole (BootstrapPc1ShareCi95): how much PC1's share depends on
+  /// which contexts the study drew.
+  std::array<double, 2> pc1_share_ci95{};
   Eigen::Vector3d pc1 = Eigen::Vector3d::Zero();
   Eigen::Matrix3d components = Eigen::Matrix3d::Zero();
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();

@@ -96,12 +96,19 @@ std::string PaperPhysical(const PaperRow& pr) {
   return paper;
 }
 
+// "<small>Δ −0.03 [−0.04, −0.02], p<sub>Holm</sub> 0.04</small>": a comparison's
+// mean difference, interval and Holm-adjusted Wilcoxon p.
+std::string IntervalHtml(const PairedComparison& s) {
+  return "<small>Δ " + Escape(FormatInterval(s)) + ", p<sub>Holm</sub> " + FormatP(s.holm_p) + "</small>";
+}
+
 // "3/4 completion time (1 tie)<br>excluded: …" for each physical comparison.
 std::string PhysicalHtml(const ObjectiveRow& r) {
   std::string phys;
   for (const Comparison& c : r.physical) {
     phys += fmt::format("{}{} {}", phys.empty() ? "" : "<br>", Fraction(c), QuantityHtml(c.quantity));
     if (c.ties > 0) phys += fmt::format(" ({} ties)", c.ties);
+    phys += " " + IntervalHtml(c.stats);
     if (c.excluded > 0) phys += " <span class=\"note\">(" + Escape(ExclusionNote(c)) + ")</span>";
   }
   return phys;
@@ -126,11 +133,23 @@ void Table1Section(std::string& o, const ReportData& d, const std::vector<Figure
        "<th class=\"paper\">reward side</th><th class=\"paper\">physical outcome</th></tr>\n";
   for (const ObjectiveRow& r : t.rows) {
     const PaperRow* pr = Paper(r.objective);
-    o += fmt::format("<tr><td>{}</td><td class=\"num\">{} {}</td><td>{}</td><td class=\"paper num\">{}</td>"
+    o += fmt::format("<tr><td>{}</td><td class=\"num\">{}{}</td><td>{}</td><td class=\"paper num\">{}</td>"
                      "<td class=\"paper\">{}</td></tr>\n",
-                     Swatch(r.condition, d.palette), Fraction(r.reward_side), QuantityHtml(r.cost), PhysicalHtml(r),
+                     Swatch(r.condition, d.palette),
+                     Fraction(r.reward_side) + " " + QuantityHtml(r.cost) + "<br>" + IntervalHtml(r.reward_side.stats), "",
+                     PhysicalHtml(r),
                      pr ? pr->reward : "", pr ? PaperPhysical(*pr) : "");
   }
+  o += "</table>\n<p>Δ: candidate − Balanced averaged over contexts (repeats averaged within a context first) with "
+       "its 95 % cluster-bootstrap interval; p<sub>Holm</sub>: the two-sided Wilcoxon signed-rank p, Holm-adjusted "
+       "over the table's tests.</p>\n<table>\n<tr><th>condition</th><th>reference</th><th>goals (95 % CI)</th>"
+       "<th>reference goals</th><th>only condition / only reference</th><th>McNemar p</th></tr>\n";
+  for (const GoalComparison& g : t.goals)
+    o += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td class=\"num\">{} / {}</td>"
+                     "<td class=\"num\">{}</td></tr>\n",
+                     Swatch(g.candidate.condition, d.palette), Swatch(g.reference.condition, d.palette),
+                     Escape(FormatGoalRate(g.candidate)), Escape(FormatGoalRate(g.reference)), g.only_candidate,
+                     g.only_reference, FormatP(g.mcnemar_p));
   o += "</table>\n";
   if (const Figure* f = FindFigure(figs, "fig-table1")) FigureHtml(o, *f);
   o += "</section>\n";
@@ -144,9 +163,11 @@ void OutcomesSection(std::string& o, const ReportData& d) {
        "quantities: attitude RMS (tilt from level) and slip see Stability where roll and pitch RMS alone do not. "
        "Same rules as Table I (<code>tracer report compare</code> gives it for any conditions).</p>\n";
   o += "<table>\n<tr><th>condition</th><th>quantity</th><th>lower than Balanced</th><th>higher</th><th>ties</th>"
-       "<th>compared</th><th>excluded (fall, timeout, failed)</th><th>sign test p</th></tr>\n";
+       "<th>compared</th><th>excluded (fall, timeout, failed)</th><th>sign test p</th><th>mean Δ [95 % CI]</th>"
+       "<th>Wilcoxon p</th><th>Holm p</th></tr>\n";
   for (const Comparison& c : d.outcomes->rows)
     o += fmt::format("<tr><td>{}</td><td>{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td>"
+                     "<td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td>"
                      "<td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td>"
                      "<td class=\"num\">{}</td></tr>\n",
                      Swatch(c.candidate, d.palette), QuantityHtml(c.quantity), c.better, c.worse, c.ties,
@@ -154,7 +175,8 @@ void OutcomesSection(std::string& o, const ReportData& d) {
                      c.excluded == 0 ? std::string("0")
                                      : fmt::format("{} ({}, {}, {})", c.excluded, c.excluded_fall, c.excluded_timeout,
                                                    c.excluded_failed),
-                     FormatP(c.p_value));
+                     FormatP(c.p_value), Escape(FormatInterval(c.stats)), FormatP(c.stats.wilcoxon_p),
+                     FormatP(c.stats.holm_p));
   o += "</table>\n</section>\n";
 }
 
@@ -170,18 +192,19 @@ void Interface1Section(std::string& o, const ReportData& d) {
   o += "<section id=\"interface1\">\n<h2>Interface I (β → Θ): objective conditioning vs Balanced</h2>\n";
   o += "<table>\n<tr><th>objective</th><th>C̄<sub>i</sub>(β<sup>(i)</sup>) &lt; C̄<sub>i</sub>(β<sub>bal</sub>)</th>"
        "<th>ties</th><th>exact two-sided sign test p</th><th>β<sup>(i)</sup> gives the lowest C̄<sub>i</sub> of the "
-       "four anchors</th><th class=\"paper\">paper: count, p, lowest</th></tr>\n";
+       "four anchors</th><th>mean Δ [95 % CI], Holm p</th><th class=\"paper\">paper: count, p, lowest</th></tr>\n";
   for (const ObjectiveRow& r : t.rows)
     o += fmt::format(
         "<tr><td>{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td>"
-        "<td class=\"num\">{}/{}</td><td class=\"paper\">{}</td></tr>\n",
+        "<td class=\"num\">{}/{}</td><td class=\"num\">{}</td><td class=\"paper\">{}</td></tr>\n",
         Swatch(r.condition, d.palette), Fraction(r.reward_side), r.reward_side.ties, FormatP(r.reward_side.p_value),
-        r.argmin_count, r.argmin_n, PaperInterface1(Paper(r.objective)));
+        r.argmin_count, r.argmin_n, IntervalHtml(r.reward_side.stats), PaperInterface1(Paper(r.objective)));
   o += "</table>\n<h3>Balanced vs Fixed</h3>\n<table>\n<tr><th>cost</th><th>Balanced &lt; Fixed</th><th>ties</th>"
-       "<th>sign test p</th></tr>\n";
+       "<th>sign test p</th><th>mean Δ [95 % CI], Holm p</th></tr>\n";
   for (const Comparison& c : t.balanced_vs_fixed)
-    o += fmt::format("<tr><td>{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td></tr>\n",
-                     QuantityHtml(c.quantity), Fraction(c), c.ties, FormatP(c.p_value));
+    o += fmt::format("<tr><td>{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td>"
+                     "<td class=\"num\">{}</td></tr>\n",
+                     QuantityHtml(c.quantity), Fraction(c), c.ties, FormatP(c.p_value), IntervalHtml(c.stats));
   o += "</table>\n<p class=\"paper\">Paper: “Balanced also does not consistently outperform the Fixed "
        "baseline.”</p>\n</section>\n";
 }

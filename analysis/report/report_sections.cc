@@ -11,6 +11,7 @@
 #include "analysis/common/html_kit.h"
 #include "analysis/common/svg.h"
 #include "analysis/common/text.h"
+#include "analysis/compare/compare.h"
 
 namespace tracer::analysis::html {
 
@@ -19,8 +20,8 @@ namespace {
 using svg::Escape;
 
 std::string PcaColumn(const PcaReport& p) {
-  return fmt::format("{:.2f} % / {:.2f} % / {:.2f} %", 100 * p.explained_ratio(0), 100 * p.explained_ratio(1),
-                     100 * p.explained_ratio(2));
+  return fmt::format("{:.2f} % / {:.2f} % / {:.2f} % (PC1 95 % CI {})", 100 * p.explained_ratio(0),
+                     100 * p.explained_ratio(1), 100 * p.explained_ratio(2), FormatPercentInterval(p.pc1_share_ci95));
 }
 std::string LoadingColumn(const PcaReport& p) { return fmt::format("[{:.3f}, {:.3f}, {:.3f}]", p.pc1(0), p.pc1(1), p.pc1(2)); }
 
@@ -144,16 +145,16 @@ void DifficultyTable(std::string& o, const CapabilityReport& r) {
 
 void FamilyTable(std::string& o, const CapabilityFamily& f, const ConditionPalette& palette) {
   o += fmt::format("<h3>{} (<code>{}</code> [{}])</h3>\n<table>\n<tr><th>difficulty</th><th>condition</th>"
-                   "<th>contexts</th><th>reached the goal</th><th>success rate</th><th>C̄<sub>M</sub></th>"
+                   "<th>contexts</th><th>reached the goal</th><th>success rate</th><th>95 % CI</th><th>C̄<sub>M</sub></th>"
                    "<th>C̄<sub>S</sub></th><th>C̄<sub>E</sub></th></tr>\n",
                    Escape(f.family), Escape(f.parameter), Escape(f.unit));
   for (const CapabilityCurve& c : f.curves)
     for (const CapabilityPoint& p : c.points)
       o += fmt::format("<tr><td class=\"num\">{}</td><td>{}</td><td class=\"num\">{}</td><td class=\"num\">{}/{}</td>"
                        "<td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td>"
-                       "<td class=\"num\">{}</td></tr>\n",
+                       "<td class=\"num\">{}</td><td class=\"num\">{}</td></tr>\n",
                        p.difficulty, Swatch(c.condition, palette), p.contexts.size(), p.n_goal, p.n_stored,
-                       FixedOrDash(p.success_rate, 3), FixedOrDash(p.cbar_m, 4), FixedOrDash(p.cbar_s, 4),
+                       FixedOrDash(p.success_rate, 3), FormatBounds(p.success_ci95), FixedOrDash(p.cbar_m, 4), FixedOrDash(p.cbar_s, 4),
                        FixedOrDash(p.cbar_e, 4));
   o += "</table>\n";
 }
@@ -166,8 +167,11 @@ void StrategySection(std::string& o, const StrategyAuthority& s) {
                    "the gait action space (<code>docs/training.md</code>). Explained variance:",
                    s.n_points);
   for (int i = 0; i < s.explained_ratio.size(); ++i)
-    o += fmt::format(" PC{} {:.1f} %{}", i + 1, 100 * s.explained_ratio(i), i + 1 < s.explained_ratio.size() ? "," : ".");
-  o += "</p>\n<table><tr><th></th>";
+    o += fmt::format(" PC{} {:.1f} %{}{}", i + 1, 100 * s.explained_ratio(i),
+                     i == 0 ? " (95 % CI over contexts " + FormatPercentInterval(s.pc1_share_ci95) + ")" : "",
+                     i + 1 < s.explained_ratio.size() ? "," : ".");
+  o += " Each d<sub>i</sub> entry: the mean over contexts, its 95 % cluster-bootstrap interval and the Holm-adjusted "
+       "Wilcoxon p over the table's tests.</p>\n<table><tr><th></th>";
   for (const std::string& c : s.components) o += "<th>" + Escape(c) + "</th>";
   o += "</tr>\n<tr><td>PC1 loading</td>";
   for (int i = 0; i < s.pc1.size(); ++i) o += fmt::format("<td>{:+.3f}</td>", s.pc1(i));
@@ -176,7 +180,16 @@ void StrategySection(std::string& o, const StrategyAuthority& s) {
     const std::string k = ObjectiveOf(role);
     o += "<tr><td>d<sub>" + k + "</sub> (vs Balanced)</td>";
     const Eigen::VectorXd& d = s.directions.at(k);
-    for (int i = 0; i < d.size(); ++i) o += fmt::format("<td>{:+.3f}</td>", d(i));
+    const auto stats = s.direction_stats.find(k);
+    for (int i = 0; i < d.size(); ++i) {
+      o += fmt::format("<td>{:+.3f}", d(i));
+      if (stats != s.direction_stats.end() && static_cast<std::size_t>(i) < stats->second.size()) {
+        const PairedComparison& c = stats->second[static_cast<std::size_t>(i)];
+        o += fmt::format("<br><small>[{:+.3f}, {:+.3f}], p<sub>Holm</sub> {}</small>", c.ci95[0], c.ci95[1],
+                         FormatP(c.holm_p));
+      }
+      o += "</td>";
+    }
     o += "</tr>\n";
   }
   o += fmt::format("</table>\n<p>cos(M, S) = {:.3f}, cos(M, E) = {:.3f}, cos(S, E) = {:.3f}.</p>\n", s.cos_m_s,
@@ -254,8 +267,11 @@ void InteractionSection(std::string& o, const InteractionReport& r) {
   for (const std::string& c : r.conditions) o += "<th>" + num(r.mean_error.at(c), 4) + "</th>";
   o += "</tr></table>\n";
   if (r.conditions.size() >= 2)
-    o += fmt::format("<p>{} lower than {} in {}/{} contexts (sign test p {}).</p>\n", Escape(r.conditions[0]),
-                     Escape(r.conditions[1]), r.lower, r.lower + r.higher + r.ties, num(r.sign_p, 4));
+    o += fmt::format("<p>{} lower than {} in {}/{} contexts (sign test p {}); mean difference of the context means "
+                     "{} (95 % cluster-bootstrap CI over contexts), Wilcoxon p {}.</p>\n",
+                     Escape(r.conditions[0]), Escape(r.conditions[1]), r.lower, r.lower + r.higher + r.ties,
+                     num(r.sign_p, 4), Escape(FormatInterval(r.first_minus_second)),
+                     FormatP(r.first_minus_second.wilcoxon_p));
   if (r.boundaries > 0) {
     std::string svg = RenderBoundaryFigure(r);
     svg.erase(0, svg.find("<svg"));  // inline: no XML declaration

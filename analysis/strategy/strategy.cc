@@ -8,8 +8,10 @@
 #include <nlohmann/json.hpp>
 
 #include "analysis/common/rows.h"
+#include "analysis/compare/compare.h"
 #include "analysis/sql_sources.h"
 #include "analysis/common/stats.h"
+#include "analysis/common/text.h"
 #include "analysis/table1/table1.h"
 #include "core/common/error.h"
 #include "core/layers/theta.h"
@@ -111,8 +113,16 @@ StrategyAuthority ComputeStrategyAuthority(ResultStore& store, const Study& stud
     ++count;
   }
   std::vector<Eigen::VectorXd> points;
-  for (const auto& [context, by_condition] : cells)
-    for (const auto& [condition, sum_count] : by_condition) points.push_back(sum_count.first / sum_count.second);
+  std::vector<Eigen::MatrixXd> rows_by_context;
+  for (const auto& [context, by_condition] : cells) {
+    Eigen::MatrixXd rows(static_cast<Eigen::Index>(by_condition.size()), n);
+    Eigen::Index r = 0;
+    for (const auto& [condition, sum_count] : by_condition) {
+      points.push_back(sum_count.first / sum_count.second);
+      rows.row(r++) = points.back().transpose();
+    }
+    rows_by_context.push_back(std::move(rows));
+  }
   s.n_points = static_cast<int>(points.size());
   if (s.n_points < 2) throw InputError("the Strategy PCA needs at least two (context, anchor) mean actions");
   Eigen::MatrixXd data(s.n_points, n);
@@ -120,21 +130,30 @@ StrategyAuthority ComputeStrategyAuthority(ResultStore& store, const Study& stud
   const PcaResult pca = Pca(data);
   s.explained_ratio = pca.explained_ratio;
   s.pc1 = pca.components.col(0);
+  s.pc1_share_ci95 = BootstrapPc1ShareCi95(rows_by_context);
   const std::string* balanced = study.ConditionWith(Role::kBalanced);
   for (Role role : kObjectiveAnchors) {
     const std::string k = ObjectiveOf(role);
     const std::string* anchor = study.ConditionWith(role);
     Eigen::VectorXd sum = Eigen::VectorXd::Zero(n);
+    std::vector<std::vector<double>> per_context(static_cast<std::size_t>(n));
     int m = 0;
     for (const auto& [context, by_condition] : cells) {
       if (anchor == nullptr || balanced == nullptr) break;
       const auto a = by_condition.find(*anchor), b = by_condition.find(*balanced);
       if (a == by_condition.end() || b == by_condition.end()) continue;
-      sum += a->second.first / a->second.second - b->second.first / b->second.second;
+      const Eigen::VectorXd d = a->second.first / a->second.second - b->second.first / b->second.second;
+      sum += d;
+      for (int i = 0; i < n; ++i) per_context[static_cast<std::size_t>(i)].push_back(d(i));
       ++m;
     }
     s.directions[k] = m > 0 ? Eigen::VectorXd(sum / m) : Eigen::VectorXd::Zero(n);
+    for (const std::vector<double>& d : per_context) s.direction_stats[k].push_back(ComparePaired(d, 0.0));
   }
+  std::vector<PairedComparison*> family;
+  for (auto& [k, stats] : s.direction_stats)
+    for (PairedComparison& c : stats) family.push_back(&c);
+  ApplyHolm(family);
   s.cos_m_s = Cosine(s.directions[ObjectiveOf(Role::kMotion)], s.directions[ObjectiveOf(Role::kStability)]);
   s.cos_m_e = Cosine(s.directions[ObjectiveOf(Role::kMotion)], s.directions[ObjectiveOf(Role::kEnergy)]);
   s.cos_s_e = Cosine(s.directions[ObjectiveOf(Role::kStability)], s.directions[ObjectiveOf(Role::kEnergy)]);
@@ -142,6 +161,10 @@ StrategyAuthority ComputeStrategyAuthority(ResultStore& store, const Study& stud
 }
 
 namespace {
+std::string SignedInterval(const std::array<double, 2>& ci) {
+  return std::isfinite(ci[0]) && std::isfinite(ci[1]) ? fmt::format("[{:+.3f}, {:+.3f}]", ci[0], ci[1]) : "—";
+}
+
 std::string Vector(const Eigen::VectorXd& v, int decimals) {
   std::string out = "[";
   for (int i = 0; i < v.size(); ++i) out += fmt::format("{}{:.{}f}", i ? ", " : "", v(i), decimals);
@@ -162,7 +185,8 @@ std::string RenderStrategyMarkdown(const StrategyAuthority& s) {
                      s.experiment.name, s.experiment.id, s.n_points);
   out += "| PC | explained |\n|---|---|\n";
   for (int i = 0; i < s.explained_ratio.size(); ++i)
-    out += fmt::format("| PC{} | {:.2f} % |\n", i + 1, 100 * s.explained_ratio(i));
+    out += fmt::format("| PC{} | {:.2f} %{} |\n", i + 1, 100 * s.explained_ratio(i),
+                       i == 0 ? " (95 % CI over contexts " + FormatPercentInterval(s.pc1_share_ci95) + ")" : "");
   out += fmt::format("\nPC1 loading {}\n\n", Vector(s.pc1, 3));
   out += "Objective-induced directions d_i (normalised units, vs Balanced, mean over contexts):\n\n| |" + header +
          "\n|---|" + rule + "\n";
@@ -171,6 +195,19 @@ std::string RenderStrategyMarkdown(const StrategyAuthority& s) {
     out += fmt::format("| {} |", k);
     for (int i = 0; i < d.size(); ++i) out += fmt::format(" {:+.3f} |", d(i));
     out += "\n";
+  }
+  out += "\nEach d_i(component) with its 95 % cluster-bootstrap interval over contexts, Wilcoxon signed-rank p and "
+         "Holm p over the table's tests (the unit is the context):\n\n| objective | component | d_i | 95 % CI | "
+         "contexts | wilcoxon p | holm p | effect size |\n|---|---|---|---|---|---|---|---|\n";
+  for (const std::string& k : ObjectiveNames()) {
+    const auto it = s.direction_stats.find(k);
+    if (it == s.direction_stats.end()) continue;
+    for (std::size_t i = 0; i < it->second.size() && i < s.components.size(); ++i) {
+      const PairedComparison& c = it->second[i];
+      out += fmt::format("| {} | {} | {:+.3f} | {} | {} | {} | {} | {} |\n", k, s.components[i], c.mean_difference,
+                         SignedInterval(c.ci95), c.n, FormatP(c.wilcoxon_p), FormatP(c.holm_p),
+                         FixedOrDash(c.effect_size, 2));
+    }
   }
   out += fmt::format("\ncos(M, S) = {:.3f}, cos(M, E) = {:.3f}, cos(S, E) = {:.3f}\n\n", s.cos_m_s, s.cos_m_e,
                      s.cos_s_e);
@@ -194,7 +231,14 @@ std::string RenderStrategyJson(const StrategyAuthority& s) {
   j["n_points"] = s.n_points;
   j["explained_ratio"] = vec(s.explained_ratio);
   j["pc1"] = vec(s.pc1);
+  j["pc1_share_ci95"] = s.pc1_share_ci95;
   for (const auto& [k, d] : s.directions) j["directions"][k] = vec(d);
+  for (const auto& [k, stats] : s.direction_stats)
+    for (std::size_t i = 0; i < stats.size() && i < s.components.size(); ++i) {
+      nlohmann::json row = PairedComparisonJson(stats[i]);
+      row["component"] = s.components[i];
+      j["direction_stats"][k].push_back(std::move(row));
+    }
   j["cos"] = {{"motion_stability", s.cos_m_s}, {"motion_energy", s.cos_m_e}, {"stability_energy", s.cos_s_e}};
   for (const auto& u : s.use)
     j["use"].push_back(

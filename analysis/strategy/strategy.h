@@ -8,6 +8,7 @@
 // (policy::ActionSpace::Gait, docs/training.md), every point about the grand
 // mean.
 
+#include <array>
 #include <map>
 #include <string>
 #include <vector>
@@ -15,6 +16,7 @@
 #include <Eigen/Core>
 
 #include "analysis/common/cells.h"
+#include "analysis/common/inference.h"
 
 namespace tracer {
 class ResultStore;
@@ -29,9 +31,17 @@ struct StrategyAuthority {
   std::vector<double> lower, upper;  ///< normalisation bounds of each component
   int n_points = 0;                  ///< (context, anchor) cells in the fit
   Eigen::VectorXd explained_ratio, pc1;
+  /// 95 % cluster-bootstrap interval of PC1's share, contexts resampled
+  /// whole (BootstrapPc1ShareCi95).
+  std::array<double, 2> pc1_share_ci95{};
   /// d_i = mean over contexts of the normalised mean action under β^(i)
   /// minus under β_bal, for motion, stability and energy.
   std::map<std::string, Eigen::VectorXd> directions;
+  /// Per objective and component: the per-context differences behind
+  /// d_i(component) and their statistics (mean difference = d_i(component),
+  /// cluster-bootstrap interval over contexts, Wilcoxon p, effect size),
+  /// Holm-adjusted over every (objective, component) of the table.
+  std::map<std::string, std::vector<PairedComparison>> direction_stats;
   double cos_m_s = 0, cos_m_e = 0, cos_s_e = 0;
   /// Per condition (spec order): decisions, mean commanded value of each
   /// component, and the share of decisions within 2 % of the component's

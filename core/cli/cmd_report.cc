@@ -138,10 +138,37 @@ void AddReportCommand(CLI::App& app, Action& action) {
                   "Quantities, comma-separated (default: cbar_m,cbar_s,cbar_e,completion_time_s,attitude_rms_rad,"
                   "slip_m,energy_J)")
       ->delimiter(',');
+  // The second experiment: the reference's, when it is not the candidates'.
+  auto against = std::make_shared<ReportArgs>();
+  auto across = std::make_shared<bool>(false);
+  cmp->add_option("--against-db", against->db,
+                  "Take the reference from an experiment in this database (default: --db) over the contexts the two "
+                  "experiments share by content");
+  cmp->add_option("--against-experiment", against->selector.name, "Name of the reference's experiment");
+  cmp->add_option_function<std::int64_t>(
+         "--against-experiment-id", [against](std::int64_t id) { against->selector.id = id; },
+         "Id of the reference's experiment")
+      ->check(kInteger64);
+  cmp->add_option("--against-spec-hash", against->selector.spec_hash_prefix,
+                  "Spec-hash prefix of the reference's experiment");
   AddFormat(cmp, e, {"md", "csv", "json"});
-  cmp->callback([&action, e, request] {
-    action = [e, request]() -> int {
-      Emit(*e, analysis::CompareReportText(*Open(*e), e->selector, *request, e->format));
+  cmp->callback([&action, cmp, e, request, against, across] {
+    *across = cmp->count("--against-db") + cmp->count("--against-experiment") +
+                  cmp->count("--against-experiment-id") + cmp->count("--against-spec-hash") >
+              0;
+    action = [e, request, against, across]() -> int {
+      const std::unique_ptr<ResultStore> store = Open(*e);
+      std::unique_ptr<ResultStore> other;
+      std::optional<analysis::CompareAgainst> second;
+      if (*across) {
+        if (against->db.empty() || against->db == e->db) {
+          second = analysis::CompareAgainst{store.get(), against->selector};
+        } else {
+          other = ResultStore::Open(against->db, ResultStore::Access::kReadOnly);
+          second = analysis::CompareAgainst{other.get(), against->selector};
+        }
+      }
+      Emit(*e, analysis::CompareReportText(*store, e->selector, *request, e->format, second));
       return 0;
     };
   });

@@ -61,11 +61,16 @@ void AddRunCommand(CLI::App& app, Action& action) {
       opt.episode_budget_s = a->budget_s;
       opt.task_index = a->task_index;
       opt.task_count = a->task_count;
+      const std::vector<Trial> trials =
+          ShardOf(ExpandTrials(spec, opt.conditions, opt.contexts), opt.task_index, opt.task_count);
+      const RunEstimate estimate = EstimateRun(spec, trials.size(), opt.jobs);
       if (a->dry_run) {
-        fmt::print("{}", FormatTrialList(spec, ShardOf(ExpandTrials(spec, opt.conditions, opt.contexts),
-                                                       opt.task_index, opt.task_count)));
+        fmt::print("{}", FormatTrialList(spec, trials, &estimate));
         return 0;
       }
+      // A long run says how long before it starts (stored episodes that
+      // --resume skips are counted: an upper bound of what is left).
+      if (estimate.typical_s > kLongRunNotice_s) fmt::print(stderr, "{}\n", FormatRunEstimate(estimate));
       if (!a->quiet) opt.on_progress = [](const RunProgress& p) { fmt::print(stderr, "{}", FormatProgress(p)); };
       const RunSummary s = RunSweep(spec, registry, opt);
       fmt::print("{}", FormatRunSummary(spec, opt, s));

@@ -5,6 +5,7 @@
 #include <algorithm>
 
 #include <chrono>
+#include <cmath>
 #include <deque>
 #include <map>
 #include <set>
@@ -354,8 +355,28 @@ std::string Duration(double s) {
 }
 }  // namespace
 
-std::string FormatTrialList(const ExperimentSpec& spec, const std::vector<Trial>& trials) {
-  std::string o = fmt::format("{} trials of experiment '{}' (spec {}):\n", trials.size(), spec.name, spec.hash.substr(0, 12));
+RunEstimate EstimateRun(const ExperimentSpec& spec, std::size_t episodes, int jobs) {
+  RunEstimate e;
+  e.episodes = episodes;
+  e.workers = std::max(jobs, 1);  // -j 0 runs in this process: one worker
+  const double timeout = spec.task.timeout_s;
+  const double walk = std::min(timeout, spec.task.goal_distance_m / 0.25);
+  // Episodes spread evenly over the workers, whole episodes per worker.
+  const double per_worker = std::ceil(static_cast<double>(episodes) / e.workers);
+  e.typical_s = per_worker * walk / kPlanningRealTimeFactor;
+  e.upper_bound_s = per_worker * timeout / kPlanningRealTimeFactor;
+  return e;
+}
+
+std::string FormatRunEstimate(const RunEstimate& e) {
+  return fmt::format("{} episodes on {} worker{}: about {} (at most {} if every episode runs to its timeout)",
+                     e.episodes, e.workers, e.workers == 1 ? "" : "s", Duration(e.typical_s),
+                     Duration(e.upper_bound_s));
+}
+
+std::string FormatTrialList(const ExperimentSpec& spec, const std::vector<Trial>& trials, const RunEstimate* estimate) {
+  std::string o = fmt::format("{} trials of experiment '{}' (spec {}){}:\n", trials.size(), spec.name,
+                              spec.hash.substr(0, 12), estimate ? "; " + FormatRunEstimate(*estimate) : "");
   o += fmt::format("{:>5}  {:<16} {:<16} {:>6}  {:<20} {}\n", "trial", "condition", "context", "repeat", "seed",
                    "perturbation seed");
   for (const Trial& t : trials) {

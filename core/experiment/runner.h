@@ -3,6 +3,7 @@
 // episode (LoadSpec), its episodes run by the trial engine (core/trial) in
 // worker processes, written by one writer, one transaction per episode.
 
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -80,9 +81,35 @@ struct RunSummary {
 /// already holds this experiment and resume is off, or on storage errors.
 RunSummary RunSweep(const ExperimentSpec& spec, PluginRegistry& registry, const RunOptions& options);
 
+/// How long a run of `episodes` episodes is expected to take on `jobs`
+/// workers before it starts (the progress line's ETA takes over once
+/// episodes finish). Planned at kPlanningRealTimeFactor simulated seconds
+/// per wall second and worker — the nmpc closed loop's rate measured over
+/// the Table I sweep on one core of the reference machine (docs/scaling.md)
+/// — for an episode that walks to the goal at 0.25 m/s, and for the upper
+/// bound one that runs to its timeout.
+struct RunEstimate {
+  std::size_t episodes = 0;
+  int workers = 1;
+  double typical_s = 0.0;      ///< every episode walks to the goal
+  double upper_bound_s = 0.0;  ///< every episode runs to its timeout
+};
+inline constexpr double kPlanningRealTimeFactor = 4.5;
+/// Above this typical duration `tracer run` prints the estimate before it
+/// starts (and --dry-run always does).
+inline constexpr double kLongRunNotice_s = 600.0;
+RunEstimate EstimateRun(const ExperimentSpec& spec, std::size_t episodes, int jobs);
+/// "400 episodes on 2 workers: about 0:06:10 (at most 0:14:49 if every
+/// episode runs to its timeout)".
+std::string FormatRunEstimate(const RunEstimate& e);
+
 /// What `tracer run` prints: the trial list of --dry-run, one progress line,
 /// and the run's summary (with the wall-clock split when episodes ran).
-std::string FormatTrialList(const ExperimentSpec& spec, const std::vector<Trial>& trials);
+/// With an estimate, the list's first line ends with it ("…; 400 episodes on
+/// 2 workers: about …"); the table below is unchanged, one trial per line
+/// after two header lines, for scripts that read it.
+std::string FormatTrialList(const ExperimentSpec& spec, const std::vector<Trial>& trials,
+                            const RunEstimate* estimate = nullptr);
 std::string FormatProgress(const RunProgress& p);
 std::string FormatRunSummary(const ExperimentSpec& spec, const RunOptions& options, const RunSummary& s);
 

@@ -149,16 +149,23 @@ TEST_F(CapabilityTest, PoolsContextsOfOneDifficultyAndCountsEveryStoredEpisode) 
   EXPECT_EQ(a08.n_goal, 2);
   EXPECT_DOUBLE_EQ(a08.success_rate, 1.0);
   EXPECT_NEAR(a08.cbar_m, 0.4, 1e-12);
+  // Clopper–Pearson closed forms: 2 of 2 is [0.025^(1/2), 1].
+  EXPECT_NEAR(a08.success_ci95[0], std::sqrt(0.025), 1e-12);
+  EXPECT_DOUBLE_EQ(a08.success_ci95[1], 1.0);
   // Friction 0.4: a fell once in two episodes; the fall still counts in C̄.
   const CapabilityPoint& a04 = PointAt(r, "friction", "a", 0.4);
   EXPECT_EQ(a04.n_stored, 2);
   EXPECT_EQ(a04.n_done, 2);
   EXPECT_DOUBLE_EQ(a04.success_rate, 0.5);
+  EXPECT_NEAR(a04.success_ci95[0], 1.0 - std::sqrt(0.975), 1e-12);  // 1 of 2
+  EXPECT_NEAR(a04.success_ci95[1], std::sqrt(0.975), 1e-12);
   // Payload 5: b's only episode failed: success 0, no C̄.
   const CapabilityPoint& b5 = PointAt(r, "payload", "b", 5);
   EXPECT_EQ(b5.n_stored, 1);
   EXPECT_EQ(b5.n_done, 0);
   EXPECT_DOUBLE_EQ(b5.success_rate, 0.0);
+  EXPECT_DOUBLE_EQ(b5.success_ci95[0], 0.0);  // 0 of 1: [0, 0.975]
+  EXPECT_NEAR(b5.success_ci95[1], 0.975, 1e-12);
   EXPECT_TRUE(std::isnan(b5.cbar_m));
   // Points run by increasing difficulty.
   EXPECT_EQ(r.families[0].curves[0].points.front().difficulty, 0.4);

@@ -3,6 +3,7 @@
 // never passes for a short completion time), through ComputeComparisons,
 // Table I, plain SQL and `tracer report compare`, against counts made by hand.
 #include "analysis/compare/compare.h"
+#include "analysis/compare/join.h"
 
 #include <gtest/gtest.h>
 
@@ -36,7 +37,7 @@ class CompareTest : public ::testing::Test {
     std::vector<std::string> conds = testing::kTable1Conditions;
     conds.push_back("alt");
     std::vector<ContextRecord> ctxs;
-    for (int i = 0; i < 5; ++i) ctxs.push_back(testing::FlatContext("c" + std::to_string(i)));
+    for (int i = 0; i < 5; ++i) ctxs.push_back(Context("c", i));
     const ExperimentIds ids = testing::AddExperiment(*store, "cmp", "d", conds, ctxs);
     for (int i = 0; i < 5; ++i) {
       const std::string c = "c" + std::to_string(i);
@@ -65,6 +66,11 @@ class CompareTest : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
 
+  // Context i of a prefix: flat ground with a payload of i kg, so that
+  // contexts differ by content.
+  static ContextRecord Context(const std::string& prefix, int i) {
+    return testing::FlatContext(prefix + std::to_string(i), R"("payload_kg":)" + std::to_string(i));
+  }
   Study Load() {
     auto store = ResultStore::Open(db_, ResultStore::Access::kReadOnly);
     return LoadStudy(*store, SelectExperiment(*store, {}));
@@ -175,6 +181,93 @@ TEST_F(CompareTest, CliComparesAnyConditions) {
       tracer + " report compare --db " + db_.string() + " --candidates nope --reference balanced", dir_ / "bad.log");
   EXPECT_EQ(rc2, 1) << bad;
   EXPECT_NE(bad.find("no condition named 'nope'"), std::string::npos) << bad;
+}
+
+// A second experiment in its own database: the same five contexts by
+// content under other names and in another order, plus one of its own, with
+// a Balanced that behaves exactly like the first's. Comparing the first's
+// conditions with it must give exactly the within-experiment comparison.
+class CompareAcrossTest : public CompareTest {
+ protected:
+  void SetUp() override {
+    CompareTest::SetUp();
+    other_ = dir_ / "other.sqlite";
+    auto store = ResultStore::Open(other_, ResultStore::Access::kReadWrite);
+    std::vector<ContextRecord> ctxs;
+    for (int i = 4; i >= 0; --i) ctxs.push_back(Context("k", i));
+    ctxs.push_back(Context("k", 9));
+    const ExperimentIds ids = testing::AddExperiment(*store, "other", "e", {"balanced"}, ctxs);
+    for (int i = 0; i < 5; ++i) AddEpisode(*store, ids, {"balanced", "k" + std::to_string(i)});
+    AddEpisode(*store, ids, {"balanced", "k9"});
+  }
+  Study LoadOther() {
+    auto store = ResultStore::Open(other_, ResultStore::Access::kReadOnly);
+    return LoadStudy(*store, SelectExperiment(*store, {}));
+  }
+  fs::path other_;
+};
+
+TEST_F(CompareAcrossTest, ContextsMatchByContentAndTheComparisonEqualsTheWithinExperimentOne) {
+  const JoinedStudy j = JoinStudies(Load(), LoadOther());
+  ASSERT_EQ(j.matched.size(), 5u);
+  EXPECT_EQ(j.matched[0], std::make_pair(std::string("c0"), std::string("k0")));
+  EXPECT_EQ(j.matched[4], std::make_pair(std::string("c4"), std::string("k4")));
+  EXPECT_TRUE(j.only_first.empty());
+  EXPECT_EQ(j.only_second, std::vector<std::string>{"k9"});
+  EXPECT_EQ(j.second_prefix, "other/");
+  for (const char* q : {"completion_time_s", "cbar_m", "energy_J"}) {
+    const Comparison within = Compare(Load(), "motion", "balanced", q);
+    const Comparison across = Compare(j.study, "motion", "other/balanced", q);
+    EXPECT_EQ(across.better, within.better) << q;
+    EXPECT_EQ(across.worse, within.worse) << q;
+    EXPECT_EQ(across.ties, within.ties) << q;
+    EXPECT_EQ(across.excluded, within.excluded) << q;
+    EXPECT_EQ(across.differences, within.differences) << q;
+    EXPECT_EQ(across.stats.ci95, within.stats.ci95) << q;
+    EXPECT_EQ(across.stats.wilcoxon_p, within.stats.wilcoxon_p) << q;
+  }
+  const GoalComparison g = CompareGoals(j.study, "motion", "other/balanced");
+  const GoalComparison w = CompareGoals(Load(), "motion", "balanced");
+  EXPECT_EQ(g.pairs, w.pairs);
+  EXPECT_EQ(g.only_reference, w.only_reference);
+  EXPECT_EQ(g.mcnemar_p, w.mcnemar_p);
+}
+
+TEST_F(CompareAcrossTest, ExperimentsSharingNoContextOrDecisionRateAreRefused) {
+  Study other = LoadOther();
+  for (auto& [name, json] : other.context_json) json = R"({"terrain":{"type":"slope","slope_rad":0.1}})";
+  try {
+    JoinStudies(Load(), other);
+    FAIL() << "no shared context was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("share no context by content"), std::string::npos) << e.what();
+  }
+  Study slower = LoadOther();
+  slower.dt_decision_s = 0.25;
+  EXPECT_THROW(JoinStudies(Load(), slower), InputError);
+}
+
+TEST_F(CompareAcrossTest, CliTakesTheReferenceFromAnotherDatabase) {
+  const std::string tracer = (fs::path(TRACER_BINARY_DIR) / "bin/tracer").string();
+  const std::string base = tracer + " report compare --db " + db_.string() + " --against-db " + other_.string();
+  const auto [rc, out] = testing::Shell(
+      base + " --candidates motion,alt --reference balanced --quantities completion_time_s --format csv",
+      dir_ / "across.log");
+  ASSERT_EQ(rc, 0) << out;
+  EXPECT_EQ(out,
+            "candidate,reference,quantity,better,worse,ties,n_contexts,excluded,excluded_fall,excluded_timeout,"
+            "excluded_failed,p_value\n"
+            "motion,other/balanced,completion_time_s,1,0,1,2,3,1,1,1,1\n"
+            "alt,other/balanced,completion_time_s,1,4,0,5,0,0,0,0,0.375\n");
+  const auto [rc_md, md] = testing::Shell(base + " --candidates motion --reference balanced", dir_ / "md.log");
+  ASSERT_EQ(rc_md, 0) << md;
+  EXPECT_NE(md.find("| c3 | k3 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("in 'other' k9"), std::string::npos) << md;
+  const auto [rc_bad, bad] =
+      testing::Shell(base + " --candidates motion --reference motion", dir_ / "bad.log");
+  EXPECT_EQ(rc_bad, 1) << bad;
+  EXPECT_NE(bad.find("experiment 'other' (the reference's side) has no condition named 'motion'"), std::string::npos)
+      << bad;
 }
 
 }  // namespace

@@ -1,4 +1,5 @@
 #include "analysis/common/inference.h"
+#include "analysis/common/stats.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -183,6 +184,68 @@ TEST(InferenceTest, BootstrapIsDeterministicForAFixedSeed) {
 TEST(InferenceTest, BootstrapOfNothingIsNaN) {
   const auto ci = BootstrapMeanCi95({});
   EXPECT_TRUE(std::isnan(ci[0]) && std::isnan(ci[1]));
+}
+
+TEST(InferenceTest, GenericBootstrapOfTheMeanIsTheMeanBootstrap) {
+  // The same draws summed left to right: exactly the Python reimplementation.
+  const auto& r = Reference()["bootstrap"];
+  const std::vector<double> x = Doubles(r["x"]);
+  const auto ci = BootstrapCi95(
+      x.size(),
+      [&](const std::vector<std::size_t>& picked) {
+        double sum = 0.0;
+        for (std::size_t i : picked) sum += x[i];
+        return sum / static_cast<double>(x.size());
+      },
+      r["seed"].get<std::uint64_t>(), r["resamples"].get<int>());
+  EXPECT_TRUE(Close(ci[0], r["ci"][0].get<double>(), 1e-15, 1e-15));
+  EXPECT_TRUE(Close(ci[1], r["ci"][1].get<double>(), 1e-15, 1e-15));
+}
+
+TEST(InferenceTest, GenericBootstrapLeavesOutUndefinedResamples) {
+  // The statistic is undefined whenever cluster 0 is drawn; the interval is
+  // then over the other resamples, whose values all lie in [1, 3].
+  const auto ci = BootstrapCi95(3, [](const std::vector<std::size_t>& picked) {
+    double sum = 0.0;
+    for (std::size_t i : picked) {
+      if (i == 0) return std::nan("");
+      sum += static_cast<double>(i + 1);
+    }
+    return sum / static_cast<double>(picked.size()) - 1.0;
+  });
+  EXPECT_GE(ci[0], 1.0);
+  EXPECT_LE(ci[1], 2.0);
+  const auto none = BootstrapCi95(3, [](const std::vector<std::size_t>&) { return std::nan(""); });
+  EXPECT_TRUE(std::isnan(none[0]) && std::isnan(none[1]));
+  const auto empty = BootstrapCi95(0, [](const std::vector<std::size_t>&) { return 1.0; });
+  EXPECT_TRUE(std::isnan(empty[0]) && std::isnan(empty[1]));
+}
+
+TEST(InferenceTest, Pc1ShareIntervalHasClosedFormsForLinesAndSquares) {
+  // Points on one line: PC1 explains everything in every resample.
+  std::vector<Eigen::MatrixXd> line;
+  for (int c = 0; c < 6; ++c) {
+    Eigen::MatrixXd m(2, 3);
+    m.row(0) << 0.1 * c, 0.2 * c, -0.3 * c;
+    m.row(1) << 0.1 * c + 0.05, 0.2 * c + 0.1, -0.3 * c - 0.15;
+    line.push_back(m);
+  }
+  const auto l = BootstrapPc1ShareCi95(line);
+  EXPECT_NEAR(l[0], 1.0, 1e-12);
+  EXPECT_NEAR(l[1], 1.0, 1e-12);
+  // Each cluster the four corners of a square about the origin: any
+  // resample has two equal principal variances in the plane, PC1 = 1/2.
+  std::vector<Eigen::MatrixXd> squares;
+  for (int c = 1; c <= 5; ++c) {
+    Eigen::MatrixXd m(4, 2);
+    m << c, c, c, -c, -c, c, -c, -c;
+    squares.push_back(m);
+  }
+  const auto q = BootstrapPc1ShareCi95(squares);
+  EXPECT_NEAR(q[0], 0.5, 1e-12);
+  EXPECT_NEAR(q[1], 0.5, 1e-12);
+  const auto one = BootstrapPc1ShareCi95({squares[0]});
+  EXPECT_TRUE(std::isnan(one[0]) && std::isnan(one[1]));
 }
 
 // ---------------------------------------------------------------- Holm

@@ -71,6 +71,22 @@ TEST_F(StrategyAuthorityTest, GaitDirectionsPcaAndSaturationMatchTheirClosedForm
   EXPECT_NEAR(s.explained_ratio(0), 1.0 / 1.375, 1e-9);
   EXPECT_NEAR(s.explained_ratio(1), 0.375 / 1.375, 1e-9);
   EXPECT_NEAR(std::abs(s.pc1(3)), 1.0, 1e-9);
+  // The two contexts are alike, so every bootstrap resample refits the same
+  // points: PC1's interval is the point itself.
+  EXPECT_NEAR(s.pc1_share_ci95[0], 1.0 / 1.375, 1e-9);
+  EXPECT_NEAR(s.pc1_share_ci95[1], 1.0 / 1.375, 1e-9);
+  // d_motion(swing) is +0.5 in both contexts: the interval is [0.5, 0.5],
+  // the exact Wilcoxon p of two positive differences is 2 · 1/4, and Holm
+  // over the table's 18 tests caps it at 1; a component no objective moves
+  // has only zero differences (p 1).
+  const PairedComparison& swing = s.direction_stats.at("motion")[3];
+  EXPECT_EQ(swing.n, 2);
+  EXPECT_NEAR(swing.mean_difference, 0.5, 1e-12);
+  EXPECT_NEAR(swing.ci95[0], 0.5, 1e-12);
+  EXPECT_NEAR(swing.ci95[1], 0.5, 1e-12);
+  EXPECT_DOUBLE_EQ(swing.wilcoxon_p, 0.5);
+  EXPECT_DOUBLE_EQ(swing.holm_p, 1.0);
+  EXPECT_DOUBLE_EQ(s.direction_stats.at("motion")[0].wilcoxon_p, 1.0);
   // Fixed sits on the swing apex's upper bound in every decision; nobody else does.
   for (const auto& u : s.use) {
     EXPECT_EQ(u.n_decisions, 4);

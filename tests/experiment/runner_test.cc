@@ -211,6 +211,29 @@ const std::vector<std::string> kPerturbed = {
     "context_defaults.perturbation.state_noise.position_m=0.002",
     "context_defaults.perturbation.state_noise.joint_velocity_radps=0.05"};
 
+TEST(RunEstimateTest, EpisodesSpreadOverWorkersAtThePlanningRate) {
+  ExperimentSpec spec;
+  spec.task.goal_distance_m = 3.0;  // 12 s at 0.25 m/s
+  spec.task.timeout_s = 20.0;
+  const RunEstimate e = EstimateRun(spec, 400, 2);
+  EXPECT_EQ(e.workers, 2);
+  EXPECT_DOUBLE_EQ(e.typical_s, 200 * 12.0 / kPlanningRealTimeFactor);
+  EXPECT_DOUBLE_EQ(e.upper_bound_s, 200 * 20.0 / kPlanningRealTimeFactor);
+  // Whole episodes per worker; -j 0 runs in one process.
+  EXPECT_DOUBLE_EQ(EstimateRun(spec, 5, 2).upper_bound_s, 3 * 20.0 / kPlanningRealTimeFactor);
+  EXPECT_EQ(EstimateRun(spec, 5, 0).workers, 1);
+  // A goal farther than the timeout allows: the walk is the timeout.
+  spec.task.goal_distance_m = 10.0;
+  EXPECT_DOUBLE_EQ(EstimateRun(spec, 1, 1).typical_s, 20.0 / kPlanningRealTimeFactor);
+  RunEstimate f;
+  f.episodes = 135;
+  f.workers = 2;
+  f.typical_s = 3725.4;
+  f.upper_bound_s = 59.6;
+  EXPECT_EQ(FormatRunEstimate(f),
+            "135 episodes on 2 workers: about 1:02:05 (at most 0:01:00 if every episode runs to its timeout)");
+}
+
 TEST(PerturbationTest, ASeedGivesItsOwnDrawWithinTheSpreadAndZeroSpreadGivesTheNominal) {
   Perturbation p;
   p.start_xy_m = 0.05;

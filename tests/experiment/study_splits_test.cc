@@ -5,8 +5,10 @@
 // the same rule the reports use), and test.json is the study: at least nine
 // contexts under the five conditions of Table I.
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <set>
 #include <utility>
@@ -119,11 +121,17 @@ TEST_F(StudySplitsTest, TestSplitIsTheHeterogeneousStudyUnderTheConditionsOfTabl
 }
 
 // The calibration data and study run exactly the contexts of the split they
-// belong to, with the shipped heterogeneous policy and Interaction model.
+// belong to (their perturbation blocks aside: how a study repeats a context
+// is its own choice), with the shipped heterogeneous policy and Interaction
+// model.
 TEST_F(StudySplitsTest, CalibrationSpecsRunTheirSplitsContextsAndTheShippedPolicy) {
   auto contexts = [](const ExperimentSpec& s) {
     std::vector<std::string> out;
-    for (const ContextSpec& c : s.contexts) out.push_back(c.json.dump());
+    for (const ContextSpec& c : s.contexts) {
+      nlohmann::json j = c.json;
+      j.erase("perturbation");
+      out.push_back(j.dump());
+    }
     return out;
   };
   auto policy_files = [](const ExperimentSpec& s) {
@@ -154,6 +162,27 @@ TEST_F(StudySplitsTest, CalibrationSpecsRunTheirSplitsContextsAndTheShippedPolic
   EXPECT_EQ(contexts(Load("calibration.json")), split.at("test"));
   EXPECT_EQ(policy_files(Load("calibration.json")), shipped);
   EXPECT_EQ(policy_files(Load("calibration/validation.json")), shipped);
+}
+
+// The replicated studies of the heterogeneous contexts repeat them with the
+// one perturbation block of experiments/hetero/perturbation.json (the seeds
+// study passes that file with --set); the calibration study keeps each
+// context's own terrain, as its oracle sweep does.
+TEST_F(StudySplitsTest, ReplicatedStudiesUseTheSharedPerturbationBlock) {
+  std::ifstream in(fs::path(TRACER_SOURCE_DIR) / "experiments/hetero/perturbation.json");
+  const nlohmann::json shared = nlohmann::json::parse(in);
+  nlohmann::json fixed_terrain = shared;
+  fixed_terrain["redraw_terrain"] = false;
+  const std::vector<std::pair<std::string, nlohmann::json>> studies = {
+      {"hetero/test.json", shared}, {"interaction_eval.json", shared}, {"calibration.json", fixed_terrain}};
+  for (const auto& [file, want] : studies) {
+    const ExperimentSpec s = Load(file);
+    EXPECT_GE(s.repeats, 3) << file;
+    for (const ContextSpec& c : s.contexts) {
+      ASSERT_TRUE(c.json.contains("perturbation")) << file << " " << c.name;
+      EXPECT_EQ(c.json.at("perturbation"), want) << file << " " << c.name;
+    }
+  }
 }
 
 }  // namespace
