@@ -215,7 +215,7 @@ case "${1:-main}" in
         --resume -j "$JOBS" -q
       "$TRACER" baseline fixed --spec experiments/hetero/train.json --policy "$POLICY" \
         --out "$OUT/go2_hetero_seed${SEED}_fixed.json" --db "$OUT/fixed_seed$SEED.sqlite" -j "$JOBS"
-      policy_overrides "$POLICY" "$OUT/go2_hetero_seed${SEED}_fixed.json"
+      policy_overrides "$POLICY" "$(pwd)/$OUT/go2_hetero_seed${SEED}_fixed.json"
       for SPLIT in validation:3 test:3; do
         DB=$OUT/${SPLIT%:*}_seed$SEED.sqlite
         rm -f "$DB" "$DB-wal" "$DB-shm"

@@ -18,6 +18,8 @@
 #include "analysis/common/text.h"
 #include "analysis/compare/compare.h"
 #include "core/common/error.h"
+#include "core/model/perturbation.h"
+#include "core/trial/trial.h"
 #include "analysis/sql_sources.h"
 
 namespace tracer::analysis {
@@ -34,6 +36,7 @@ struct Decision {
   std::int64_t episode_id = 0;
   double t_s = 0, x_m = 0, y_m = 0, error = 0;
   std::vector<double> z;
+  std::int64_t perturbation_seed = 0;
 };
 
 double Mean(const std::vector<double>& v) {
@@ -121,6 +124,7 @@ InteractionReport ComputeInteraction(ResultStore& store, const Study& study) {
                row.Double("base_x_m"), row.Double("base_y_m"), row.Double("response_error"), {}};
     for (const auto& v : nlohmann::json::parse(row.Text("z_json"), nullptr, false))
       if (v.is_number()) d.z.push_back(v.get<double>());
+    d.perturbation_seed = row.OptInt("perturbation_seed").value_or(0);
     if (std::find(r.conditions.begin(), r.conditions.end(), d.condition) == r.conditions.end())
       r.conditions.push_back(d.condition);
     decisions.push_back(std::move(d));
@@ -154,6 +158,17 @@ InteractionReport ComputeInteraction(ResultStore& store, const Study& study) {
     r.sign_p = SignTestTwoSided(r.lower, r.lower + r.higher);
     r.first_minus_second = ComparePaired(r.differences, 0.0);
   }
+  // The ground each episode walked on: its context with the repeat's draw
+  // applied (a patch given as a range sits where that repeat put it).
+  std::map<std::int64_t, TerrainContext> walked;
+  auto ground_of = [&](const Decision& d) -> const TerrainContext* {
+    const auto ctx = contexts.find(d.context);
+    if (ctx == contexts.end()) return nullptr;
+    auto [it, fresh] = walked.try_emplace(d.episode_id);
+    if (fresh)
+      it->second = WalkedContext(ctx->second, DrawPerturbation(ctx->second.perturbation, d.perturbation_seed));
+    return &it->second;
+  };
   // Patch boundaries: per episode, the first decision whose interval ends
   // past the boundary is offset 0.
   std::map<std::string, std::vector<std::vector<double>>> bins;  // condition → offset → errors
@@ -161,9 +176,9 @@ InteractionReport ComputeInteraction(ResultStore& store, const Study& study) {
   std::map<std::int64_t, std::vector<const Decision*>> episodes;
   for (const Decision& d : decisions) episodes[d.episode_id].push_back(&d);
   for (const auto& [id, rows] : episodes) {
-    const auto ctx = contexts.find(rows[0]->context);
-    if (ctx == contexts.end()) continue;
-    for (const GroundStrip& s : ctx->second.GroundStrips())
+    const TerrainContext* ground = ground_of(*rows[0]);
+    if (ground == nullptr) continue;
+    for (const GroundStrip& s : ground->GroundStrips())
       for (const double boundary : {s.x_from_m, s.x_to_m}) {
         std::size_t k = 0;
         while (k < rows.size() && rows[k]->x_m < boundary) ++k;
@@ -196,7 +211,7 @@ InteractionReport ComputeInteraction(ResultStore& store, const Study& study) {
   if (!probe_rows.empty()) {
     std::vector<double> friction, compliance, payload;
     for (const Decision* d : probe_rows) {
-      const TerrainContext& c = contexts.at(d->context);
+      const TerrainContext& c = *ground_of(*d);
       const GroundMaterial g = c.GroundAt(d->x_m, d->y_m);
       friction.push_back(g.friction);
       compliance.push_back(g.rigid() ? 0.0 : 1e6 / g.contact_stiffness_Npm);

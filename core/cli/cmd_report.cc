@@ -6,6 +6,7 @@
 #include "analysis/commands.h"
 #include "analysis/replay/replay_episode.h"
 #include "analysis/replay/replay_page.h"
+#include "analysis/strategy/seed_spread.h"
 #include "core/cli/commands.h"
 #include "core/common/error.h"
 #include "core/common/output_file.h"
@@ -169,6 +170,28 @@ void AddReportCommand(CLI::App& app, Action& action) {
         }
       }
       Emit(*e, analysis::CompareReportText(*store, e->selector, *request, e->format, second));
+      return 0;
+    };
+  });
+
+  auto* seeds = report->add_subcommand(
+      "seeds", "Across-seed spread of a policy's figures: one database per training seed, same contexts");
+  auto seed_dbs = std::make_shared<std::vector<std::string>>();
+  auto seed_out = std::make_shared<ReportArgs>();
+  seeds->add_option("--db", *seed_dbs, "A seed's result database (give one --db per seed)")->required();
+  AddFormat(seeds, seed_out, {"md", "json"});
+  seeds->callback([&action, seed_dbs, seed_out] {
+    action = [seed_dbs, seed_out]() -> int {
+      std::vector<analysis::SeedRun> runs;
+      for (const std::string& db : *seed_dbs) {
+        const auto store = ResultStore::Open(db, ResultStore::Access::kReadOnly);
+        runs.push_back(analysis::ReadSeedRun(*store, std::filesystem::path(db).stem().string()));
+      }
+      const analysis::SeedSpread s = analysis::ComputeSeedSpread(std::move(runs));
+      seed_out->db = seed_dbs->front();
+      Emit(*seed_out, seed_out->format == "json"
+                          ? analysis::ReportText{"seeds.json", analysis::RenderSeedSpreadJson(s) + "\n"}
+                          : analysis::ReportText{"seeds.md", analysis::RenderSeedSpreadMarkdown(s)});
       return 0;
     };
   });

@@ -69,4 +69,10 @@ PerturbationDraw DrawPerturbation(const Perturbation& p, std::int64_t seed) {
   return d;
 }
 
+double PatchShift_m(const PerturbationDraw& draw, std::size_t index, double spread_m) {
+  if (!draw.redraw_terrain || !(spread_m > 0.0)) return 0.0;
+  SplitMix64 rng(SeedChain(static_cast<std::uint64_t>(draw.terrain_seed)).Add("patch").Add(index).value());
+  return spread_m * (2.0 * rng.Uniform01() - 1.0);
+}
+
 }  // namespace tracer

@@ -7,6 +7,7 @@
 // terrain and sensor noise and comparisons stay paired. All zero (the
 // default, and a spec without the block): every repeat is today's episode.
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 
@@ -61,5 +62,12 @@ std::int64_t PerturbationSeed(std::int64_t experiment_seed, const std::string& c
 /// enabling one kind of perturbation does not change another's values; a
 /// zero spread gives exactly the nominal value.
 PerturbationDraw DrawPerturbation(const Perturbation& p, std::int64_t seed);
+
+/// How far a repeat moves patch `index` whose position is given as the range
+/// ±`spread_m` (GroundPatch::x_shift_m): uniform in [−spread_m, spread_m],
+/// from the repeat's terrain seed and the patch's index only (drawn apart
+/// from DrawPerturbation's sequence, so a range on one patch changes no other
+/// value of the repeat). 0 when the draw keeps the terrain or the spread is 0.
+double PatchShift_m(const PerturbationDraw& draw, std::size_t index, double spread_m);
 
 }  // namespace tracer

@@ -173,6 +173,10 @@ void GroundPatch::VisitParams(ParamVisitor& v) {
   v.Visit({.name = "contact_damping_Nspm", .unit = "N*s/m",
            .description = "contact damping in the strip (null: the context's)", .min = 0.0, .max = 1e8},
           contact_damping_Nspm);
+  v.Visit({.name = "x_shift_m", .unit = "m",
+           .description = "repeats that redraw the terrain shift the strip by a uniform draw in +-this (0: fixed)",
+           .min = 0.0, .max = 1e3},
+          x_shift_m);
 }
 
 void TerrainContext::VisitParams(ParamVisitor& v) {
@@ -332,17 +336,26 @@ void TerrainContext::Validate(const std::string& file, const std::string& base_p
       sink.Add(at + "/contact_damping_Nspm", "0 while the strip's contact_stiffness_Npm is 0 (rigid contact ignores damping)",
                FormatReal(p.contact_damping_Nspm), "give the patch a contact_stiffness_Npm > 0");
     }
+    if (p.x_shift_m > 0.0 && !perturbation.redraw_terrain) {
+      sink.Add(at + "/x_shift_m", "0 unless the context's perturbation.redraw_terrain is true (only a repeat that "
+               "redraws the terrain moves the strip)", FormatReal(p.x_shift_m));
+    }
     order.push_back(i);
   }
   std::stable_sort(order.begin(), order.end(),
                    [&](std::size_t a, std::size_t b) { return patches[a].x_from_m < patches[b].x_from_m; });
+  // Shifted strips may not overlap either, whatever the draw: the farthest
+  // the earlier one can reach against the nearest the later one can start.
   for (std::size_t k = 1; k < order.size(); ++k) {
     const GroundPatch& prev = patches[order[k - 1]];
     const GroundPatch& cur = patches[order[k]];
-    if (cur.x_from_m < prev.x_to_m) {
+    const double reach = prev.x_to_m + prev.x_shift_m + cur.x_shift_m;
+    if (cur.x_from_m < reach) {
+      const bool shifted = prev.x_shift_m + cur.x_shift_m > 0.0;
       sink.Add("/patches/" + std::to_string(order[k]) + "/x_from_m",
                "a strip not overlapping patch " + std::to_string(order[k - 1]) + " [" + FormatReal(prev.x_from_m) +
-                   ", " + FormatReal(prev.x_to_m) + ") m, i.e. >= " + FormatReal(prev.x_to_m),
+                   ", " + FormatReal(prev.x_to_m) + ") m" + (shifted ? " under any shift of either" : "") +
+                   ", i.e. >= " + FormatReal(reach),
                FormatReal(cur.x_from_m));
     }
   }

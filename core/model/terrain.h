@@ -108,6 +108,10 @@ struct GroundPatch {
   double friction = std::numeric_limits<double>::quiet_NaN();
   double contact_stiffness_Npm = std::numeric_limits<double>::quiet_NaN();
   double contact_damping_Nspm = std::numeric_limits<double>::quiet_NaN();
+  /// The strip's position as a range: a repeat that redraws the terrain
+  /// (perturbation.redraw_terrain) shifts both ends by one uniform draw in
+  /// ±this (PatchShift_m); 0 = the strip stays where it is given.
+  double x_shift_m = 0.0;
 
   void VisitParams(ParamVisitor& v);
   bool Contains(double x_m) const { return x_m >= x_from_m && x_m < x_to_m; }

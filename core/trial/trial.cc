@@ -96,7 +96,15 @@ TrialResult CrashResult(const TrialInputs& trial, const WorkerCrash& crash, doub
 
 TerrainContext WalkedContext(const TerrainContext& context, const PerturbationDraw& draw) {
   TerrainContext walked = context;
-  if (draw.redraw_terrain) walked.terrain.seed = draw.terrain_seed;
+  if (!draw.redraw_terrain) return walked;
+  walked.terrain.seed = draw.terrain_seed;
+  for (std::size_t i = 0; i < walked.patches.size(); ++i) {
+    GroundPatch& p = walked.patches[i];
+    const double shift = PatchShift_m(draw, i, p.x_shift_m);
+    p.x_from_m += shift;
+    p.x_to_m += shift;
+    p.x_shift_m = 0.0;  // placed: the walked context is one repeat's ground
+  }
   return walked;
 }
 

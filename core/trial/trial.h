@@ -91,8 +91,9 @@ struct TrialInputs {
 };
 
 /// The context a repeat walks on: `context` with the terrain seed `draw`
-/// gives it when the perturbation redraws the terrain (the episode and the
-/// replay's terrain both use this).
+/// gives it and each patch moved by its PatchShift_m, when the perturbation
+/// redraws the terrain (the episode, the replay's terrain and the
+/// Interaction report's patch boundaries all use this).
 TerrainContext WalkedContext(const TerrainContext& context, const PerturbationDraw& draw);
 
 /// Optional hooks into a trial's layers, called in the process that runs the

@@ -1,6 +1,7 @@
 // Strategy authority over every commanded component of Θ, against closed
 // forms on a database built by hand.
 #include "analysis/strategy/strategy.h"
+#include "analysis/strategy/seed_spread.h"
 
 #include <gtest/gtest.h>
 
@@ -113,6 +114,49 @@ TEST_F(StrategyAuthorityTest, AThreeComponentStrategyIsAnalysedOverItsThreeCompo
   // Normalised over [0, 0.5]: 0.4 → 0.6, 0.25 → 0.
   EXPECT_NEAR(s.directions.at("motion")(0), 0.6, 1e-9);
   EXPECT_NEAR(s.explained_ratio(0), 1.0, 1e-9);
+}
+
+TEST(SeedSpreadTest, EachFigureGetsItsMeanSampleSdAndRange) {
+  SeedRun a{"seed7", "e", 30, 36, {8, 6, 9}, {9, 9, 9}, 0.50, 0.80};
+  SeedRun b{"seed8", "e", 24, 36, {9, 4, 9}, {9, 9, 9}, 0.60, 0.90};
+  SeedRun c{"seed9", "e", 27, 36, {7, 5, 8}, {9, 9, 9}, 0.70, 0.70};
+  const SeedSpread s = ComputeSeedSpread({a, b, c});
+  ASSERT_EQ(s.figures.size(), 6u);
+  const SeedFigure& goal = s.figures[0];
+  EXPECT_NEAR(goal.mean, 0.75, 1e-12);                 // (30 + 24 + 27) / 108
+  EXPECT_NEAR(goal.sd, 1.0 / 12, 1e-12);  // values 30/36, 24/36, 27/36: deviations ±1/12 and 0
+  EXPECT_EQ(s.figures[1].values, (std::vector<double>{8, 9, 7}));
+  EXPECT_DOUBLE_EQ(s.figures[1].mean, 8.0);
+  EXPECT_DOUBLE_EQ(s.figures[1].sd, 1.0);
+  EXPECT_DOUBLE_EQ(s.figures[2].min, 4.0);
+  EXPECT_DOUBLE_EQ(s.figures[2].max, 6.0);
+  EXPECT_NEAR(s.figures[4].sd, 0.1, 1e-12);
+  EXPECT_NE(RenderSeedSpreadMarkdown(s).find("| Interface I motion: C̄ lowered vs Balanced (contexts) | 8 | 9 | 7 | "
+                                             "8.000 | 1.000 | 7 | 9 |"),
+            std::string::npos)
+      << RenderSeedSpreadMarkdown(s);
+  EXPECT_THROW(ComputeSeedSpread({}), InputError);
+}
+
+TEST_F(StrategyAuthorityTest, ASeedRunReadsGoalsInterfaceICountsAndPc1FromItsDatabase) {
+  const auto ids = AddExperiment(*store_, "gait", "g", kTable1Conditions, {FlatContext("A"), FlatContext("B")});
+  for (const char* ctx : {"A", "B"})
+    for (const std::string& k : kTable1Conditions) {
+      Episode ep;
+      ep.condition = k;
+      ep.context = ctx;
+      ep.c_m = k == "motion" ? 0.2 : 0.3;  // Motion lowers C̄_M in both contexts
+      if (k == "energy" && std::string(ctx) == "A") ep.outcome = EpisodeOutcome::kFall;
+      ep.swing = k == "motion" ? 0.13 : 0.10;
+      AddEpisode(*store_, ids, ep);
+    }
+  const SeedRun r = ReadSeedRun(*store_, "one");
+  EXPECT_EQ(r.anchor_goals, 7);  // Balanced and the three anchors, 2 contexts each, one fall
+  EXPECT_EQ(r.anchor_episodes, 8);
+  EXPECT_EQ(r.interface1_better, (std::vector<int>{2, 0, 0}));
+  EXPECT_EQ(r.interface1_compared, (std::vector<int>{2, 2, 2}));
+  const StrategyAuthority s = ComputeStrategyAuthority(*store_, LoadStudy(*store_, SelectExperiment(*store_, {})));
+  EXPECT_DOUBLE_EQ(r.pc1_share, s.explained_ratio(0));
 }
 
 }  // namespace

@@ -34,12 +34,16 @@ const std::string kFaulty =
     "conditions.1.strategy.path=\"" + std::string(FIXTURE_PLUGIN_DIR) + "/tracer_faulty_strategy.so\"";
 
 // Runs the sweep on the spec (8 episodes, 2 workers; each commit held open
-// 60 ms with `marker` present) and returns the child's pid.
+// 60 ms with `marker` present) and returns the child's pid. The NMPC's
+// wall-clock hang guard is raised from 1 s to 100 s: on a loaded machine a
+// solve past the guard falls back (a solve failure), and the rows would
+// depend on the load rather than on what this test checks.
 pid_t StartRun(const fs::path& db, bool resume, const fs::path& marker) {
   const pid_t pid = ::fork();
   if (pid == 0) {
     std::vector<const char*> argv = {kRunner.c_str(), kSpec.c_str(), db.c_str(), marker.c_str(), "60",
-                                     "--set", "repeats=2", "--set", kFaulty.c_str()};
+                                     "--set", "repeats=2", "--set", kFaulty.c_str(),
+                                     "--set", "execution.params.solver.max_solve_time_ms=100000"};
     if (resume) argv.push_back("--resume");
     argv.push_back(nullptr);
     ::execv(kRunner.c_str(), const_cast<char* const*>(argv.data()));

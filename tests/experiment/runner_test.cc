@@ -4,10 +4,12 @@
 
 #include <cmath>
 #include <filesystem>
+#include <set>
 
 #include "core/common/error.h"
 #include "core/model/perturbation.h"
 #include "core/trial/episode.h"
+#include "core/trial/trial.h"
 #include "core/trial/metrics.h"
 #include "core/records/record_codec.h"
 #include "core/plugin/registry.h"
@@ -333,6 +335,58 @@ TEST(PerturbationSpecTest, ABadPerturbationIsASpecErrorWithItsJsonPointer) {
   EXPECT_NE(off_map.find("/contexts/1/perturbation/start_xy_m"), std::string::npos) << off_map;
   EXPECT_NE(off_map.find("on the map"), std::string::npos) << off_map;
   EXPECT_EQ(problem("context_defaults.perturbation.start_xy_m=0.1"), "accepted");
+  // A patch position given as a range needs repeats that redraw the
+  // terrain, and shifted strips must not be able to overlap.
+  const std::string one = R"(contexts.0.patches=[{"x_from_m":1.0,"x_to_m":1.5,"friction":0.3,"x_shift_m":0.2}])";
+  const std::string fixed_terrain = problem(one);
+  EXPECT_NE(fixed_terrain.find("/contexts/0/patches/0/x_shift_m"), std::string::npos) << fixed_terrain;
+  EXPECT_NE(fixed_terrain.find("redraw_terrain"), std::string::npos) << fixed_terrain;
+  const std::string redraw = "contexts.0.perturbation.redraw_terrain=true";
+  try {
+    LoadSpec(kSpec, {one, redraw}, registry);
+  } catch (const ValidationError& e) {
+    ADD_FAILURE() << "a shifted patch with redraw_terrain was refused: " << e.what();
+  }
+  try {
+    LoadSpec(kSpec,
+             {R"(contexts.0.patches=[{"x_from_m":1.0,"x_to_m":1.5,"friction":0.3,"x_shift_m":0.2},)"
+              R"({"x_from_m":1.8,"x_to_m":2.0,"friction":0.5,"x_shift_m":0.2}])",
+              redraw},
+             registry);
+    ADD_FAILURE() << "strips that a shift can make overlap were accepted";
+  } catch (const ValidationError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("/contexts/0/patches/1/x_from_m"), std::string::npos) << what;
+    EXPECT_NE(what.find("under any shift of either, i.e. >= 1.9"), std::string::npos) << what;
+  }
+}
+
+TEST(PerturbationTest, APatchGivenAsARangeMovesWithinItPerRepeat) {
+  TerrainContext c;
+  c.patches.push_back(GroundPatch{.x_from_m = 1.0, .x_to_m = 1.5, .friction = 0.3});
+  c.patches.push_back(GroundPatch{.x_from_m = 3.0, .x_to_m = 3.4, .friction = 0.5});
+  c.patches[0].x_shift_m = 0.25;
+  Perturbation p;
+  p.redraw_terrain = true;
+  std::set<double> starts;
+  for (int repeat = 0; repeat < 20; ++repeat) {
+    const PerturbationDraw d = DrawPerturbation(p, PerturbationSeed(7, "c", repeat));
+    const TerrainContext w = WalkedContext(c, d);
+    const double shift = PatchShift_m(d, 0, 0.25);
+    EXPECT_LE(std::abs(shift), 0.25);
+    EXPECT_DOUBLE_EQ(w.patches[0].x_from_m, 1.0 + shift);  // both ends together
+    EXPECT_DOUBLE_EQ(w.patches[0].x_to_m, 1.5 + shift);
+    EXPECT_EQ(w.patches[1].x_from_m, 3.0);  // no range: where it is given
+    EXPECT_EQ(w.terrain.seed, d.terrain_seed);
+    EXPECT_EQ(PatchShift_m(d, 0, 0.25), shift);  // the repeat's own, every time
+    starts.insert(w.patches[0].x_from_m);
+  }
+  EXPECT_EQ(starts.size(), 20u);
+  // Without a terrain redraw nothing moves.
+  p.redraw_terrain = false;
+  const PerturbationDraw kept = DrawPerturbation(p, PerturbationSeed(7, "c", 0));
+  EXPECT_EQ(PatchShift_m(kept, 0, 0.25), 0.0);
+  EXPECT_EQ(WalkedContext(c, kept).patches[0].x_from_m, 1.0);
 }
 
 }  // namespace

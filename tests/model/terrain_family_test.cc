@@ -426,10 +426,10 @@ TEST(GroundPatchTest, ListerWritesThePatchesAsJsonAndTheElementSchema) {
   EXPECT_EQ(patches->type, "object[]");
   EXPECT_EQ(patches->value,
             "[{\"x_from_m\":2,\"x_to_m\":2.5,\"friction\":null,\"contact_stiffness_Npm\":2000,"
-            "\"contact_damping_Nspm\":150},"
+            "\"contact_damping_Nspm\":150,\"x_shift_m\":0},"
             "{\"x_from_m\":1,\"x_to_m\":1.5,\"friction\":0.1,\"contact_stiffness_Npm\":null,"
-            "\"contact_damping_Nspm\":null}]");
-  ASSERT_EQ(patches->fields.size(), 5u);
+            "\"contact_damping_Nspm\":null,\"x_shift_m\":0}]");
+  ASSERT_EQ(patches->fields.size(), 6u);
   EXPECT_EQ(patches->fields[0].path, "x_from_m");
   EXPECT_EQ(patches->fields[0].unit, "m");
   EXPECT_EQ(patches->fields[2].path, "friction");

@@ -252,7 +252,7 @@ TEST(TerrainContextTest, VisitorSeesEveryFieldWithUnitsAndRanges) {
       "/terrain/size_y_m", "/terrain/resolution_m", "/terrain/roughness_m", "/terrain/start_landing_m",
       "/terrain/slope_rad", "/terrain/step_height_m", "/terrain/step_depth_m", "/terrain/block_height_m",
       "/terrain/block_size_m", "/friction", "/contact_stiffness_Npm", "/contact_damping_Nspm", "/payload_kg",
-      "/patches", "/patches/*/x_from_m", "/patches/*/x_to_m", "/patches/*/friction",
+      "/patches", "/patches/*/x_from_m", "/patches/*/x_to_m", "/patches/*/x_shift_m", "/patches/*/friction",
       "/patches/*/contact_stiffness_Npm", "/patches/*/contact_damping_Nspm", "/perturbation/start_xy_m",
       "/perturbation/start_yaw_rad", "/perturbation/redraw_terrain", "/perturbation/state_noise/position_m",
       "/perturbation/state_noise/orientation_rad", "/perturbation/state_noise/linear_velocity_mps",

@@ -1,6 +1,7 @@
 -- The Interaction layer's signals per decision (docs/interaction.md): the
 -- normalised prediction error, z and where the base was at the end of the
--- interval, for every condition whose Interaction layer predicts.
+-- interval, for every condition whose Interaction layer predicts, with the
+-- episode's perturbation seed (where a repeat moved its patches).
 -- Parameter :experiment_id = experiment id (experiments.sql lists them).
 SELECT d.condition,
        d.context,
@@ -10,7 +11,9 @@ SELECT d.condition,
        d.base_x_m,
        d.base_y_m,
        d.response_error,
-       d.z_json
+       d.z_json,
+       e.perturbation_seed
 FROM v_decision d
+JOIN v_episode e ON e.episode_id = d.episode_id
 WHERE d.experiment_id = :experiment_id AND d.response_error IS NOT NULL
 ORDER BY d.condition, d.context, d.episode_id, d.step;
