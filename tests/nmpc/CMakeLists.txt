@@ -7,7 +7,7 @@ endif()
 
 tracer_add_test(nmpc_solver_test
   SOURCES srb_dynamics_test.cc centroidal_nlp_test.cc sparse_ldlt_test.cc nmpc_solver_test.cc gait_test.cc
-          foothold_swing_test.cc nmpc_controller_test.cc
+          foothold_swing_test.cc nmpc_controller_test.cc terrain_plan_test.cc
   LIBS tracer_nmpc_core)
 target_include_directories(nmpc_solver_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} /usr/include/mumps_seq)
 # Direct MUMPS calls: the LDLᵀ is checked against it on the same matrices.

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "closed_loop_cases.h"
 
@@ -33,8 +34,10 @@ TEST(NmpcClosedLoopTest, WalksOnRoughTerrainWithAThreeKilogramPayload) {
 }
 
 // Every terrain family at a moderate difficulty, inside the envelope that
-// experiments/hetero/capability.json measures (docs/heterogeneous.md): the
-// nominal command walks 1.5 m without a fall. Patches lie across that path.
+// experiments/hetero/capability.json measures (docs/heterogeneous.md: each
+// of these levels, or a harder one, reached the goal in every repeat there):
+// the nominal command walks 1.5 m without a fall. Patches lie across that
+// path; stairs and blocks begin at the 0.5 m landing.
 TerrainContext Family(const std::string& family) {
   TerrainContext c;
   c.name = family;
@@ -42,29 +45,29 @@ TerrainContext Family(const std::string& family) {
   c.terrain.seed = 7;
   if (family == "perlin") {
     c.terrain.type = "perlin";
-    c.terrain.amplitude_m = 0.08;
-  } else if (family == "slope") {
+    c.terrain.amplitude_m = 0.12;
+  } else if (family == "slope_up" || family == "slope_down") {
     c.terrain.type = "slope";
-    c.terrain.slope_rad = 0.2;
-  } else if (family == "stairs") {
+    c.terrain.slope_rad = family == "slope_up" ? 0.3 : -0.3;
+  } else if (family == "stairs_up" || family == "stairs_down") {
     c.terrain.type = "stairs";
-    c.terrain.step_height_m = 0.04;
+    c.terrain.step_height_m = family == "stairs_up" ? 0.10 : -0.10;
   } else if (family == "blocks") {
     c.terrain.type = "blocks";
-    c.terrain.block_height_m = 0.05;
+    c.terrain.block_height_m = 0.08;
   } else if (family == "friction") {
     c.friction = 0.2;
   } else if (family == "compliance") {
-    c.contact_stiffness_Npm = 5e3;
+    c.contact_stiffness_Npm = 2e3;
     c.contact_damping_Nspm = 100.0;
   } else if (family == "payload") {
-    c.payload_kg = 10.0;
+    c.payload_kg = 20.0;
   } else if (family == "ice_patch" || family == "mud_patch") {
     GroundPatch p;
     p.x_from_m = 0.5;
     p.x_to_m = 1.2;
-    if (family == "ice_patch") p.friction = 0.3;
-    else p.contact_stiffness_Npm = 2e3, p.contact_damping_Nspm = 100.0;
+    if (family == "ice_patch") p.friction = 0.2;
+    else p.contact_stiffness_Npm = 1e3, p.contact_damping_Nspm = 100.0;
     c.patches = {p};
   }
   return c;
@@ -75,8 +78,8 @@ class NmpcFamilyWalkTest : public ::testing::TestWithParam<std::string> {};
 TEST_P(NmpcFamilyWalkTest, WalksModerateDifficulty) { ExpectWalksOnRoughTerrain("go2", Family(GetParam()), 1.5); }
 
 INSTANTIATE_TEST_SUITE_P(EveryFamily, NmpcFamilyWalkTest,
-                         ::testing::Values("perlin", "slope", "stairs", "blocks", "friction", "compliance", "payload",
-                                           "ice_patch", "mud_patch"));
+                         ::testing::Values("perlin", "slope_up", "slope_down", "stairs_up", "stairs_down", "blocks",
+                                           "friction", "compliance", "payload", "ice_patch", "mud_patch"));
 
 // Θ's gait components reach the physics: a constant command with a
 // non-nominal period and duty factor gives, in the simulator's foot contacts
@@ -165,6 +168,39 @@ TEST(NmpcBenchTest, ReportsSaneStatisticsOnAShortWalk) {
   EXPECT_FALSE(c.fell);
   EXPECT_NEAR(c.mpc_hz, 50.0, 1.0);
   EXPECT_GT(c.realtime_factor, 0.0);
+}
+
+// Slip handled where it happens: crossing a μ 0.12 strip in μ 1 ground
+// (x ∈ [1, 2) m), the friction the NMPC plans with drops below the strip's
+// once the feet slide there, and returns towards the nominal on the far
+// side; the robot crosses without a fall. (Without the estimate the same
+// walk falls on the strip: docs/heterogeneous.md, "Terrain-aware
+// Execution".)
+TEST(NmpcClosedLoopTest, PlansWithTheFrictionOfAnIceStripOnceItsFeetSlideThere) {
+  TerrainContext c = Flat();
+  GroundPatch ice;
+  ice.x_from_m = 1.0;
+  ice.x_to_m = 2.0;
+  ice.friction = 0.12;
+  c.patches = {ice};
+  WalkOptions w;
+  w.command.v_x_mps = 0.3;
+  w.command.body_height_m = 0.28;
+  w.duration_s = 16.0;
+  w.stop_after_distance_m = 3.3;
+  const NmpcParams params;
+  const double nominal = std::min(params.friction_coefficient, params.friction_safety * c.friction);
+  double lowest_on_strip = nominal, last = nominal;
+  const WalkResult r = RunWalk(Robot("go2"), c, params, w, [&](const NlpData& d, const SolveOutcome&) {
+    const double mu_cone = d.friction_coefficient * std::sqrt(2.0);  // the inscribed pyramid's cone
+    const double x = d.x0(StateIndex::kPos);
+    if (x > 1.0 && x < 2.2) lowest_on_strip = std::min(lowest_on_strip, mu_cone);
+    last = mu_cone;
+  });
+  EXPECT_FALSE(r.fell) << r.fall_reason << " at t = " << r.sim_time_s;
+  EXPECT_GE(r.distance_m, 3.3);
+  EXPECT_LT(lowest_on_strip, ice.friction) << "planned with more than the strip carries";
+  EXPECT_GT(last, 0.5 * nominal) << "no recovery after the strip";
 }
 
 }  // namespace

@@ -26,10 +26,13 @@ set(_nmpc_core_sources
   ldlt_library.cc
   leg_control.cc
   nmpc_controller.cc
+  nmpc_params.cc
   nmpc_solver.cc
+  slip_estimator.cc
   sparse_ldlt.cc
   srb_dynamics.cc
-  swing.cc)
+  swing.cc
+  terrain_plan.cc)
 add_library(tracer_nmpc_core STATIC ${_nmpc_core_sources})
 target_link_libraries(tracer_nmpc_core
   PUBLIC tracer::core tracer::model Eigen3::Eigen tracer_nmpc_ipopt_clock PkgConfig::IPOPT

@@ -54,13 +54,16 @@ Eigen::Vector2d FootholdPlanner::PlanXY(const FootholdQuery& q) const {
   return hip_W + ClipNorm(raibert + capture, params_.max_step_offset_m);
 }
 
-Foothold FootholdPlanner::Plan(const FootholdQuery& q, const TerrainMap& terrain) const {
-  const Eigen::Vector2d xy = PlanXY(q);
+Foothold ProjectFoothold(const Eigen::Vector2d& xy, const TerrainMap& terrain, double foot_radius_m) {
   Foothold f;
   f.p_W_ground_m = Eigen::Vector3d(xy.x(), xy.y(), terrain.HeightAt(xy.x(), xy.y()));
   f.n_W = terrain.NormalAt(xy.x(), xy.y());
-  f.p_W_foot_m = f.p_W_ground_m + q.foot_radius_m * f.n_W;
+  f.p_W_foot_m = f.p_W_ground_m + foot_radius_m * f.n_W;
   return f;
+}
+
+Foothold FootholdPlanner::Plan(const FootholdQuery& q, const TerrainMap& terrain) const {
+  return ProjectFoothold(PlanXY(q), terrain, q.foot_radius_m);
 }
 
 }  // namespace tracer::nmpc

@@ -39,6 +39,10 @@ struct Foothold {
   Eigen::Vector3d p_W_foot_m = Eigen::Vector3d::Zero();    ///< foot sphere centre at touchdown
 };
 
+/// The foothold at xy: the contact point on the terrain under it, the
+/// normal there and the foot sphere's centre one radius along the normal.
+Foothold ProjectFoothold(const Eigen::Vector2d& xy, const TerrainMap& terrain, double foot_radius_m);
+
 class FootholdPlanner {
  public:
   explicit FootholdPlanner(const FootholdParams& params = {}) : params_(params) {}

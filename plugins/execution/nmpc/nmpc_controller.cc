@@ -1,6 +1,7 @@
 #include "plugins/execution/nmpc/nmpc_controller.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 #include <Eigen/Geometry>
@@ -8,7 +9,6 @@
 #include "core/common/check.h"
 #include "core/common/constants.h"
 #include "core/common/error.h"
-#include "core/layers/theta.h"
 #include "core/model/robot_model.h"
 #include "core/model/rotation.h"
 #include "core/model/terrain.h"
@@ -25,134 +25,6 @@ Eigen::Vector3d TangentAlong(const Eigen::Vector3d& n, double heading_rad) {
   Eigen::Vector3d t = h - h.dot(n) * n;
   if (t.norm() < 1e-6) t = n.unitOrthogonal();
   return t.normalized();
-}
-
-// DoVisitParams in its groups, one function each. The visiting order is the
-// order of `tracer plugins` and of the stored param rows: keep it. The last
-// four groups are sub-objects (BeginGroup) so that their JSON paths nest.
-
-// The periodic gait and the swing apex used when Θ does not set them.
-void VisitGaitParams(ParamVisitor& v, NmpcParams& p) {
-  v.Visit({.name = "gait", .unit = "", .description = "periodic gait"}, p.gait, {"trot", "pace", "crawl"});
-  // The ranges are Θ's (core/layers/theta.h): one valid range per component.
-  auto theta = [](const char* name) { return *FindThetaComponent(name); };
-  v.Visit({.name = "gait_period_s", .unit = "s", .description = "cycle when Θ has none; not set = the gait's nominal",
-           .min = theta("gait_period_s").min, .max = theta("gait_period_s").max},
-          p.gait_period_s);
-  v.Visit({.name = "duty_factor", .unit = "1", .description = "stance fraction when Θ has none; not set = nominal",
-           .min = theta("duty_factor").min, .max = theta("duty_factor").max},
-          p.duty_factor);
-  v.Visit({.name = "swing_height_m", .unit = "m", .description = "swing apex when Θ has none",
-           .min = theta("swing_height_m").min, .max = theta("swing_height_m").max},
-          p.swing_height_m);
-}
-
-// How often the NMPC re-solves and how far and how finely it looks ahead.
-void VisitHorizonParams(ParamVisitor& v, NmpcParams& p) {
-  v.Visit({.name = "mpc_rate_hz", .unit = "Hz", .description = "NMPC re-solve rate", .min = 10.0, .max = 500.0},
-          p.mpc_rate_hz);
-  v.Visit({.name = "horizon_stages", .unit = "1", .description = "NMPC stages N (horizon N·stage_dt_s)", .min = 2,
-           .max = 50},
-          p.horizon_stages);
-  v.Visit({.name = "stage_dt_s", .unit = "s", .description = "NMPC node spacing", .min = 0.005, .max = 0.05},
-          p.stage_dt_s);
-}
-
-// The contact-force bounds: the friction pyramid and the normal-force cap,
-// the latter in robot weights, hence the payload that adds to the weight.
-void VisitContactParams(ParamVisitor& v, NmpcParams& p) {
-  v.Visit({.name = "friction_coefficient", .unit = "1", .description = "μ of the friction pyramid (upper bound)",
-           .min = 0.05, .max = 2.0},
-          p.friction_coefficient);
-  v.Visit({.name = "friction_safety", .unit = "1",
-           .description = "μ is at most this fraction of the context's friction", .min = 0.1, .max = 1.0},
-          p.friction_safety);
-  v.Visit({.name = "max_normal_force_factor", .unit = "1", .description = "f_max per foot in robot weights",
-           .min = 0.2, .max = 5.0},
-          p.max_normal_force_factor);
-  v.Visit({.name = "use_context_payload", .unit = "", .description = "add the context's payload to the model mass"},
-          p.use_context_payload);
-}
-
-void VisitCostWeights(ParamVisitor& v, CostWeights& w) {
-  v.BeginGroup("weights", "NMPC cost weights, 1/unit² of each tracked quantity");
-  v.Visit({.name = "position_xy", .unit = "1/m^2", .description = "drift from the commanded path", .min = 1e-6, .max = 1e6},
-          w.position_xy);
-  v.Visit({.name = "height", .unit = "1/m^2", .description = "trunk height", .min = 1e-6, .max = 1e6}, w.height);
-  v.Visit({.name = "velocity_xy", .unit = "1/(m/s)^2", .description = "horizontal velocity", .min = 1e-6, .max = 1e6},
-          w.velocity_xy);
-  v.Visit({.name = "velocity_z", .unit = "1/(m/s)^2", .description = "vertical velocity", .min = 1e-6, .max = 1e6},
-          w.velocity_z);
-  v.Visit({.name = "roll_pitch", .unit = "1/rad^2", .description = "level posture", .min = 1e-6, .max = 1e6},
-          w.roll_pitch);
-  v.Visit({.name = "yaw", .unit = "1/rad^2", .description = "heading along the yaw-rate command", .min = 1e-6, .max = 1e6},
-          w.yaw);
-  v.Visit({.name = "angular_rate_xy", .unit = "1/(rad/s)^2", .description = "roll and pitch rates", .min = 1e-6,
-           .max = 1e6},
-          w.angular_rate_xy);
-  v.Visit({.name = "yaw_rate", .unit = "1/(rad/s)^2", .description = "yaw-rate tracking", .min = 1e-6, .max = 1e6},
-          w.yaw_rate);
-  v.Visit({.name = "force", .unit = "1", .description = "force coefficients about the static split (body weights)",
-           .min = 1e-6, .max = 1e6},
-          w.force);
-  v.Visit({.name = "terminal_factor", .unit = "1", .description = "state weights at the last node ×", .min = 1.0,
-           .max = 100.0},
-          w.terminal_factor);
-  v.EndGroup();
-}
-
-void VisitFootholdParams(ParamVisitor& v, FootholdParams& f) {
-  v.BeginGroup("foothold", "Raibert + capture-point foothold heuristic");
-  v.Visit({.name = "capture_gain", .unit = "1", .description = "× √(h/g) on the velocity error", .min = 0.0, .max = 3.0},
-          f.capture_gain);
-  v.Visit({.name = "max_capture_offset_m", .unit = "m", .description = "clip of the capture-point term", .min = 0.0,
-           .max = 0.3},
-          f.max_capture_offset_m);
-  v.Visit({.name = "max_step_offset_m", .unit = "m", .description = "clip of the offset from the hip", .min = 0.0,
-           .max = 0.5},
-          f.max_step_offset_m);
-  v.EndGroup();
-}
-
-void VisitSwingGains(ParamVisitor& v, SwingGains& s) {
-  v.BeginGroup("swing", "swing-leg task-space control");
-  v.Visit({.name = "kp_Npm", .unit = "N/m", .description = "stiffness", .min = 0.0, .max = 1e5}, s.kp_Npm);
-  v.Visit({.name = "kd_Nspm", .unit = "N·s/m", .description = "damping", .min = 0.0, .max = 1e4}, s.kd_Nspm);
-  v.Visit({.name = "feedforward_mass_kg", .unit = "kg", .description = "acceleration feed-forward mass", .min = 0.0,
-           .max = 5.0},
-          s.feedforward_mass_kg);
-  v.EndGroup();
-}
-
-void VisitSolverParams(ParamVisitor& v, NmpcParams& p) {
-  v.BeginGroup("solver", "Ipopt and its linear solver");
-  v.Visit({.name = "linear_solver", .unit = "", .description = "KKT solver: this plugin's LDLᵀ or Ipopt's MUMPS"},
-          p.linear_solver, {"ldlt", "mumps"});
-  v.Visit({.name = "swing_leg_forces", .unit = "",
-           .description = "swing legs: zero force map (constant structure) or bounds at zero"},
-          p.swing_leg_forces, {"zero_force_map", "bounded_at_zero"});
-  v.Visit({.name = "max_iterations", .unit = "1", .description = "Ipopt iterations per solve", .min = 1, .max = 500},
-          p.max_iterations);
-  v.Visit({.name = "tolerance", .unit = "1", .description = "Ipopt tol", .min = 1e-10, .max = 1.0}, p.tolerance);
-  v.Visit({.name = "mu_init", .unit = "1", .description = "initial barrier parameter of warm starts", .min = 1e-10,
-           .max = 1.0},
-          p.mu_init);
-  v.Visit({.name = "max_solve_time_ms", .unit = "ms",
-           .description = "wall-clock hang guard per solve (a tight one makes results load-dependent)", .min = 0.1,
-           .max = 1e5},
-          p.max_solve_time_ms);
-  v.Visit({.name = "warm_start", .unit = "", .description = "warm-start from the shifted previous solution"},
-          p.warm_start);
-  v.Visit({.name = "warm_start_rollout", .unit = "",
-           .description = "warm start re-simulates the shifted forces from the new state (dynamics-feasible)"},
-          p.warm_start_rollout);
-  v.Visit({.name = "ldlt_library", .unit = "",
-           .description = "path of libtracer_nmpc_ldlt.so; empty = the build's or next to the plugin"},
-          p.ldlt_library, {});
-  v.Visit({.name = "tune_allocator", .unit = "",
-           .description = "keep glibc from returning heap to the kernel between solves (process-wide)"},
-          p.tune_allocator);
-  v.EndGroup();
 }
 
 }  // namespace
@@ -194,24 +66,13 @@ SrbParams SrbParamsFor(const RobotModel& model, double payload_kg) {
   return p;
 }
 
-SolverOptions SolverOptionsFor(const NmpcParams& p) {
-  SolverOptions o;
-  o.linear_solver = ParseLinearSolverKind(p.linear_solver);
-  o.swing_leg_forces = ParseSwingLegForces(p.swing_leg_forces);
-  o.max_iterations = static_cast<int>(p.max_iterations);
-  o.tolerance = p.tolerance;
-  o.mu_init_warm = p.mu_init;
-  o.max_solve_time_ms = p.max_solve_time_ms;
-  o.warm_start = p.warm_start;
-  o.rollout_warm_start = p.warm_start_rollout;
-  o.tune_allocator = p.tune_allocator;
-  o.ldlt_library = p.ldlt_library;
-  return o;
-}
 
 struct LegMemory {
   bool stance = true;
+  double stance_time_s = 0.0;                              ///< since the last touchdown
   Eigen::Vector3d p_W_liftoff = Eigen::Vector3d::Zero();  ///< foot centre at the last lift-off
+  Eigen::Vector2d search_offset = Eigen::Vector2d::Zero(); ///< foothold search's move off the nominal
+  SwingShape swing;                                        ///< this swing's apex and lift fraction
 };
 
 struct NmpcController::Impl {
@@ -220,6 +81,7 @@ struct NmpcController::Impl {
   double dt_sim_s = kDefaultDtSim_s;
   Eigen::Vector3d p_B_com = Eigen::Vector3d::Zero();
   std::array<Eigen::Vector2d, kNumLegs> hip_xy_B;
+  double footprint_half_length_m = 0.2, footprint_half_width_m = 0.1;  ///< of the nominal feet
   std::array<double, kNumLegs> foot_radius_m{};
   std::array<std::array<int, 3>, kNumLegs> joint_index{};
   JointGuard guard;
@@ -236,6 +98,7 @@ struct NmpcController::Impl {
   double mu = 0.5;
   GaitScheduler gait;
   FootholdPlanner planner;
+  SlipEstimator slip;
   std::array<LegMemory, kNumLegs> legs;
   long tick = 0;
   long last_solve_tick = -1;
@@ -243,32 +106,18 @@ struct NmpcController::Impl {
   NlpData data;
   std::vector<SolveRecord> records;
 
-  double GroundReference(const Eigen::Vector2d& p_xy, double yaw) const {
-    // Mean terrain height under the trunk and its nominal footprint: the
-    // "terrain under the trunk" of the height command, without its bumps.
-    const Eigen::Rotation2Dd R(yaw);
-    double sum = terrain->HeightAt(p_xy.x(), p_xy.y());
-    for (int leg = 0; leg < kNumLegs; ++leg) {
-      const Eigen::Vector2d p = p_xy + R * hip_xy_B[leg];
-      sum += terrain->HeightAt(p.x(), p.y());
-    }
-    return sum / (kNumLegs + 1);
+  // The ground plane under the trunk and its nominal footprint: the
+  // "terrain under the trunk" of the height command without its bumps, and
+  // its incline for the pitch reference.
+  TerrainPlane GroundPlane(const Eigen::Vector2d& p_xy, double yaw) const {
+    return FitTerrainPlane(*terrain, p_xy, yaw, footprint_half_length_m, footprint_half_width_m);
   }
 };
 
 NmpcController::NmpcController() : impl_(std::make_unique<Impl>()) {}
 NmpcController::~NmpcController() = default;
 
-void NmpcController::DoVisitParams(ParamVisitor& v) {
-  NmpcParams& p = params_;
-  VisitGaitParams(v, p);
-  VisitHorizonParams(v, p);
-  VisitContactParams(v, p);
-  VisitCostWeights(v, p.weights);
-  VisitFootholdParams(v, p.foothold);
-  VisitSwingGains(v, p.swing);
-  VisitSolverParams(v, p);
-}
+void NmpcController::DoVisitParams(ParamVisitor& v) { VisitNmpcParams(v, params_); }
 
 void NmpcController::DoConfigure(const LayerConfig& config) {
   TRACER_CHECK_MSG(config.robot != nullptr, "nmpc: Configure needs a robot model");
@@ -289,6 +138,11 @@ void NmpcController::DoConfigure(const LayerConfig& config) {
     m.foot_radius_m[leg] = robot.foot_radius_m(leg);
     for (int j = 0; j < 3; ++j) m.joint_index[leg][j] = robot.JointIndex(leg, j);
   }
+  m.footprint_half_length_m = m.footprint_half_width_m = 0.0;
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    m.footprint_half_length_m = std::max(m.footprint_half_length_m, std::abs(m.hip_xy_B[leg].x()));
+    m.footprint_half_width_m = std::max(m.footprint_half_width_m, std::abs(m.hip_xy_B[leg].y()));
+  }
   m.guard.lower_rad = robot.lower_limits_rad();
   m.guard.upper_rad = robot.upper_limits_rad();
   m.guard.effort_Nm = robot.effort_limits_Nm();
@@ -302,6 +156,7 @@ void NmpcController::DoConfigure(const LayerConfig& config) {
   m.steps_per_solve = std::max(1, static_cast<int>(std::lround(1.0 / (p.mpc_rate_hz * m.dt_sim_s))));
   m.solver_options = SolverOptionsFor(p);
   m.planner = FootholdPlanner(p.foothold);
+  m.slip = SlipEstimator(p.slip);
   solver_.reset();  // rebuilt at Reset with this run's settings
 }
 
@@ -313,6 +168,7 @@ void NmpcController::DoReset(const EpisodeSetup& episode) {
   const SrbParams srb = SrbParamsFor(*m.robot, payload);
   // Friction: never plan with more than a safe fraction of the ground's.
   m.mu = std::min(params_.friction_coefficient, params_.friction_safety * episode.context.friction);
+  m.slip.Reset(m.mu);
 
   if (!solver_ || std::abs(srb.mass_kg - m.model_mass_kg) > 1e-9) {
     solver_ = std::make_unique<NmpcSolver>(srb, m.shape, params_.weights, m.solver_options);
@@ -321,6 +177,7 @@ void NmpcController::DoReset(const EpisodeSetup& episode) {
   solver_->Reset();
   m.gait = GaitScheduler(m.gait_kind);
   m.gait.Reset(0.0);
+  m.legs = {};
   m.tick = 0;
   m.last_solve_tick = -1;
   m.records.clear();
@@ -331,6 +188,25 @@ void NmpcController::DoReset(const EpisodeSetup& episode) {
 // One control tick, step by step.
 
 namespace {
+
+// Adds the time since the previous lap to a TickTiming member (no clock
+// reads when timing is off).
+class Stopwatch {
+ public:
+  explicit Stopwatch(TickTiming* t) : timing_(t) {
+    if (timing_ != nullptr) last_ = std::chrono::steady_clock::now();
+  }
+  void Lap(double TickTiming::*phase) {
+    if (timing_ == nullptr) return;
+    const auto now = std::chrono::steady_clock::now();
+    timing_->*phase += std::chrono::duration<double>(now - last_).count();
+    last_ = now;
+  }
+
+ private:
+  TickTiming* timing_;
+  std::chrono::steady_clock::time_point last_;
+};
 
 // What the tick knows about the trunk.
 struct TrunkEstimate {
@@ -344,6 +220,7 @@ struct TrunkEstimate {
 struct LegsNow {
   std::array<Eigen::Vector3d, kNumLegs> q, qd, p_B_foot, p_W_foot;
   std::array<Eigen::Matrix3d, kNumLegs> J_B;
+  std::array<bool, kNumLegs> swing_started{};  ///< lifted off at this tick
 };
 
 // One control tick: the steps of DoControl in order, each a function.
@@ -351,20 +228,28 @@ class ControlTick {
  public:
   ControlTick(NmpcController::Impl& m, const NmpcParams& params, NmpcSolver& solver, ControllerSnapshot& snapshot,
               const std::function<void(const NlpData&, const SolveOutcome&)>& observer, const RobotState& x,
-              const StrategyAction& theta)
-      : m_(m), params_(params), solver_(solver), snapshot_(snapshot), observer_(observer), x_(x), theta_(theta) {}
+              const StrategyAction& theta, TickTiming* timing)
+      : m_(m), params_(params), solver_(solver), snapshot_(snapshot), observer_(observer), x_(x), theta_(theta),
+        timing_(timing) {}
 
   JointTorques Run() {
+    Stopwatch clock(timing_);
     AdvanceGait();
     EstimateTrunk();
     ReadLegs();
+    EstimateSlip();
+    clock.Lap(&TickTiming::state_s);
     PlanFootholds();
+    clock.Lap(&TickTiming::footholds_s);
     if (m_.last_solve_tick < 0 || m_.tick - m_.last_solve_tick >= m_.steps_per_solve) Solve();
+    clock.Lap(&TickTiming::solve_s);
     Eigen::VectorXd tau = LegTorques();
     snapshot_.srb_state = trunk_.x0;
     ++m_.tick;
     JointTorques u;
     u.tau_Nm = m_.guard.Apply(tau, x_.q_rad, x_.qd_radps);
+    clock.Lap(&TickTiming::legs_s);
+    if (timing_ != nullptr) ++timing_->ticks;
     return u;
   }
 
@@ -405,10 +290,32 @@ class ControlTick {
       legs_.p_B_foot[leg] = robot.FootPosition_B(leg, legs_.q[leg]);
       legs_.J_B[leg] = robot.FootJacobian_B(leg, legs_.q[leg]);
       legs_.p_W_foot[leg] = x_.p_W_base_m + trunk_.R_WB * legs_.p_B_foot[leg];
+      LegMemory& mem = m_.legs[leg];
       const bool stance = m_.gait.InStance(leg);
-      if (m_.tick == 0 || (m_.legs[leg].stance && !stance)) m_.legs[leg].p_W_liftoff = legs_.p_W_foot[leg];
-      m_.legs[leg].stance = stance;
+      legs_.swing_started[leg] = m_.tick == 0 || (mem.stance && !stance);
+      if (legs_.swing_started[leg]) mem.p_W_liftoff = legs_.p_W_foot[leg];
+      // Time loaded: in stance and sensed in contact (a planned stance foot
+      // still in the air, e.g. above a dip, says nothing about friction).
+      const bool loaded = stance && x_.foot_contact[leg];
+      mem.stance_time_s = loaded && m_.tick > 0 ? mem.stance_time_s + m_.dt_sim_s : 0.0;
+      mem.stance = stance;
     }
+  }
+
+  // The friction the next solve plans with: lowered when a stance foot
+  // slides under the force it was commanded at the previous tick.
+  void EstimateSlip() {
+    std::array<StanceFootSample, kNumLegs> feet;
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      StanceFootSample& f = feet[leg];
+      f.stance = m_.legs[leg].stance && x_.foot_contact[leg];
+      f.time_in_stance_s = m_.legs[leg].stance_time_s;
+      f.p_W_foot_m = legs_.p_W_foot[leg];
+      f.f_W_cmd_N = snapshot_.force_W[leg];
+      const Eigen::Vector3d& p = legs_.p_W_foot[leg];
+      f.n_W = m_.terrain->NormalAt(p.x(), p.y());
+    }
+    m_.slip.Update(m_.tick == 0 ? 0.0 : m_.dt_sim_s, feet);
   }
 
   // Footholds of every leg's next touchdown (re-planned every tick).
@@ -426,7 +333,13 @@ class ControlTick {
       q.height_m = theta_.body_height_m;
       q.p_B_hip_xy_m = m_.hip_xy_B[leg];
       q.foot_radius_m = m_.foot_radius_m[leg];
-      foothold_[leg] = m_.planner.Plan(q, *m_.terrain);
+      // Off edges and steep cells; a swing past freeze_progress keeps its
+      // offset, so the target does not jump across an edge before landing.
+      LegMemory& mem = m_.legs[leg];
+      const Eigen::Vector2d nominal = m_.planner.PlanXY(q);
+      const bool frozen = !mem.stance && m_.gait.SwingProgress(leg) > params_.search_freeze_progress;
+      if (!frozen) mem.search_offset = SearchFoothold(*m_.terrain, nominal, params_.foothold_search) - nominal;
+      foothold_[leg] = ProjectFoothold(nominal + mem.search_offset, *m_.terrain, q.foot_radius_m);
     }
   }
 
@@ -437,18 +350,22 @@ class ControlTick {
     const int N = m_.shape.num_stages;
     const double dt = m_.shape.dt_s;
     Eigen::Vector2d p_xy = trunk_.x0.segment<2>(StateIndex::kPos);
-    double ground_prev = m_.GroundReference(x_.p_W_base_m.head<2>(), trunk_.yaw);
+    double ground_prev = m_.GroundPlane(x_.p_W_base_m.head<2>(), trunk_.yaw).height_m;
     for (int k = 0; k < N; ++k) {
       const double t_node = (k + 1) * dt;
       const double yaw_k = trunk_.yaw + theta_.omega_z_radps * t_node;
       const Eigen::Vector2d v_xy = theta_.v_x_mps * Eigen::Vector2d(std::cos(yaw_k), std::sin(yaw_k));
       p_xy += v_xy * dt;
-      const double ground = m_.GroundReference(p_xy - trunk_.r_com_W.head<2>(), yaw_k);
+      const TerrainPlane plane = m_.GroundPlane(p_xy - trunk_.r_com_W.head<2>(), yaw_k);
+      const double ground = plane.height_m;
       State r = State::Zero();
       r.segment<2>(StateIndex::kPos) = p_xy;
       r(StateIndex::kPos + 2) = ground + theta_.body_height_m + m_.p_B_com.z();
       r.segment<2>(StateIndex::kVel) = v_xy;
       r(StateIndex::kVel + 2) = (ground - ground_prev) / dt;
+      r(StateIndex::kRpy + 1) =
+          PitchAlongPlane_rad(plane, yaw_k, params_.trunk_pitch_gain, params_.max_trunk_pitch_rad);
+      if (k == 0) snapshot_.pitch_reference_rad = r(StateIndex::kRpy + 1);
       r(StateIndex::kRpy + 2) = yaw_k;
       r(StateIndex::kOmega + 2) = theta_.omega_z_radps;
       d.x_ref[k] = r;
@@ -483,7 +400,12 @@ class ControlTick {
     d.x0 = trunk_.x0;
     d.x_ref.resize(N);
     d.contacts.resize(N);
-    d.friction_coefficient = m_.mu;
+    // The ground's friction is a cone; the NLP's pyramid bounds each of its
+    // two tangents by its μ, so its diagonal reaches √2 μ. Inscribed in the
+    // cone (μ/√2) no planned force asks more of the ground than μ.
+    const double mu_cone = m_.slip.params().enabled ? m_.slip.friction() : m_.mu;
+    snapshot_.planned_friction = mu_cone;
+    d.friction_coefficient = params_.inscribed_pyramid ? mu_cone / std::sqrt(2.0) : mu_cone;
     d.max_normal_force_N =
         params_.max_normal_force_factor * m_.model_mass_kg * solver_.nlp().params().gravity_W_mps2.norm();
     FillReferenceAndContacts(d);
@@ -522,8 +444,17 @@ class ControlTick {
 
   Eigen::Vector3d SwingLegTorque(int leg) {
     const Eigen::Matrix3d& R_WB = trunk_.R_WB;
-    const SwingSample s = SwingTrajectory(m_.legs[leg].p_W_liftoff, foothold_[leg].p_W_foot_m, swing_height_,
-                                          swing_s_, m_.gait.SwingProgress(leg));
+    // Clear the ground along the path: the lift fraction is chosen at
+    // lift-off; the apex only rises during a swing (a falling one would
+    // drop the foot onto what it is stepping over).
+    LegMemory& mem = m_.legs[leg];
+    const SwingShape need = PlanSwingShape(*m_.terrain, mem.p_W_liftoff, foothold_[leg].p_W_foot_m, swing_height_,
+                                           m_.foot_radius_m[leg], params_.swing_clearance);
+    if (legs_.swing_started[leg]) mem.swing = need;
+    mem.swing.apex_m = std::max({mem.swing.apex_m, need.apex_m, swing_height_});
+    snapshot_.swing_shape[leg] = mem.swing;
+    const SwingSample s = SwingTrajectory(mem.p_W_liftoff, foothold_[leg].p_W_foot_m, mem.swing.apex_m, swing_s_,
+                                          m_.gait.SwingProgress(leg), mem.swing.lift_fraction);
     // The spline is in the world; the leg tracks it relative to the trunk.
     const Eigen::Vector3d r_W = s.p_m - x_.p_W_base_m;
     const Eigen::Vector3d p_des_B = R_WB.transpose() * r_W;
@@ -542,6 +473,7 @@ class ControlTick {
   const std::function<void(const NlpData&, const SolveOutcome&)>& observer_;
   const RobotState& x_;
   const StrategyAction& theta_;
+  TickTiming* timing_;
   double swing_height_ = 0.0, swing_s_ = 0.0;
   TrunkEstimate trunk_;
   LegsNow legs_;
@@ -552,7 +484,8 @@ class ControlTick {
 
 JointTorques NmpcController::DoControl(const RobotState& x, const StrategyAction& theta) {
   TRACER_CHECK_MSG(impl_->robot != nullptr && solver_ != nullptr, "nmpc: Control before Configure and Reset");
-  return ControlTick(*impl_, params_, *solver_, snapshot_, observer_, x, theta).Run();
+  return ControlTick(*impl_, params_, *solver_, snapshot_, observer_, x, theta, timing_enabled_ ? &timing_ : nullptr)
+      .Run();
 }
 
 std::vector<SolveRecord> NmpcController::DoTakeSolveRecords() {

@@ -3,8 +3,11 @@
 // period, duty factor]) → joint torques, every physics step.
 //
 // Per tick: periodic gait → contact schedule; footholds (Raibert + capture
-// point, projected on the terrain); swing splines to the footholds,
-// re-targeted each tick; every `mpc_rate_hz`⁻¹ the centroidal NMPC is
+// point, moved off edges and steep cells by a search on the height map,
+// projected on the terrain); swing splines to the footholds, re-targeted
+// each tick and raised over the ground between lift-off and touchdown; a
+// trunk reference following the ground plane under the footprint; a
+// friction estimate lowered where stance feet slip; every `mpc_rate_hz`⁻¹ the centroidal NMPC is
 // re-solved (Ipopt, warm-started); stance legs map the planned forces to
 // torques (τ = −Jᵀ R f), swing legs track their spline (task-space PD +
 // feed-forward); joint limits are respected.
@@ -28,7 +31,9 @@
 #include "plugins/execution/nmpc/foothold.h"
 #include "plugins/execution/nmpc/gait.h"
 #include "plugins/execution/nmpc/leg_control.h"
+#include "plugins/execution/nmpc/nmpc_params.h"
 #include "plugins/execution/nmpc/nmpc_solver.h"
+#include "plugins/execution/nmpc/terrain_plan.h"
 
 namespace tracer {
 class TerrainMap;
@@ -36,37 +41,6 @@ class TerrainMap;
 
 namespace tracer::nmpc {
 
-/// Every tunable of the plugin (visited by NmpcController::DoVisitParams,
-/// which gives units, descriptions and ranges).
-struct NmpcParams {
-  std::string gait = "trot";
-  std::optional<double> gait_period_s;  ///< used when Θ has none; not set: the gait's nominal
-  std::optional<double> duty_factor;    ///< used when Θ has none; not set: the gait's nominal
-  double swing_height_m = 0.07; ///< used when Θ has none
-  double mpc_rate_hz = 50.0;
-  std::int64_t horizon_stages = 12;
-  double stage_dt_s = 0.02;
-  double friction_coefficient = 0.5;   ///< μ of the pyramid, capped by the context's
-  double friction_safety = 0.8;        ///< μ ≤ friction_safety · context friction
-  double max_normal_force_factor = 1.0;  ///< f_max = factor · m g
-  bool use_context_payload = true;       ///< add the context's payload to the model mass
-  CostWeights weights;
-  FootholdParams foothold;
-  SwingGains swing;
-  std::string linear_solver = "ldlt";
-  std::string swing_leg_forces = "zero_force_map";
-  std::int64_t max_iterations = 25;
-  double tolerance = 1e-3;
-  double mu_init = 1e-5;
-  double max_solve_time_ms = 1000.0;
-  bool warm_start = true;
-  bool warm_start_rollout = true;  ///< re-simulate the shifted forces from the new state
-  bool tune_allocator = false;     ///< process-wide glibc mallopt, see nmpc_solver.cc
-  std::string ldlt_library;        ///< path of libtracer_nmpc_ldlt.so; empty = found next to the build
-};
-
-/// Solver settings of `params` (shared by the controller and the benchmarks).
-SolverOptions SolverOptionsFor(const NmpcParams& params);
 
 /// Mass properties of the NMPC's single rigid body: the trunk plus every leg
 /// body's mass lumped at that leg's hip, about their common centre of mass.
@@ -88,6 +62,19 @@ struct ControllerSnapshot {
   std::array<Eigen::Vector3d, kNumLegs> swing_target_W{};   ///< swing spline point (swing legs)
   std::array<Eigen::Vector3d, kNumLegs> force_W{};          ///< commanded reaction force (stance legs)
   State srb_state = State::Zero();                          ///< the NMPC's estimate x0
+  std::array<SwingShape, kNumLegs> swing_shape{};           ///< apex and lift fraction of each leg's swing
+  double planned_friction = 0.0;                            ///< friction-cone μ the last solve planned with
+  double pitch_reference_rad = 0.0;                         ///< first node's trunk pitch reference
+};
+
+/// Where a control tick's time goes (wall clock, summed over ticks), when
+/// enabled: the benchmarks' time split. Not part of the plugin ABI.
+struct TickTiming {
+  long ticks = 0;
+  double state_s = 0.0;      ///< gait, trunk estimate, leg kinematics, slip estimate
+  double footholds_s = 0.0;  ///< foothold heuristic and search on the height map
+  double solve_s = 0.0;      ///< reference, contacts and the NMPC solve
+  double legs_s = 0.0;       ///< swing planning and tracking, stance torques, joint guard
 };
 
 class NmpcController final : public ExecutionLayer {
@@ -103,6 +90,9 @@ class NmpcController final : public ExecutionLayer {
     observer_ = std::move(observer);
   }
   const ControllerSnapshot& snapshot() const { return snapshot_; }
+  /// Times every tick's phases from now on (reset to zero).
+  void EnableTiming() { timing_ = TickTiming{}; timing_enabled_ = true; }
+  const TickTiming& timing() const { return timing_; }
   /// The solver in use (after Reset), or null.
   const NmpcSolver* solver() const { return solver_.get(); }
 
@@ -122,6 +112,8 @@ class NmpcController final : public ExecutionLayer {
   std::unique_ptr<NmpcSolver> solver_;
   std::function<void(const NlpData&, const SolveOutcome&)> observer_;
   ControllerSnapshot snapshot_;
+  bool timing_enabled_ = false;
+  TickTiming timing_;
 };
 
 }  // namespace tracer::nmpc

@@ -7,6 +7,11 @@
 // The controller re-evaluates it every tick with the latest foothold, so a
 // moving target bends the remaining path smoothly (the blend's weight on the
 // target grows from 0).
+//
+// Over an obstacle (terrain_plan.h, PlanSwingShape) the horizontal blend is
+// delayed: with lift fraction a it runs over τ ∈ [a, 1 − a] only,
+// s_h(τ) = s((τ − a) / (1 − 2a)), so the foot rises before it moves forward
+// over a riser and comes down onto the tread last. a = 0 is the plain path.
 
 #include <Eigen/Core>
 
@@ -21,6 +26,6 @@ struct SwingSample {
 /// Position, velocity and acceleration at swing progress τ ∈ [0, 1] (clamped)
 /// of a swing lasting `duration_s` (> 0), all in the frame of the points.
 SwingSample SwingTrajectory(const Eigen::Vector3d& p_liftoff_m, const Eigen::Vector3d& p_touchdown_m,
-                            double apex_height_m, double duration_s, double progress);
+                            double apex_height_m, double duration_s, double progress, double lift_fraction = 0.0);
 
 }  // namespace tracer::nmpc

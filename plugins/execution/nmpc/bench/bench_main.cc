@@ -9,6 +9,7 @@
 //                                       "seed"}); prints {"figures": {...},
 //                                       "summary": "..."} or {"error": "..."}
 
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <string>
@@ -67,15 +68,37 @@ json ClosedLoopBench(const char* options_json) {
   return RunBench(options_json, [](const json& o, const tracer::RobotModel& model) {
     const auto r =
         tracer::nmpc::RunClosedLoopBench(model, tracer::nmpc::NmpcParams{}, o.value("seconds", 6.0), ContextOf(o));
+    // Shares of the wall time, so that runs on machines of different speed
+    // compare (the absolute seconds are in time_split_s).
+    const double wall = std::max(r.wall_time_s, 1e-12);
+    const tracer::nmpc::TickTiming& c = r.controller;
+    const json split_s = {{"physics", r.physics_s},
+                          {"state_readout", r.sensing_s},
+                          {"controller_state", c.state_s},
+                          {"controller_footholds", c.footholds_s},
+                          {"controller_solve", c.solve_s},
+                          {"ipopt_solves", r.ipopt_s},
+                          {"controller_legs", c.legs_s},
+                          {"metering", r.metering_s}};
+    json share = json::object();
+    for (const auto& [k, v] : split_s.items()) share[k] = v.get<double>() / wall;
     return json{{"figures",
                  {{"realtime_factor", r.realtime_factor},
                   {"mpc_hz", r.mpc_hz},
                   {"sim_time_s", r.sim_time_s},
+                  {"wall_time_s", r.wall_time_s},
+                  {"time_split_s", split_s},
+                  {"time_share", share},
                   {"fell", r.fell},
                   {"context", ContextName(o)}}},
-                {"summary", fmt::format("bench closed-loop on {}: {:.1f} s simulated: {:.1f}x real time, NMPC at {:.1f} Hz{}",
-                                        ContextName(o), r.sim_time_s, r.realtime_factor,
-                                        r.mpc_hz, r.fell ? " (the robot FELL)" : "")}};
+                {"summary", fmt::format("bench closed-loop on {}: {:.1f} s simulated: {:.1f}x real time, NMPC at {:.1f} Hz{}; "
+                                        "wall time: physics {:.0f} %, NMPC solves {:.0f} % (Ipopt {:.0f} %), "
+                                        "footholds {:.0f} %, legs {:.0f} %, state {:.0f} %, read-out {:.0f} %, metering {:.0f} %",
+                                        ContextName(o), r.sim_time_s, r.realtime_factor, r.mpc_hz,
+                                        r.fell ? " (the robot FELL)" : "", 100 * r.physics_s / wall,
+                                        100 * c.solve_s / wall, 100 * r.ipopt_s / wall, 100 * c.footholds_s / wall,
+                                        100 * c.legs_s / wall, 100 * c.state_s / wall, 100 * r.sensing_s / wall,
+                                        100 * r.metering_s / wall)}};
   });
 }
 

@@ -57,9 +57,18 @@ WalkResult RunWalk(const RobotModel& model, const TerrainContext& context, const
   const long steps = std::lround(options.duration_s / options.dt_sim_s);
   std::array<bool, 4> was_established{};  // per foot, after the previous step
   const Clock::time_point t0 = Clock::now();
+  controller.EnableTiming();
   for (long i = 0; i < steps; ++i) {
+    const Clock::time_point t_sense = Clock::now();
     const RobotState x = world.State();
-    world.Step(controller.Control(x, options.command));
+    const Clock::time_point t_control = Clock::now();
+    const JointTorques u = controller.Control(x, options.command);
+    const Clock::time_point t_physics = Clock::now();
+    world.Step(u);
+    const Clock::time_point t_meter = Clock::now();
+    r.time_sensing_s += std::chrono::duration<double>(t_control - t_sense).count();
+    r.time_controller_s += std::chrono::duration<double>(t_physics - t_control).count();
+    r.time_physics_s += std::chrono::duration<double>(t_meter - t_physics).count();
     ++r.steps;
     for (std::size_t leg = 0; leg < 4; ++leg) {
       const FootSensing& foot = world.Feet()[leg];
@@ -99,6 +108,7 @@ WalkResult RunWalk(const RobotModel& model, const TerrainContext& context, const
     r.mean_abs_wz_error_radps = sum_wz / n_avg;
     r.mean_abs_height_error_m = sum_h / n_avg;
   }
+  r.controller_timing = controller.timing();
   r.solves = controller.TakeSolveRecords();
   return r;
 }
@@ -166,6 +176,14 @@ ClosedLoopBenchResult RunClosedLoopBench(const RobotModel& model, const NmpcPara
   r.fell = w.fell;
   r.realtime_factor = w.wall_time_s > 0.0 ? w.sim_time_s / w.wall_time_s : 0.0;
   r.mpc_hz = w.sim_time_s > 0.0 ? w.solves.size() / w.sim_time_s : 0.0;
+  r.wall_time_s = w.wall_time_s;
+  r.physics_s = w.time_physics_s;
+  r.sensing_s = w.time_sensing_s;
+  r.controller = w.controller_timing;
+  r.metering_s = std::max(0.0, w.wall_time_s - w.time_physics_s - w.time_sensing_s - w.time_controller_s);
+  double solve_ms = 0.0;
+  for (const SolveRecord& s : w.solves) solve_ms += s.solve_time_ms;
+  r.ipopt_s = 1e-3 * solve_ms;
   return r;
 }
 

@@ -44,6 +44,10 @@ struct WalkResult {
   std::array<std::vector<double>, 4> touchdowns_s;
   std::array<long, 4> contact_steps{};
   long steps = 0;
+  /// Where the wall time went: the simulator's step, its state read-out
+  /// (with the perturbation's noise), the controller (split by phase).
+  double time_physics_s = 0.0, time_sensing_s = 0.0, time_controller_s = 0.0;
+  TickTiming controller_timing;
 };
 
 /// Runs one walk. `params` are the plugin's parameters; `on_solve`, if set,
@@ -83,6 +87,11 @@ struct ClosedLoopBenchResult {
   double mpc_hz = 0.0;           ///< NMPC solves per simulated second
   double sim_time_s = 0.0;
   bool fell = false;
+  /// Time split of the walk's wall time (seconds): physics step, state
+  /// read-out, the controller's phases, the walk's own metering (the rest).
+  double wall_time_s = 0.0, physics_s = 0.0, sensing_s = 0.0, metering_s = 0.0;
+  TickTiming controller;
+  double ipopt_s = 0.0;  ///< the solves' own wall time, inside controller.solve_s
 };
 
 /// Physics + controller + metering of a walk at 0.3 m/s on `context`
