@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "closed_loop_cases.h"
+#include "core/sim/world.h"
 
 namespace tracer::nmpc {
 namespace {
@@ -58,6 +59,58 @@ TEST_P(RoughTerrainGrid, AliengoWalksThreeMetres) { ExpectWalksOnRoughTerrain("a
 INSTANTIATE_TEST_SUITE_P(NineSeeds, RoughTerrainGrid, ::testing::Range(1, 10));
 
 TEST(AliengoFlatGround, TracksTheCommand) { ExpectTracksOnFlatGround("aliengo", 0.3, 0.5, 0.28); }
+
+// What binds on low-friction ground (docs/heterogeneous.md, "Where it still
+// stops"): over 10 s of a 0.3 m/s walk on uniform μ, stance feet in
+// established contact, compare the force the NMPC commanded with the
+// ground's reaction the simulator applied. The planned forces stay inside
+// the cone (the inscribed pyramid guarantees it); the printed figures say
+// how often feet slide anyway and how far the applied tangential force is
+// from the commanded one.
+class LowFrictionForceTracking : public ::testing::TestWithParam<double> {};
+TEST_P(LowFrictionForceTracking, CommandedForcesStayInsideTheConeAndThePrintedErrorSaysWhySlidingRemains) {
+  TerrainContext c = testing::Flat();
+  c.friction = GetParam();
+  const RobotModel& model = testing::Robot("go2");
+  WorldOptions wopts;
+  World world(model, c, wopts);
+  world.Reset(Eigen::Vector3d::Zero(), 0.0, model.home_q_rad());
+  NmpcController controller;
+  LayerConfig config;
+  config.robot = &model;
+  config.dt_sim_s = wopts.dt_s;
+  controller.Configure(config);
+  EpisodeSetup setup;
+  setup.terrain = &world.terrain();
+  setup.context = c.Features();
+  controller.Reset(setup);
+  StrategyAction command;
+  command.v_x_mps = 0.3;
+  command.body_height_m = 0.28;
+  long samples = 0, over_cone = 0, sliding = 0;
+  double error_sum = 0.0;
+  for (long i = 0; i < 5500; ++i) {
+    const JointTorques u = controller.Control(world.State(), command);
+    const ControllerSnapshot plan = controller.snapshot();
+    world.Step(u);
+    if (world.time_s() < 1.0) continue;  // from standing
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      const FootSensing& foot = world.Feet()[static_cast<std::size_t>(leg)];
+      const Eigen::Vector3d& f = plan.force_W[leg];
+      if (!plan.stance[leg] || !foot.established || f.z() <= 1.0) continue;
+      ++samples;
+      over_cone += f.head<2>().norm() > c.friction * f.z() ? 1 : 0;
+      sliding += foot.slip_speed_mps > 0.02 ? 1 : 0;
+      error_sum += (foot.f_W_N - f).head<2>().norm() / f.z();
+    }
+  }
+  ASSERT_GT(samples, 1000);
+  std::printf("mu %.2f: %ld stance samples; commanded |f_t|/f_n > mu in %.1f %%; sliding > 2 cm/s in %.1f %%; "
+              "mean |f_t applied - f_t commanded| / f_n = %.3f\n",
+              c.friction, samples, 100.0 * over_cone / samples, 100.0 * sliding / samples, error_sum / samples);
+  EXPECT_EQ(over_cone, 0) << "a planned force outside the friction cone";
+}
+INSTANTIATE_TEST_SUITE_P(Friction, LowFrictionForceTracking, ::testing::Values(0.1, 0.2, 1.0));
 
 }  // namespace
 }  // namespace tracer::nmpc

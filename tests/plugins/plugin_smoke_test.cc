@@ -1,6 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
+
+#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
@@ -9,6 +12,7 @@
 #include <iterator>
 #include <string>
 
+#include "core/common/error.h"
 #include "core/common/param_list.h"
 #include "core/common/json_params.h"
 #include "core/model/robot_model.h"
@@ -110,6 +114,74 @@ std::string DocumentedParamTable(const fs::path& readme) {
   const std::size_t e = text.find(end, b == std::string::npos ? 0 : b);
   if (b == std::string::npos || e == std::string::npos) return "";
   return text.substr(b + begin.size(), e - b - begin.size());
+}
+
+// The steered baseline: ω_z = clip(k · bearing) towards the goal, the other
+// components constant; a Fixed command file gives v_x, h_body and gait, and
+// its ω_z is not used.
+LayerPtr<StrategyLayer> SteeredWith(PluginRegistry& registry, const nlohmann::json& params,
+                                    const fs::path& spec_dir = {}) {
+  registry.Resolve("steered", LayerKind::kStrategy);
+  LayerPtr<StrategyLayer> s = registry.CreateAs<StrategyLayer>("steered");
+  std::vector<ValidationIssue> issues;
+  JsonParamReader reader(&params, "steered.json", "", &issues);
+  s->VisitParams(reader);
+  reader.ReportUnknownKeys();
+  EXPECT_TRUE(issues.empty()) << issues.front().pointer << ": expected " << issues.front().expected;
+  LayerConfig config;
+  config.spec_dir = spec_dir;
+  s->Configure(config);
+  return s;
+}
+
+Observation GoalAt(double x, double y) {
+  Observation o;
+  o.goal_B_m = {x, y};
+  o.goal_distance_m = std::hypot(x, y);
+  return o;
+}
+
+TEST(SteeredStrategyTest, TurnsTowardsTheGoalInProportionToTheBearingWithinItsLimit) {
+  PluginRegistry registry{{fs::path(TRACER_PLUGIN_DIR)}};
+  auto s = SteeredWith(registry, {{"v_x_mps", 0.4}, {"body_height_m", 0.26}, {"heading_gain_per_s", 2.0},
+                                  {"max_yaw_rate_radps", 0.3}});
+  const auto act = [&](double x, double y) { return s->Act(GoalAt(x, y), {}, Conditioning::Balanced(), {}); };
+  // Goal 0.1 rad to the left: ω_z = 2 · 0.1; to the right, the mirror.
+  const double b = 0.1;
+  EXPECT_NEAR(act(std::cos(b), std::sin(b)).omega_z_radps, 0.2, 1e-12);
+  EXPECT_NEAR(act(std::cos(b), -std::sin(b)).omega_z_radps, -0.2, 1e-12);
+  // Behind on the left: the limit.
+  EXPECT_DOUBLE_EQ(act(-1.0, 0.5).omega_z_radps, 0.3);
+  EXPECT_DOUBLE_EQ(act(2.0, 0.0).omega_z_radps, 0.0);
+  const StrategyAction a = act(1.0, 1.0);
+  EXPECT_DOUBLE_EQ(a.v_x_mps, 0.4);
+  EXPECT_DOUBLE_EQ(a.body_height_m, 0.26);
+  EXPECT_FALSE(a.swing_height_m.has_value()) << "unset gait components stay the Execution's";
+}
+
+TEST(SteeredStrategyTest, TakesTheFixedCommandsSpeedHeightAndGaitButNotItsYawRate) {
+  const fs::path dir = fs::temp_directory_path() / ("tracer_steered_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::ofstream(dir / "fixed.json") << R"({"v_x_mps": 0.35, "omega_z_radps": -0.027, "body_height_m": 0.27,
+                                          "swing_height_m": 0.09, "gait_period_s": 0.5, "duty_factor": 0.62})";
+  PluginRegistry registry{{fs::path(TRACER_PLUGIN_DIR)}};
+  auto s = SteeredWith(registry, {{"file", (dir / "fixed.json").string()}}, dir);
+  const StrategyAction a = s->Act(GoalAt(3.0, 0.0), {}, Conditioning::Balanced(), {});
+  EXPECT_DOUBLE_EQ(a.v_x_mps, 0.35);
+  EXPECT_DOUBLE_EQ(a.body_height_m, 0.27);
+  EXPECT_DOUBLE_EQ(*a.swing_height_m, 0.09);
+  EXPECT_DOUBLE_EQ(*a.duty_factor, 0.62);
+  EXPECT_DOUBLE_EQ(a.omega_z_radps, 0.0) << "goal straight ahead: no turn, whatever the file's mean ω_z";
+  // A bad file is refused with its name and JSON pointer.
+  std::ofstream(dir / "bad.json") << R"({"v_x_mps": 3.0, "body_height_m": 0.27})";
+  try {
+    SteeredWith(registry, {{"file", (dir / "bad.json").string()}}, dir);
+    ADD_FAILURE() << "a v_x of 3 m/s was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.json: /v_x_mps: expected a number in [-1, 1]"), std::string::npos)
+        << e.what();
+  }
+  fs::remove_all(dir);
 }
 
 TEST(PluginReadmeTest, EveryPluginsReadmeHoldsTheParameterTableThePluginLists) {
