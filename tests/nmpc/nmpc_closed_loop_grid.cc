@@ -71,29 +71,15 @@ class LowFrictionForceTracking : public ::testing::TestWithParam<double> {};
 TEST_P(LowFrictionForceTracking, CommandedForcesStayInsideTheConeAndThePrintedErrorSaysWhySlidingRemains) {
   TerrainContext c = testing::Flat();
   c.friction = GetParam();
-  const RobotModel& model = testing::Robot("go2");
-  WorldOptions wopts;
-  World world(model, c, wopts);
-  world.Reset(Eigen::Vector3d::Zero(), 0.0, model.home_q_rad());
-  NmpcController controller;
-  LayerConfig config;
-  config.robot = &model;
-  config.dt_sim_s = wopts.dt_s;
-  controller.Configure(config);
-  EpisodeSetup setup;
-  setup.terrain = &world.terrain();
-  setup.context = c.Features();
-  controller.Reset(setup);
-  StrategyAction command;
-  command.v_x_mps = 0.3;
-  command.body_height_m = 0.28;
   long samples = 0, over_cone = 0, sliding = 0;
   double error_sum = 0.0;
-  for (long i = 0; i < 5500; ++i) {
-    const JointTorques u = controller.Control(world.State(), command);
-    const ControllerSnapshot plan = controller.snapshot();
-    world.Step(u);
-    if (world.time_s() < 1.0) continue;  // from standing
+  WalkOptions w;
+  w.command.v_x_mps = 0.3;
+  w.command.body_height_m = 0.28;
+  w.duration_s = 11.0;
+  w.on_step = [&](const World& world, const NmpcController& controller) {
+    if (world.time_s() < 1.0) return;  // from standing
+    const ControllerSnapshot& plan = controller.snapshot();
     for (int leg = 0; leg < kNumLegs; ++leg) {
       const FootSensing& foot = world.Feet()[static_cast<std::size_t>(leg)];
       const Eigen::Vector3d& f = plan.force_W[leg];
@@ -103,7 +89,8 @@ TEST_P(LowFrictionForceTracking, CommandedForcesStayInsideTheConeAndThePrintedEr
       sliding += foot.slip_speed_mps > 0.02 ? 1 : 0;
       error_sum += (foot.f_W_N - f).head<2>().norm() / f.z();
     }
-  }
+  };
+  RunWalk(testing::Robot("go2"), c, {}, w);  // a fall would end the walk early: fewer samples
   ASSERT_GT(samples, 1000);
   std::printf("mu %.2f: %ld stance samples; commanded |f_t|/f_n > mu in %.1f %%; sliding > 2 cm/s in %.1f %%; "
               "mean |f_t applied - f_t commanded| / f_n = %.3f\n",

@@ -95,7 +95,6 @@ struct NmpcController::Impl {
   const TerrainMap* terrain = nullptr;
   TerrainMap flat = TerrainMap::Flat();
   double model_mass_kg = 0.0;
-  double mu = 0.5;
   GaitScheduler gait;
   FootholdPlanner planner;
   SlipEstimator slip;
@@ -167,8 +166,7 @@ void NmpcController::DoReset(const EpisodeSetup& episode) {
   const double payload = params_.use_context_payload ? episode.context.payload_kg : 0.0;
   const SrbParams srb = SrbParamsFor(*m.robot, payload);
   // Friction: never plan with more than a safe fraction of the ground's.
-  m.mu = std::min(params_.friction_coefficient, params_.friction_safety * episode.context.friction);
-  m.slip.Reset(m.mu);
+  m.slip.Reset(std::min(params_.friction_coefficient, params_.friction_safety * episode.context.friction));
 
   if (!solver_ || std::abs(srb.mass_kg - m.model_mass_kg) > 1e-9) {
     solver_ = std::make_unique<NmpcSolver>(srb, m.shape, params_.weights, m.solver_options);
@@ -365,7 +363,6 @@ class ControlTick {
       r(StateIndex::kVel + 2) = (ground - ground_prev) / dt;
       r(StateIndex::kRpy + 1) =
           PitchAlongPlane_rad(plane, yaw_k, params_.trunk_pitch_gain, params_.max_trunk_pitch_rad);
-      if (k == 0) snapshot_.pitch_reference_rad = r(StateIndex::kRpy + 1);
       r(StateIndex::kRpy + 2) = yaw_k;
       r(StateIndex::kOmega + 2) = theta_.omega_z_radps;
       d.x_ref[k] = r;
@@ -403,8 +400,7 @@ class ControlTick {
     // The ground's friction is a cone; the NLP's pyramid bounds each of its
     // two tangents by its μ, so its diagonal reaches √2 μ. Inscribed in the
     // cone (μ/√2) no planned force asks more of the ground than μ.
-    const double mu_cone = m_.slip.params().enabled ? m_.slip.friction() : m_.mu;
-    snapshot_.planned_friction = mu_cone;
+    const double mu_cone = m_.slip.friction();  // the context's μ while no foot has slid (or slip is off)
     d.friction_coefficient = params_.inscribed_pyramid ? mu_cone / std::sqrt(2.0) : mu_cone;
     d.max_normal_force_N =
         params_.max_normal_force_factor * m_.model_mass_kg * solver_.nlp().params().gravity_W_mps2.norm();
@@ -452,7 +448,6 @@ class ControlTick {
                                            m_.foot_radius_m[leg], params_.swing_clearance);
     if (legs_.swing_started[leg]) mem.swing = need;
     mem.swing.apex_m = std::max({mem.swing.apex_m, need.apex_m, swing_height_});
-    snapshot_.swing_shape[leg] = mem.swing;
     const SwingSample s = SwingTrajectory(mem.p_W_liftoff, foothold_[leg].p_W_foot_m, mem.swing.apex_m, swing_s_,
                                           m_.gait.SwingProgress(leg), mem.swing.lift_fraction);
     // The spline is in the world; the leg tracks it relative to the trunk.

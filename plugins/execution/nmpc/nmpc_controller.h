@@ -62,9 +62,6 @@ struct ControllerSnapshot {
   std::array<Eigen::Vector3d, kNumLegs> swing_target_W{};   ///< swing spline point (swing legs)
   std::array<Eigen::Vector3d, kNumLegs> force_W{};          ///< commanded reaction force (stance legs)
   State srb_state = State::Zero();                          ///< the NMPC's estimate x0
-  std::array<SwingShape, kNumLegs> swing_shape{};           ///< apex and lift fraction of each leg's swing
-  double planned_friction = 0.0;                            ///< friction-cone μ the last solve planned with
-  double pitch_reference_rad = 0.0;                         ///< first node's trunk pitch reference
 };
 
 /// Where a control tick's time goes (wall clock, summed over ticks), when

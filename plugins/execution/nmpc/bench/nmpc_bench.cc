@@ -66,6 +66,7 @@ WalkResult RunWalk(const RobotModel& model, const TerrainContext& context, const
     const Clock::time_point t_physics = Clock::now();
     world.Step(u);
     const Clock::time_point t_meter = Clock::now();
+    if (options.on_step) options.on_step(world, controller);
     r.time_sensing_s += std::chrono::duration<double>(t_control - t_sense).count();
     r.time_controller_s += std::chrono::duration<double>(t_physics - t_control).count();
     r.time_physics_s += std::chrono::duration<double>(t_meter - t_physics).count();

@@ -14,6 +14,10 @@
 #include "core/model/terrain.h"
 #include "plugins/execution/nmpc/nmpc_controller.h"
 
+namespace tracer {
+class World;
+}  // namespace tracer
+
 namespace tracer::nmpc {
 
 /// One closed-loop walk: the robot starts standing in its home pose at the
@@ -24,6 +28,9 @@ struct WalkOptions {
   double settle_s = 1.0;          ///< tracking errors are averaged after this
   double stop_after_distance_m = 0.0;  ///< > 0: end once the base travelled this far (x-y)
   double dt_sim_s = kDefaultDtSim_s;
+  /// Called after every physics step with the world and the controller
+  /// (its snapshot is the plan of the command just applied).
+  std::function<void(const World&, const NmpcController&)> on_step;
 };
 
 struct WalkResult {
