@@ -11,6 +11,10 @@
 #                         validation (≈ 1.5 h on two cores)
 #   ./run.sh seeds        several training seeds of the chosen candidate,
 #                         each evaluated on validation and test
+#   ./run.sh wide         the widened benchmark: the steered grid and its best
+#                         command, the residual Strategy's seeds and stages on
+#                         validation (≈ 1 h on two cores)
+#   ./run.sh wide-test    the chosen residual policy on the widened test split
 set -euo pipefail
 cd "$(dirname "$0")"
 
@@ -227,6 +231,71 @@ case "${1:-main}" in
         "$TRACER" report table1 --db "$DB"
       done
     done ;;
+  wide)
+    # The widened heterogeneous benchmark (experiments/hetero/wide,
+    # docs/training.md "The residual Strategy"). 1. The steered constant
+    # commands of a stated grid on the validation contexts, and the best of
+    # them (most goals, then the lowest mean Balanced cost) written as the
+    # residual Strategy's nominal. 2. The residual Strategy trained with each
+    # seed of TRACER_SEEDS (default 7 8 9); after 30 and after 60 iterations
+    # the policy and its Fixed command are copied to results/wide/candidates/
+    # and run on the validation split with the baselines. TRACER_WIDE_VARIANT
+    # picks the design: yaw0.15 (default: ω_z may move 0.15 rad/s beyond the
+    # heading term) or yaw0 (ω_z is the heading term alone);
+    # TRACER_WIDE_STAGES the stages (default 30 60). TRACER_STUDY_BIN: a
+    # frozen install, as for the strategy study.
+    TRACER=${TRACER_STUDY_BIN:-$BUILD_DIR/bin/tracer}
+    OUT=results/wide
+    case ${TRACER_WIDE_VARIANT:-yaw0.15} in
+      yaw0.15) TRAIN_SETS=(); TAG= ;;
+      yaw0) TRAIN_SETS=(--set training.residual_yaw_half_width_radps=0); TAG=_yaw0 ;;
+      *) echo "unknown variant $TRACER_WIDE_VARIANT" >&2; exit 2 ;;
+    esac
+    mkdir -p "$OUT/candidates"
+    if [ "${TRACER_WIDE_SKIP_GRID:-0}" != 1 ]; then
+      rm -f "$OUT/steered_grid.sqlite"*
+      "$TRACER" run experiments/hetero/wide/steered_grid.json --db "$OUT/steered_grid.sqlite" -q -j "$JOBS"
+      "$TRACER" baseline steered --db "$OUT/steered_grid.sqlite" --out experiments/policies/go2_wide_steered.json
+    fi
+    for SEED in ${TRACER_SEEDS:-7 8 9}; do
+      RUN=train${TAG}_seed$SEED
+      POLICY=$(pwd)/$OUT/$RUN.json
+      for N in ${TRACER_WIDE_STAGES:-30 60}; do
+        "$TRACER" train experiments/hetero/wide/train.json "${TRAIN_SETS[@]}" --seed "$SEED" \
+          --set training.iterations="$N" --set training.output="$POLICY" --db "$OUT/$RUN.sqlite" \
+          --checkpoints "$OUT/$RUN" --resume -j "$JOBS" -q
+        # Repository-relative, as the Fixed command's provenance records it.
+        CAND=$OUT/candidates/seed$SEED${TAG}_it$N
+        cp "$POLICY" "$CAND.json"
+        "$TRACER" baseline fixed --spec experiments/hetero/wide/train.json --policy "$CAND.json" \
+          --out "${CAND}_fixed.json" --db "$OUT/fixed_seed$SEED${TAG}_it$N.sqlite" -j "$JOBS"
+        DB=$OUT/validation_seed$SEED${TAG}_it$N.sqlite
+        rm -f "$DB" "$DB-wal" "$DB-shm"
+        SETS=(--set "conditions.0.strategy.params.file=$(pwd)/${CAND}_fixed.json"
+              --set "conditions.1.strategy.params.file=$(pwd)/${CAND}_fixed.json")
+        for I in 3 4 5 6; do SETS+=(--set "conditions.$I.strategy.params.file=$(pwd)/$CAND.json"); done
+        rc=0
+        "$TRACER" run experiments/hetero/wide/validation.json "${SETS[@]}" --db "$DB" -q -j "$JOBS" || rc=$?
+        [ "$rc" -le 1 ] || exit "$rc"
+        echo "== validation: seed $SEED${TAG} after $N iterations"
+        "$TRACER" report table1 --db "$DB"
+      done
+    done ;;
+  wide-test)
+    # The residual policy chosen on validation (TRACER_WIDE_CHOICE, e.g.
+    # seed7_it60, from results/wide/candidates/) shipped as go2_wide.json
+    # with its Fixed command, then the widened test split, run once per
+    # choice (results/wide/test_<choice>.sqlite).
+    TRACER=${TRACER_STUDY_BIN:-$BUILD_DIR/bin/tracer}
+    CAND=results/wide/candidates/${TRACER_WIDE_CHOICE:?set TRACER_WIDE_CHOICE, e.g. seed7_it60}
+    cp "$CAND.json" experiments/policies/go2_wide.json
+    cp "${CAND}_fixed.json" experiments/policies/go2_wide_fixed.json
+    DB=results/wide/test_$TRACER_WIDE_CHOICE.sqlite
+    rm -f "$DB" "$DB-wal" "$DB-shm"
+    rc=0
+    "$TRACER" run experiments/hetero/wide/test.json --db "$DB" -q -j "$JOBS" || rc=$?
+    [ "$rc" -le 1 ] || exit "$rc"
+    "$TRACER" report table1 --db "$DB" ;;
   *)
-    echo "usage: ./run.sh [main|test|build|hetero|interaction|calibration|strategy|seeds]" >&2; exit 2 ;;
+    echo "usage: ./run.sh [main|test|build|hetero|interaction|calibration|strategy|seeds|wide|wide-test]" >&2; exit 2 ;;
 esac

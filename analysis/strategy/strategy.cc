@@ -33,6 +33,11 @@ bool IsAnchor(const Study& study, const std::string& condition) {
 
 }  // namespace
 
+double ParticipationRatio(const Eigen::VectorXd& explained_ratio) {
+  const double sum_sq = explained_ratio.squaredNorm();
+  return sum_sq > 0.0 ? 1.0 / sum_sq : 0.0;
+}
+
 bool AtBound(double value, double lower, double upper) {
   const double band = 0.02 * (upper - lower);
   return value <= lower + band || value >= upper - band;
@@ -131,6 +136,33 @@ StrategyAuthority ComputeStrategyAuthority(ResultStore& store, const Study& stud
   s.explained_ratio = pca.explained_ratio;
   s.pc1 = pca.components.col(0);
   s.pc1_share_ci95 = BootstrapPc1ShareCi95(rows_by_context);
+  // Like-for-like views: every component or the paper's three, pooled or
+  // centred per context.
+  std::vector<int> paper_columns;
+  for (int i = 0; i < n; ++i)
+    if (ThetaIndex(s.components[static_cast<std::size_t>(i)]) < kPaperThetaSize) paper_columns.push_back(i);
+  std::vector<int> all_columns(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) all_columns[static_cast<std::size_t>(i)] = i;
+  for (const auto& [label, columns] : {std::pair{std::string("all"), all_columns},
+                                       std::pair{std::string("v_x, ω_z, h_body"), paper_columns}}) {
+    if (label != "all" && static_cast<int>(columns.size()) == n) continue;  // a 3-D Strategy: one set
+    for (const bool per_context : {false, true}) {
+      Eigen::MatrixXd x(s.n_points, static_cast<Eigen::Index>(columns.size()));
+      Eigen::Index r = 0;
+      for (const Eigen::MatrixXd& rows : rows_by_context) {
+        Eigen::MatrixXd part(rows.rows(), x.cols());
+        for (std::size_t c = 0; c < columns.size(); ++c) part.col(static_cast<Eigen::Index>(c)) = rows.col(columns[c]);
+        if (per_context) part.rowwise() -= part.colwise().mean();
+        x.middleRows(r, part.rows()) = part;
+        r += part.rows();
+      }
+      const PcaResult view = Pca(x);
+      const bool varies = view.explained_ratio.sum() > 0.0;  // else no direction to speak of
+      s.views.push_back({label, per_context ? "per context" : "pooled", static_cast<int>(columns.size()),
+                         varies ? view.explained_ratio(0) : std::nan(""),
+                         varies ? ParticipationRatio(view.explained_ratio) : std::nan("")});
+    }
+  }
   const std::string* balanced = study.ConditionWith(Role::kBalanced);
   for (Role role : kObjectiveAnchors) {
     const std::string k = ObjectiveOf(role);
@@ -188,6 +220,14 @@ std::string RenderStrategyMarkdown(const StrategyAuthority& s) {
     out += fmt::format("| PC{} | {:.2f} %{} |\n", i + 1, 100 * s.explained_ratio(i),
                        i == 0 ? " (95 % CI over contexts " + FormatPercentInterval(s.pc1_share_ci95) + ")" : "");
   out += fmt::format("\nPC1 loading {}\n\n", Vector(s.pc1, 3));
+  out += "Like for like (compare studies or policies only within a row; PR: participation ratio 1 / Σ r_k², from 1 "
+         "to the dimension):\n\n| components | centring | dimension | PC1 share | PR | PR / dimension |\n"
+         "|---|---|---|---|---|---|\n";
+  for (const auto& v : s.views)
+    out += fmt::format("| {} | {} | {} | {} | {} | {} |\n", v.components, v.centring, v.dimension,
+                       std::isfinite(v.pc1_share) ? fmt::format("{:.2f} %", 100 * v.pc1_share) : "— (no variance)",
+                       FixedOrDash(v.participation_ratio, 2), FixedOrDash(v.participation_ratio / v.dimension, 2));
+  out += "\n";
   out += "Objective-induced directions d_i (normalised units, vs Balanced, mean over contexts):\n\n| |" + header +
          "\n|---|" + rule + "\n";
   for (const std::string& k : ObjectiveNames()) {
@@ -232,6 +272,15 @@ std::string RenderStrategyJson(const StrategyAuthority& s) {
   j["explained_ratio"] = vec(s.explained_ratio);
   j["pc1"] = vec(s.pc1);
   j["pc1_share_ci95"] = s.pc1_share_ci95;
+  j["views"] = nlohmann::json::array();
+  for (const auto& v : s.views)
+    j["views"].push_back({{"components", v.components},
+                          {"centring", v.centring},
+                          {"dimension", v.dimension},
+                          {"pc1_share", std::isfinite(v.pc1_share) ? nlohmann::json(v.pc1_share) : nlohmann::json()},
+                          {"participation_ratio", std::isfinite(v.participation_ratio)
+                                                      ? nlohmann::json(v.participation_ratio)
+                                                      : nlohmann::json()}});
   for (const auto& [k, d] : s.directions) j["directions"][k] = vec(d);
   for (const auto& [k, stats] : s.direction_stats)
     for (std::size_t i = 0; i < stats.size() && i < s.components.size(); ++i) {

@@ -52,7 +52,24 @@ struct StrategyAuthority {
     std::vector<double> mean, at_bound;
   };
   std::vector<ConditionUse> use;
+  /// Like-for-like views of the same points: PC1's share and the
+  /// participation ratio PR = 1 / Σ_k r_k² (r: explained ratios; PR = 1 when
+  /// one direction holds everything, = dimension when all are equal) over
+  /// every component or only [v_x, ω_z, h_body], the points centred on the
+  /// grand mean ("pooled") or on each context's own mean ("per context":
+  /// what remains is how β moves Θ within a context, not how contexts
+  /// differ). Comparing studies or policies is fair only within one row.
+  struct PcaView {
+    std::string components;  ///< "all" or "v_x, ω_z, h_body"
+    std::string centring;    ///< "pooled" or "per context"
+    int dimension = 0;
+    double pc1_share = 0.0, participation_ratio = 0.0;
+  };
+  std::vector<PcaView> views;
 };
+
+/// PR = 1 / Σ_k r_k² of explained ratios r that sum to 1.
+double ParticipationRatio(const Eigen::VectorXd& explained_ratio);
 
 /// A commanded value within 2 % of its range [lower, upper] from either
 /// bound: where a bound, not β, sets the command (the at-bound share here

@@ -96,6 +96,23 @@ Table1 ComputeTable1(const Study& s) {
   AdjustHolm(family);
   for (const ObjectiveRow& r : t.rows) t.goals.push_back(CompareGoals(s, r.condition, balanced));
   t.goals.push_back(CompareGoals(s, balanced, fixed));
+  // The baselines a policy must beat (a steered constant command, ...): the
+  // conditions without a role. Their tests are a family of their own per
+  // baseline, so adding a baseline leaves the paper's table unchanged.
+  for (const std::string& b : s.conditions) {
+    if (s.RoleOf(b) != Role::kNone) continue;
+    BaselineRow row;
+    row.condition = b;
+    row.goals.push_back(CompareGoals(s, balanced, b));
+    for (const ObjectiveRow& r : t.rows) {
+      row.goals.push_back(CompareGoals(s, r.condition, b));
+      row.costs.push_back(Compare(s, r.condition, b, r.cost));
+    }
+    std::vector<Comparison*> own;
+    for (Comparison& c : row.costs) own.push_back(&c);
+    AdjustHolm(own);
+    t.baselines.push_back(std::move(row));
+  }
   return t;
 }
 
@@ -165,6 +182,20 @@ std::string RenderTable1Markdown(const Table1& t) {
   out += "\n## Goal rates\n\n| condition | reference | goals | reference goals | discordant pairs "
          "(only condition / only reference) | McNemar p |\n|---|---|---|---|---|---|\n";
   out += GoalRateRows(t.goals);
+  if (!t.baselines.empty()) {
+    out += "\n## Against the baselines (conditions without a role)\n\nGoal rates of Balanced and the anchors "
+           "against each baseline, and each objective's anchor on its own cost (anchor lower; Holm over the three "
+           "tests of each baseline).\n\n| condition | reference | goals | reference goals | discordant pairs "
+           "(only condition / only reference) | McNemar p |\n|---|---|---|---|---|---|\n";
+    for (const BaselineRow& b : t.baselines) out += GoalRateRows(b.goals);
+    out += "\n| baseline | objective | C̄_i(β^(i)) < baseline's | ties | sign test p | mean Δ [95 % CI] | Wilcoxon p | "
+           "Holm p | d_z |\n|---|---|---|---|---|---|---|---|---|\n";
+    for (const BaselineRow& b : t.baselines)
+      for (std::size_t i = 0; i < b.costs.size(); ++i)
+        out += fmt::format("| {} | {} | {} | {} | {:.4f} | {} | {} |\n", b.condition, t.rows[i].objective,
+                           Fraction(b.costs[i]), b.costs[i].ties, b.costs[i].p_value, FormatInterval(b.costs[i].stats),
+                           FormatTests(b.costs[i].stats));
+  }
   out += "\n## Interface II (Θ → J): reward-side vs physical-outcome improvement relative to Balanced\n\n";
   out += "| objective | reward-side improvement | physical-outcome improvement | failure-aware physical |\n"
          "|---|---|---|---|\n";
@@ -210,6 +241,12 @@ std::string RenderTable1Csv(const Table1& t) {
   for (const auto& c : t.balanced_vs_fixed)
     out += fmt::format("balanced_vs_fixed,,{},{},{},{},{},{},,,0\n", c.quantity, c.better, c.worse, c.ties,
                        c.n_contexts, c.p_value);
+  for (const BaselineRow& b : t.baselines)
+    for (std::size_t i = 0; i < b.costs.size(); ++i) {
+      const Comparison& c = b.costs[i];
+      out += fmt::format("vs_baseline:{},{},{},{},{},{},{},{},,,0\n", b.condition, t.rows[i].objective, c.quantity,
+                         c.better, c.worse, c.ties, c.n_contexts, c.p_value);
+    }
   return out;
 }
 
@@ -227,6 +264,13 @@ std::string RenderTable1Json(const Table1& t) {
   for (const auto& c : t.balanced_vs_fixed) j["balanced_vs_fixed"].push_back(ComparisonJson(c));
   j["goals"] = nlohmann::json::array();
   for (const auto& g : t.goals) j["goals"].push_back(GoalComparisonJson(g));
+  j["baselines"] = nlohmann::json::array();
+  for (const BaselineRow& b : t.baselines) {
+    nlohmann::json row = {{"condition", b.condition}, {"goals", nlohmann::json::array()}, {"costs", nlohmann::json::array()}};
+    for (const auto& g : b.goals) row["goals"].push_back(GoalComparisonJson(g));
+    for (const auto& c : b.costs) row["costs"].push_back(ComparisonJson(c));
+    j["baselines"].push_back(row);
+  }
   for (const auto& [ctx, row] : t.cells)
     for (const auto& [k, c] : row) j["cells"].push_back(CellJson(ctx, k, c));
   j["missing"] = t.missing;

@@ -29,6 +29,15 @@ struct ObjectiveRow {
   std::vector<Comparison> physical;
 };
 
+/// A baseline the policy is reported against: a condition without a role
+/// (e.g. a steered constant command), compared with each anchor on goals and
+/// with each objective's anchor on its own cost.
+struct BaselineRow {
+  std::string condition;
+  std::vector<GoalComparison> goals;  ///< Balanced, motion, stability, energy vs this baseline
+  std::vector<Comparison> costs;      ///< C̄_i(β^(i)) vs the baseline's C̄_i; Holm over these three
+};
+
 struct Table1 {
   std::string experiment;                    ///< its name
   std::int64_t experiment_id = 0;
@@ -42,6 +51,8 @@ struct Table1 {
   std::vector<Comparison> balanced_vs_fixed; ///< on cbar_m, cbar_s, cbar_e
   /// Goal rates: each anchor against Balanced, then Balanced against Fixed.
   std::vector<GoalComparison> goals;
+  /// Every condition without a role, in spec order (none: the paper's five).
+  std::vector<BaselineRow> baselines;
   std::vector<std::string> missing;          ///< "context/condition" cells with no completed episode
 };
 

@@ -1,4 +1,6 @@
-// `tracer baseline fixed`: the paper's Fixed baseline (core/experiment/fixed_baseline.h).
+// `tracer baseline fixed`: the paper's Fixed baseline (core/experiment/fixed_baseline.h);
+// `tracer baseline steered`: the best steered constant command of a sweep
+// (core/experiment/steered_baseline.h).
 
 #include <fmt/core.h>
 #include <unistd.h>
@@ -6,6 +8,7 @@
 #include "core/cli/commands.h"
 #include "core/layers/theta.h"
 #include "core/experiment/fixed_baseline.h"
+#include "core/experiment/steered_baseline.h"
 #include "core/plugin/registry.h"
 
 namespace tracer::cli {
@@ -33,6 +36,30 @@ void AddBaselineCommand(CLI::App& app, Action& action) {
         if (const std::string k(t.name); c.file.contains(k))
           command += fmt::format("{}{} = {:.4f}", command.empty() ? "" : ", ", k, c.file[k].get<double>());
       fmt::print("Fixed command {} over {} decisions -> {}\n", command, c.n_decisions, c.out.string());
+      return 0;
+    };
+  });
+
+  auto* steered = baseline->add_subcommand(
+      "steered", "The best steered constant command of a sweep: most goals, then the lowest mean Balanced cost");
+  struct SteeredArgs {
+    std::string db, out, experiment;
+  };
+  auto s = std::make_shared<SteeredArgs>();
+  steered->add_option("--db", s->db, "Database of a sweep whose conditions run the `steered` Strategy")->required();
+  steered->add_option("--out", s->out, "Constant command file written (the best condition's v_x, h_body, gait)");
+  steered->add_option("--experiment", s->experiment, "Experiment name, when the database holds several");
+  steered->callback([&action, s] {
+    action = [s]() -> int {
+      const SteeredChoice choice = RankSteeredConditions(s->db, s->experiment);
+      fmt::print("{:<28} {:>11} {:>20}\n", "condition (" + choice.experiment + ")", "goals", "mean Balanced cost");
+      for (const SteeredCandidate& c : choice.ranked)
+        fmt::print("{:<28} {:>5}/{:<5} {:>20.5f}\n", c.condition, c.goals, c.episodes, c.mean_balanced_cost);
+      fmt::print("best: {} {}\n", choice.ranked.front().condition, choice.ranked.front().command.dump());
+      if (!s->out.empty()) {
+        WriteSteeredCommand(choice, s->db, s->out);
+        fmt::print("-> {}\n", s->out);
+      }
       return 0;
     };
   });

@@ -7,6 +7,7 @@
 #include "analysis/replay/replay_episode.h"
 #include "analysis/replay/replay_page.h"
 #include "analysis/strategy/seed_spread.h"
+#include "analysis/strategy/training_curves.h"
 #include "core/cli/commands.h"
 #include "core/common/error.h"
 #include "core/common/output_file.h"
@@ -192,6 +193,29 @@ void AddReportCommand(CLI::App& app, Action& action) {
       Emit(*seed_out, seed_out->format == "json"
                           ? analysis::ReportText{"seeds.json", analysis::RenderSeedSpreadJson(s) + "\n"}
                           : analysis::ReportText{"seeds.md", analysis::RenderSeedSpreadMarkdown(s)});
+      return 0;
+    };
+  });
+
+  auto* training = report->add_subcommand(
+      "training", "Training curves of `tracer train` runs (one database per run, e.g. per seed): table and figure");
+  auto training_dbs = std::make_shared<std::vector<std::string>>();
+  auto training_out = std::make_shared<ReportArgs>();
+  training->add_option("--db", *training_dbs, "A training run's database (one --db per run)")->required();
+  AddFormat(training, training_out, {"md", "json", "svg"});
+  training->callback([&action, training_dbs, training_out] {
+    action = [training_dbs, training_out]() -> int {
+      std::vector<analysis::TrainingCurve> curves;
+      for (const std::string& db : *training_dbs) {
+        const auto store = ResultStore::Open(db, ResultStore::Access::kReadOnly);
+        curves.push_back(analysis::ReadTrainingCurve(*store, std::filesystem::path(db).stem().string()));
+      }
+      training_out->db = training_dbs->front();
+      const std::string& f = training_out->format;
+      Emit(*training_out,
+           f == "json"  ? analysis::ReportText{"training.json", analysis::RenderTrainingJson(curves) + "\n"}
+           : f == "svg" ? analysis::ReportText{"fig_training.svg", analysis::RenderTrainingSvg(curves)}
+                        : analysis::ReportText{"training.md", analysis::RenderTrainingMarkdown(curves)});
       return 0;
     };
   });

@@ -10,6 +10,7 @@
 #include "core/common/output_file.h"
 #include "core/common/param_list.h"
 #include "core/common/sha256.h"
+#include "core/layers/constant_command.h"
 #include "core/learning/trainable_strategy.h"
 
 namespace tracer::learning {
@@ -60,8 +61,29 @@ PolicyNetwork UntrainedNetwork(PluginRegistry& registry, const ExperimentSpec& s
   const InteractionLatent z = interaction->Infer(InteractionHistory{});
   return trainable->UntrainedNetwork(
       o.hidden_width > 0 ? std::vector<int>{static_cast<int>(o.hidden_width)} : std::vector<int>{},
-      {static_cast<int>(z.z.size()), z.z.empty() ? std::string() : z.model_sha256},
-      policy::ActionSpace::Named(o.action));
+      {static_cast<int>(z.z.size()), z.z.empty() ? std::string() : z.model_sha256}, TrainedActionSpace(spec, o));
+}
+
+}  // namespace
+
+policy::ActionSpace TrainedActionSpace(const ExperimentSpec& spec, const TrainingOptions& o) {
+  if (o.action != "residual") return policy::ActionSpace::Named(o.action);
+  const fs::path file = spec.dir / o.nominal;
+  ThetaValues nominal{};
+  ReadConstantCommandFile(file, nominal, "omega_z_radps");
+  return policy::ActionSpace::ResidualAround(ActionOf(nominal), file.string(), o.residual_yaw_half_width_radps);
+}
+
+namespace {
+
+json RunIdentity(const ExperimentSpec& spec, const TrainingOptions& o) {
+  // A run is identified by its spec without training.iterations, so that a
+  // finished run can be extended with --resume --set training.iterations=N;
+  // the residual nominal enters by content (the file may change, not its name).
+  json identity = spec.effective;
+  if (identity.contains("training")) identity["training"].erase("iterations");
+  if (o.action == "residual") identity["training"]["nominal_sha256"] = Sha256FileHex(spec.dir / o.nominal);
+  return identity;
 }
 
 }  // namespace
@@ -75,17 +97,14 @@ ArsTraining::ArsTraining(const ExperimentSpec& spec, const TrainingOptions& o, P
   rollouts_.trial = {&robot_, spec.task, spec.timing, spec.metrics, spec.dir, run.episode_budget_s, true};
   rollouts_.objective = o.objective;
   rollouts_.num_features = untrained_.num_inputs();
-  // A run is identified by its spec without training.iterations, so that a
-  // finished run can be extended with --resume --set training.iterations=N.
-  json identity = spec.effective;
-  if (identity.contains("training")) identity["training"].erase("iterations");
-  run_key_ = Sha256Hex(identity.dump());
+  run_key_ = Sha256Hex(RunIdentity(spec, o).dump());
   checkpoint_ = run.checkpoint_dir / "checkpoint.json";
   // The policy file may replace an earlier policy, never an input.
   OutputRule rule{"the policy", {spec.file, run.db, checkpoint_}, [](const fs::path& p) {
                     return JsonFormatProblem(p, policy::kPolicyFormat);
                   }};
   for (const InputFile& f : spec.input_files) rule.inputs.push_back(f.path);
+  if (!o.nominal.empty()) rule.inputs.push_back(spec.dir / o.nominal);
   CheckOutputFile(spec_.dir / o_.output, rule);
 }
 
@@ -184,6 +203,9 @@ TrainingIterationRecord ArsTraining::Apply(TrainerState& st, const IterationPlan
                        {"iterations_done", st.iterations_done}, {"training_wall_time_s", wall},
                        {"machine", MachineDescription()},   {"training_contexts", spec_.contexts.size()},
                        {"training_seed", o_.seed}};
+  if (!o_.nominal.empty())
+    st.net.metadata()["residual_nominal"] = {{"file", o_.nominal},
+                                             {"sha256", Sha256FileHex(spec_.dir / o_.nominal)}};
   WriteFileAtomically(spec_.dir / o_.output, st.net.ToJson().dump(1) + "\n", "the policy");
   WriteFileAtomically(checkpoint_, json{{"spec_hash", run_key_},
                                     {"iterations_done", st.iterations_done},

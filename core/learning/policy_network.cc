@@ -79,7 +79,33 @@ ActionSpace ActionSpace::Gait() {
 ActionSpace ActionSpace::Named(const std::string& name) {
   if (name == "paper") return Paper();
   if (name == "gait") return Gait();
+  if (name == "residual")
+    throw InputError("the residual action space needs its nominal command (training.nominal)");
   throw InputError("unknown action space '" + name + "' (expected \"paper\" or \"gait\")");
+}
+
+ActionSpace ActionSpace::ResidualAround(const StrategyAction& nominal, const std::string& source,
+                                        double yaw_half_width_radps) {
+  ActionSpace a = Gait();
+  // A floor on v_x: whatever the weights, the robot walks (a residual policy
+  // cannot learn to stand still, which a timeout-penalised mean-cost score
+  // otherwise rewards).
+  a.components[0].lower = 0.1;
+  ResidualForm r;
+  for (std::size_t i = 0; i < a.components.size(); ++i) {
+    const std::string& name = a.components[i].name;
+    if (name == "omega_z_radps") {
+      r.nominal.push_back(0.0);  // steered: the heading term is the nominal
+    } else {
+      const std::optional<double> v = ActionValue(nominal, name);
+      if (!v) throw InputError(source + ": /" + name + ": expected the nominal's " + name + ", found none");
+      r.nominal.push_back(*v);
+    }
+    r.half_width.push_back(name == "omega_z_radps" ? yaw_half_width_radps : kResidualHalfWidths[i]);
+  }
+  a.residual = std::move(r);
+  if (const std::string why = a.Violation(); !why.empty()) throw InputError(source + ": " + why);
+  return a;
 }
 
 std::optional<double> ActionValue(const StrategyAction& a, const std::string& name) {
@@ -117,6 +143,24 @@ std::string ActionSpace::Violation() const {
     if (c.lower < t.min || c.upper > t.max)
       return "component '" + c.name + "' bounds [" + FormatReal(c.lower) + ", " + FormatReal(c.upper) +
              "] outside the range every Execution accepts [" + FormatReal(t.min) + ", " + FormatReal(t.max) + "]";
+  }
+  if (residual) {
+    const ResidualForm& r = *residual;
+    if (r.nominal.size() != components.size() || r.half_width.size() != components.size())
+      return "a residual form with one nominal and one half width per component";
+    for (std::size_t i = 0; i < components.size(); ++i) {
+      const ActionComponent& c = components[i];
+      const bool steered = c.name == "omega_z_radps";
+      if (!std::isfinite(r.nominal[i]) || (!steered && (r.nominal[i] < c.lower || r.nominal[i] > c.upper)))
+        return "residual nominal of '" + c.name + "' " + FormatReal(r.nominal[i]) + " outside its bounds [" +
+               FormatReal(c.lower) + ", " + FormatReal(c.upper) + "]";
+      if (!std::isfinite(r.half_width[i]) || !(r.half_width[i] >= 0) || r.half_width[i] > c.upper - c.lower)
+        return "residual half width of '" + c.name + "' must be in [0, upper − lower]";
+    }
+    if (!(r.heading_gain_per_s >= 0 && r.heading_gain_per_s <= 5))
+      return "residual heading gain must be in [0, 5] 1/s";
+    if (!(r.max_yaw_rate_radps > 0 && r.max_yaw_rate_radps <= 2))
+      return "residual yaw-rate limit must be in (0, 2] rad/s";
   }
   return "";
 }
@@ -247,6 +291,23 @@ PolicyNetwork PolicyNetwork::FromJson(const json& j, const std::string& file) {
     if (!(upper(i) > lower(i))) r.Fail("/action_bounds/upper/" + std::to_string(i), "a value above lower", upper(i));
     action.components.push_back({names[i], lower(i), upper(i)});
   }
+  if (a.contains("residual")) {
+    const json& res = a["residual"];
+    const std::string ptr = "/action_bounds/residual";
+    if (!res.is_object()) r.Fail(ptr, "an object (nominal, half_width, heading_gain_per_s, max_yaw_rate_radps)", res);
+    ResidualForm form;
+    const Eigen::VectorXd nominal = r.Vector(r.At(res, "nominal", ptr), n_out, ptr + "/nominal");
+    const Eigen::VectorXd width = r.Vector(r.At(res, "half_width", ptr), n_out, ptr + "/half_width");
+    form.nominal.assign(nominal.data(), nominal.data() + n_out);
+    form.half_width.assign(width.data(), width.data() + n_out);
+    for (const char* key : {"heading_gain_per_s", "max_yaw_rate_radps"}) {
+      const json& x = r.At(res, key, ptr);
+      if (!x.is_number() || !std::isfinite(x.get<double>())) r.Fail(ptr + "/" + key, "a finite number", x);
+    }
+    form.heading_gain_per_s = res["heading_gain_per_s"].get<double>();
+    form.max_yaw_rate_radps = res["max_yaw_rate_radps"].get<double>();
+    action.residual = std::move(form);
+  }
   if (const std::string why = action.Violation(); !why.empty())
     r.Fail("/action_bounds/components", "the Θ fields " + [] {
       std::string all;
@@ -284,6 +345,11 @@ json PolicyNetwork::ToJson() const {
     upper.push_back(c.upper);
   }
   j["action_bounds"] = {{"components", action_.names()}, {"lower", lower}, {"upper", upper}};
+  if (const std::optional<ResidualForm>& r = action_.residual)
+    j["action_bounds"]["residual"] = {{"nominal", r->nominal},
+                                      {"half_width", r->half_width},
+                                      {"heading_gain_per_s", r->heading_gain_per_s},
+                                      {"max_yaw_rate_radps", r->max_yaw_rate_radps}};
   j["observation"]["mean"] = std::vector<double>(obs_mean_.data(), obs_mean_.data() + obs_mean_.size());
   j["observation"]["std"] = std::vector<double>(obs_std_.data(), obs_std_.data() + obs_std_.size());
   for (std::size_t l = 0; l < W_.size(); ++l) {
@@ -307,9 +373,20 @@ StrategyAction PolicyNetwork::Act(const Eigen::VectorXd& features) const {
     if (l + 1 < W_.size()) h = h.array().tanh().matrix();
   }
   StrategyAction a;
+  const std::optional<ResidualForm>& residual = action_.residual;
+  double heading = 0.0;  // the steered nominal's ω_z (residual form)
+  if (residual && (features(0) != 0.0 || features(1) != 0.0))
+    heading = std::clamp(residual->heading_gain_per_s * std::atan2(features(1), features(0)),
+                         -residual->max_yaw_rate_radps, residual->max_yaw_rate_radps);
   for (int i = 0; i < action_.size(); ++i) {
-    const ActionComponent& c = action_.components[static_cast<std::size_t>(i)];
-    FindThetaComponent(c.name)->set(a, c.lower + (std::tanh(h(i)) + 1.0) * 0.5 * (c.upper - c.lower));
+    const std::size_t k = static_cast<std::size_t>(i);
+    const ActionComponent& c = action_.components[k];
+    double value = c.lower + (std::tanh(h(i)) + 1.0) * 0.5 * (c.upper - c.lower);
+    if (residual) {
+      const double nominal = residual->nominal[k] + (c.name == "omega_z_radps" ? heading : 0.0);
+      value = std::clamp(nominal + std::tanh(h(i)) * residual->half_width[k], c.lower, c.upper);
+    }
+    FindThetaComponent(c.name)->set(a, value);
   }
   return a;
 }

@@ -50,20 +50,46 @@ struct ActionComponent {
   bool operator==(const ActionComponent&) const = default;
 };
 
+/// The residual form of an action space: the network outputs a bounded
+/// correction around a steered nominal command,
+///   Θ_i = clip(n_i + tanh(y_i) · w_i, lower_i, upper_i),
+/// with n_i the nominal's component i, except ω_z's:
+///   n_ω = clip(k · bearing, ±ω_max) + nominal_ω,
+/// the heading term of the `steered` Strategy (bearing = atan2 of the goal in
+/// the body frame, the first two features). With zero weights the policy IS
+/// that steered command, so training starts from the baseline it has to beat
+/// and no weight can make it stand still when lower(v_x) > 0.
+struct ResidualForm {
+  std::vector<double> nominal;     ///< one per component (ω_z's: an offset to the heading term)
+  std::vector<double> half_width;  ///< w_i ≥ 0, one per component (0: the nominal alone)
+  double heading_gain_per_s = 1.0;
+  double max_yaw_rate_radps = 0.5;
+  bool operator==(const ResidualForm&) const = default;
+};
+
 /// What a policy outputs: Θ_i = lower_i + (tanh(y_i) + 1)/2 · (upper_i − lower_i)
-/// for each component, so every output lies inside its bounds. Components not
-/// output are left unset in the StrategyAction: the Execution holds its nominal.
-/// docs/training.md ("Action spaces") gives the bounds and the measurements
-/// behind them.
+/// for each component (or the residual form above), so every output lies
+/// inside its bounds. Components not output are left unset in the
+/// StrategyAction: the Execution holds its nominal. docs/training.md
+/// ("Action spaces") gives the bounds and the measurements behind them.
 struct ActionSpace {
   std::vector<ActionComponent> components;
+  std::optional<ResidualForm> residual;  ///< absent: the absolute form
 
   /// The paper's 3-D action [v_x, ω_z, h_body] (the Table I study).
   static ActionSpace Paper();
   /// The 6-D action with gait authority: Paper() + swing apex, gait period,
   /// duty factor.
   static ActionSpace Gait();
-  /// "paper" or "gait"; throws InputError otherwise.
+  /// The 6-D residual action around `nominal` (v_x, h_body and the three gait
+  /// components read from it, ω_z steered): bounds of Gait() with v_x ≥ 0.1
+  /// m/s, half widths kResidualHalfWidths but ω_z's, which is
+  /// `yaw_half_width_radps` (0: ω_z is the heading term alone). Throws
+  /// InputError naming `source` when a component is unset.
+  static ActionSpace ResidualAround(const StrategyAction& nominal, const std::string& source,
+                                    double yaw_half_width_radps = 0.15);
+  /// "paper" or "gait"; throws InputError otherwise ("residual" needs its
+  /// nominal: ResidualAround).
   static ActionSpace Named(const std::string& name);
   /// "" when the components are valid (components of Θ in the order of
   /// kThetaComponents, each at most once, the first three present, lower <
@@ -79,8 +105,13 @@ struct ActionSpace {
 /// component is unset.
 std::optional<double> ActionValue(const StrategyAction& a, const std::string& name);
 
-/// Names of the action spaces ActionSpace::Named accepts.
-inline const std::vector<std::string> kActionSpaceNames = {"paper", "gait"};
+/// Names of the action spaces a training spec may ask for (`training.action`).
+inline const std::vector<std::string> kActionSpaceNames = {"paper", "gait", "residual"};
+
+/// The residual action's half widths w_i, in Gait() order: v_x 0.15 m/s,
+/// ω_z 0.15 rad/s, h_body 0.03 m, swing apex 0.04 m, period 0.1 s, duty
+/// 0.07 (docs/training.md, "Residual action").
+inline constexpr double kResidualHalfWidths[] = {0.15, 0.15, 0.03, 0.04, 0.10, 0.07};
 
 /// The "format" of a policy file.
 inline constexpr const char* kPolicyFormat = "tracer-policy-v1";

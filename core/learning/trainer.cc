@@ -36,6 +36,15 @@ void TrainingOptions::VisitParams(ParamVisitor& v) {
            .description = "components of Theta the policy outputs: paper = [v_x, omega_z, h_body]; gait adds "
                           "swing_height_m, gait_period_s, duty_factor (bounds in docs/training.md)"},
           action, policy::kActionSpaceNames);
+  v.Visit({.name = "nominal",
+           .unit = "",
+           .description = "constant command file (relative to the spec) around which a residual policy acts; "
+                          "required with action residual"},
+          nominal, {});
+  v.Visit({"residual_yaw_half_width_radps", "rad/s",
+           "residual action: how far the policy may turn beyond the heading term (0 = the heading term alone)", 0.0,
+           0.5},
+          residual_yaw_half_width_radps);
 }
 
 TrainingOptions ParseTrainingOptions(const ExperimentSpec& spec) {
@@ -47,6 +56,12 @@ TrainingOptions ParseTrainingOptions(const ExperimentSpec& spec) {
   reader.ReportUnknownKeys();
   if (o.top_directions > o.directions)
     issues.push_back({spec.file, "/training/top_directions", "at most training.directions", std::to_string(o.top_directions), {}});
+  if (o.action == "residual" && o.nominal.empty())
+    issues.push_back({spec.file, "/training/nominal", "a constant command file (the residual action's nominal)",
+                      "none", {}});
+  if (o.action != "residual" && !o.nominal.empty())
+    issues.push_back({spec.file, "/training/nominal", "no nominal unless training.action is \"residual\"",
+                      "\"" + o.nominal + "\"", {}});
   if (!issues.empty()) throw ValidationError(std::move(issues));
   return o;
 }

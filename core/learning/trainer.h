@@ -19,6 +19,7 @@
 
 #include "core/common/param.h"
 #include "core/experiment/spec.h"
+#include "core/learning/policy_network.h"
 #include "core/records/records.h"
 
 namespace tracer {
@@ -47,13 +48,25 @@ struct TrainingOptions {
   std::string objective = "mean_cost";
   /// The components of Θ the policy outputs (policy::ActionSpace::Named):
   /// "paper" = [v_x, ω_z, h_body]; "gait" adds swing apex, gait period and
-  /// duty factor.
+  /// duty factor; "residual" outputs the six as a bounded correction around
+  /// the steered command in `nominal` (policy::ResidualForm).
   std::string action = "paper";
+  /// A constant command file (relative to the spec; e.g. the best steered
+  /// constant baseline): the nominal of the residual action. Required by, and
+  /// only allowed with, action "residual".
+  std::string nominal;
+  /// ω_z's half width in the residual action (rad/s): how far the policy may
+  /// turn beyond the heading term; 0 leaves steering to the heading term.
+  double residual_yaw_half_width_radps = 0.15;
   void VisitParams(ParamVisitor& v);
 };
 
 /// Validates spec.effective["training"]; throws ValidationError.
 TrainingOptions ParseTrainingOptions(const ExperimentSpec& spec);
+
+/// The action space `options` ask for; "residual" reads its nominal command
+/// file (relative to the spec), a bad one an InputError naming it.
+policy::ActionSpace TrainedActionSpace(const ExperimentSpec& spec, const TrainingOptions& options);
 
 struct TrainProgress {
   int iteration = 0, iterations = 0;

@@ -98,6 +98,25 @@ void SyncDeclaredSchema(Connection& c) {
   tx.Commit();
 }
 
+// Read-only: a view this build defines that the file lacks or holds in an
+// older form is created for this connection only (TEMP, which shadows the
+// stored one), so reports read an older database through today's views
+// without writing to it. A view over a column the file does not have yet
+// (added on write-open) is left out.
+void TempViewsForReading(Connection& c) {
+  for (const store::ViewDefinition& v : store::CurrentViews()) {
+    Statement s = c.Prepare("SELECT sql FROM sqlite_schema WHERE type = 'view' AND name = ?");
+    s.Bind(1, v.name);
+    if (s.Step() && s.ColumnText(0) == v.sql) continue;
+    const std::string prefix = "CREATE VIEW ";
+    if (v.sql.rfind(prefix, 0) != 0) continue;
+    try {
+      c.Exec("CREATE TEMP VIEW " + v.sql.substr(prefix.size()));
+    } catch (const StoreError&) {
+    }
+  }
+}
+
 void Migrate(Connection& c, int from) {
   for (const auto& m : store::Migrations()) {
     if (m.version <= from) continue;
@@ -251,6 +270,8 @@ std::unique_ptr<ResultStore> ResultStore::Open(const fs::path& path, Access acce
     SyncDeclaredSchema(*c);
   } else if (seen.version == 0) {
     throw StoreError(p + ": expected a TRACER database, found an empty file");
+  } else {
+    TempViewsForReading(*c);
   }
   return std::unique_ptr<ResultStore>(new ResultStore(std::move(c), std::max(current, seen.version)));
 }

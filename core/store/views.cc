@@ -84,7 +84,8 @@ const std::vector<ViewDefinition>& CurrentViews() {
   static const std::vector<ViewDefinition> kViews = {
       {"v_episode", EpisodeView()}, {"v_decision", DecisionView()}, {"v_solver", SolverView()},
       {"v_decision_signal", SignalView()}, TableView("experiment"), TableView("condition"), TableView("context"),
-      TableView("param"), TableView("input_file"), TableView("plugin")};
+      TableView("param"), TableView("input_file"), TableView("plugin"), TableView("training_run"),
+      TableView("training_iteration"), TableView("training_rollout")};
   return kViews;
 }
 

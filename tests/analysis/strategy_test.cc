@@ -2,6 +2,7 @@
 // forms on a database built by hand.
 #include "analysis/strategy/strategy.h"
 #include "analysis/strategy/seed_spread.h"
+#include "analysis/strategy/training_curves.h"
 
 #include <gtest/gtest.h>
 
@@ -97,6 +98,52 @@ TEST_F(StrategyAuthorityTest, GaitDirectionsPcaAndSaturationMatchTheirClosedForm
   EXPECT_NE(RenderStrategyMarkdown(s).find("| motion | +0.000 | +0.000 | +0.000 | +0.500 | +0.000 | +0.000 |"),
             std::string::npos)
       << RenderStrategyMarkdown(s);
+  // Like for like: the contexts are alike, so centring per context changes
+  // nothing; PR = 1 / (r_1² + r_2²); [v_x, ω_z, h_body] never vary here.
+  ASSERT_EQ(s.views.size(), 4u);
+  const double pr = 1.0 / (std::pow(1.0 / 1.375, 2) + std::pow(0.375 / 1.375, 2));
+  for (int i : {0, 1}) {
+    EXPECT_EQ(s.views[i].components, "all");
+    EXPECT_EQ(s.views[i].dimension, 6);
+    EXPECT_NEAR(s.views[i].pc1_share, 1.0 / 1.375, 1e-9);
+    EXPECT_NEAR(s.views[i].participation_ratio, pr, 1e-9);
+  }
+  EXPECT_EQ(s.views[1].centring, "per context");
+  EXPECT_EQ(s.views[2].dimension, 3);
+  EXPECT_TRUE(std::isnan(s.views[2].pc1_share)) << "no variance: no PC1 to report";
+}
+
+TEST(ParticipationRatioTest, CountsTheDirectionsTheVarianceSpreadsOver) {
+  EXPECT_DOUBLE_EQ(ParticipationRatio(Eigen::Vector3d(1.0, 0.0, 0.0)), 1.0);
+  EXPECT_DOUBLE_EQ(ParticipationRatio(Eigen::Vector2d(0.5, 0.5)), 2.0);
+  EXPECT_NEAR(ParticipationRatio(Eigen::Vector3d::Constant(1.0 / 3)), 3.0, 1e-12);
+}
+
+// Two contexts that differ only by an offset of v_x: pooled, the offset is
+// a direction of its own; centred per context it vanishes and what is left is
+// one context's own spread, whose PCA is closed form: Motion +0.4 in v_x,
+// Energy −0.4 in h_body (normalised) → equal variances, PC1 share 1/2 and
+// PR 2 in 3-D.
+TEST_F(StrategyAuthorityTest, CentringPerContextRemovesWhatOnlyTheContextsChange) {
+  const auto ids = AddExperiment(*store_, "offset", "o", kTable1Conditions, {FlatContext("A"), FlatContext("B")});
+  for (const char* ctx : {"A", "B"})
+    for (const std::string& k : kTable1Conditions) {
+      Episode ep;
+      ep.condition = k;
+      ep.context = ctx;
+      ep.v_x = (std::string(ctx) == "A" ? 0.2 : 0.3) + (k == "motion" ? 0.1 : 0.0);
+      ep.h = k == "energy" ? 0.25 : 0.27;
+      AddEpisode(*store_, ids, ep);
+    }
+  const StrategyAuthority s = ComputeStrategyAuthority(*store_, LoadStudy(*store_, SelectExperiment(*store_, {})));
+  ASSERT_EQ(s.views.size(), 2u) << "a 3-D Strategy has one component set";
+  // Within a context (normalised): v_x −0.1, +0.3, −0.1, −0.1 and h +0.1,
+  // +0.1, +0.1, −0.3 about their means → sums of squares 0.12 each, cross
+  // product +0.04 per context: eigenvalues 0.16 and 0.08 of the 2 × 2 block.
+  EXPECT_EQ(s.views[1].centring, "per context");
+  EXPECT_NEAR(s.views[1].pc1_share, 0.16 / 0.24, 1e-9);
+  EXPECT_NEAR(s.views[1].participation_ratio, 1.0 / (std::pow(2.0 / 3, 2) + std::pow(1.0 / 3, 2)), 1e-9);
+  EXPECT_GT(s.views[0].pc1_share, s.views[1].pc1_share) << "pooled, the context offset adds to v_x's share";
 }
 
 TEST_F(StrategyAuthorityTest, AThreeComponentStrategyIsAnalysedOverItsThreeComponents) {
@@ -157,6 +204,47 @@ TEST_F(StrategyAuthorityTest, ASeedRunReadsGoalsInterfaceICountsAndPc1FromItsDat
   EXPECT_EQ(r.interface1_compared, (std::vector<int>{2, 2, 2}));
   const StrategyAuthority s = ComputeStrategyAuthority(*store_, LoadStudy(*store_, SelectExperiment(*store_, {})));
   EXPECT_DOUBLE_EQ(r.pc1_share, s.explained_ratio(0));
+}
+
+// The training-curve report reads each iteration's row and counts the
+// rollouts that reached the goal from the rollout rows; one run per
+// database, and one line per run in each panel of the figure.
+TEST_F(StrategyAuthorityTest, TrainingCurvesCountGoalsPerIterationAndDrawOneLinePerRun) {
+  EXPECT_THROW(ReadTrainingCurve(*store_, "empty"), InputError);
+  const std::int64_t run = store_->FindOrInsertTrainingRun("train_hand", "{}", std::string(64, 'a'), "ARS V2-t", "{}", "abc");
+  for (int it = 0; it < 3; ++it) {
+    TrainingIterationRecord r{it, -10.0 + it, -1.0, -20.0, 4, it, 0, 0.1, 2.5};
+    std::vector<TrainingRolloutRecord> rollouts;
+    for (int k = 0; k < 4; ++k) {
+      TrainingRolloutRecord x;
+      x.rollout = k;
+      x.direction = k / 2;
+      x.sign = k % 2 ? -1 : 1;
+      x.context = "c";
+      x.beta = {1.0 / 3, 1.0 / 3, 1.0 / 3};
+      x.outcome = k <= it ? EpisodeOutcome::kGoal : EpisodeOutcome::kFall;  // it + 1 goals
+      rollouts.push_back(x);
+    }
+    store_->WriteTrainingIteration(run, r, rollouts);
+  }
+  const TrainingCurve c = ReadTrainingCurve(*store_, "seed_x");
+  ASSERT_EQ(c.points.size(), 3u);
+  EXPECT_EQ(c.run_name, "train_hand");
+  for (int it = 0; it < 3; ++it) {
+    EXPECT_EQ(c.points[it].goals, it + 1);
+    EXPECT_EQ(c.points[it].episodes, 4);
+    EXPECT_EQ(c.points[it].falls, it);
+    EXPECT_DOUBLE_EQ(c.points[it].mean_return, -10.0 + it);
+  }
+  const std::string md = RenderTrainingMarkdown({c});
+  EXPECT_NE(md.find("| seed_x | train_hand | 3 | 8 | 1/4 / 3/4 | -10.0 / -8.0 / -8.0 |"), std::string::npos) << md;
+  TrainingCurve other = c;
+  other.label = "seed_y";
+  const std::string svg = RenderTrainingSvg({c, other});
+  std::size_t paths = 0;
+  for (std::size_t at = svg.find("<path"); at != std::string::npos; at = svg.find("<path", at + 1)) ++paths;
+  EXPECT_EQ(paths, 4u) << "two panels × two runs";
+  EXPECT_NE(svg.find("seed_y"), std::string::npos);
 }
 
 }  // namespace

@@ -149,6 +149,40 @@ TEST_F(ShippedArtifactsTest, AblationPoliciesWereTrainedFromTheSpecWithTheirOver
   }
 }
 
+// The widened benchmark's Strategy (docs/training.md, "The residual
+// Strategy"): a residual policy around the shipped best steered command,
+// trained by `./run.sh wide` from experiments/hetero/wide/train.json (the
+// seed and stage chosen on validation), reading the shipped Interaction
+// model's z; its Fixed command derived from it; the splits run these files.
+TEST_F(ShippedArtifactsTest, WidenedBenchmarkPolicyActsAroundTheShippedSteeredCommand) {
+  const fs::path policy_file = kExperiments / "policies/go2_wide.json";
+  const nlohmann::json policy = ReadJson(policy_file);
+  const nlohmann::json& meta = policy.at("metadata");
+  EXPECT_EQ(meta.at("training_spec"), "experiments/hetero/wide/train.json");
+  const nlohmann::json steered = ReadJson(kExperiments / "policies/go2_wide_steered.json");
+  EXPECT_EQ(meta.at("residual_nominal").at("sha256"), Sha256FileHex(kExperiments / "policies/go2_wide_steered.json"));
+  const nlohmann::json& residual = policy.at("action_bounds").at("residual");
+  EXPECT_EQ(residual.at("nominal"),
+            nlohmann::json({steered.at("v_x_mps"), 0.0, steered.at("body_height_m"), steered.at("swing_height_m"),
+                            steered.at("gait_period_s"), steered.at("duty_factor")}));
+  EXPECT_EQ(policy.at("interaction").at("model_sha256"),
+            Sha256FileHex(kExperiments / "interaction/models/go2_interaction.json"));
+  const int iterations = meta.at("iterations_done");
+  EXPECT_TRUE(iterations == 30 || iterations == 60) << "a stage of ./run.sh wide";
+  const nlohmann::json fixed = ReadJson(kExperiments / "policies/go2_wide_fixed.json");
+  EXPECT_EQ(fixed.at("provenance").at("policy_sha256"), Sha256FileHex(policy_file));
+  for (const char* split : {"validation.json", "test.json"}) {
+    const ExperimentSpec spec = LoadSpec(kExperiments / "hetero/wide" / split, {}, registry_);
+    for (const ConditionSpec& c : spec.conditions) {
+      const std::string file = c.strategy.params.value("file", "");
+      const std::string want = c.name == "steered_best"                        ? "../../policies/go2_wide_steered.json"
+                               : c.name == "fixed" || c.name == "steered_fixed" ? "../../policies/go2_wide_fixed.json"
+                                                                                : "../../policies/go2_wide.json";
+      EXPECT_EQ(file, want) << split << " condition " << c.name;
+    }
+  }
+}
+
 TEST_F(ShippedArtifactsTest, HeterogeneousPolicyRefusesToRunWithoutItsInteractionModel) {
   try {
     LoadSpec(kExperiments / "hetero/test.json", {"condition_defaults.interaction={\"plugin\": \"none\"}"},

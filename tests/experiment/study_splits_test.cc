@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -65,9 +66,13 @@ std::set<T> Common(const std::set<T>& a, const std::set<T>& b) {
 }
 
 TEST_F(StudySplitsTest, SplitsAreDisjointAndEachCoversEveryFamily) {
-  const std::map<std::string, ExperimentSpec> splits = {{"train", Load("hetero/train.json", SpecKind::kTraining)},
-                                                        {"validation", Load("hetero/validation.json")},
-                                                        {"test", Load("hetero/test.json")}};
+  const std::map<std::string, ExperimentSpec> splits = {
+      {"train", Load("hetero/train.json", SpecKind::kTraining)},
+      {"validation", Load("hetero/validation.json")},
+      {"test", Load("hetero/test.json")},
+      {"wide train", Load("hetero/wide/train.json", SpecKind::kTraining)},
+      {"wide validation", Load("hetero/wide/validation.json")},
+      {"wide test", Load("hetero/wide/test.json")}};
   for (const auto& [name, s] : splits) EXPECT_EQ(Families(s), kFamilies) << name;
   for (auto a = splits.begin(); a != splits.end(); ++a)
     for (auto b = std::next(a); b != splits.end(); ++b) {
@@ -88,11 +93,62 @@ TEST_F(StudySplitsTest, SplitsAreDisjointAndEachCoversEveryFamily) {
       }
       EXPECT_TRUE(Common(terrains_a, terrains_b).empty()) << a->first << " and " << b->first << " share a context";
     }
-  // Nor do they reuse the Perlin study's seeds or the capability sweep's.
-  for (const char* other : {"table1.json", "hetero/capability.json"})
+  // Nor do they reuse the Perlin study's seeds, the capability sweep's or
+  // the Execution tuning set's.
+  for (const char* other :
+       {"table1.json", "hetero/capability.json", "hetero/capability_fresh.json", "hetero/execution_tuning.json"})
     for (const auto& [name, s] : splits)
       EXPECT_TRUE(Common(Seeds(s), Seeds(Load(other))).empty()) << name << " shares a seed with " << other;
   EXPECT_TRUE(Common(Seeds(splits.at("test")), Seeds(Load("train_hl.json", SpecKind::kTraining))).empty());
+}
+
+// The widened benchmark lies just inside the terrain-aware Execution's
+// envelope (docs/heterogeneous.md, "The widened benchmark"): every context's
+// difficulty is inside the levels the capability sweep walks, and above the
+// previous splits' range in the families where the envelope grew.
+TEST_F(StudySplitsTest, WidenedSplitsLieInsideTheMeasuredEnvelope) {
+  for (const char* file : {"hetero/wide/train.json", "hetero/wide/validation.json", "hetero/wide/test.json"}) {
+    const ExperimentSpec s = Load(file, std::string(file).find("train") != std::string::npos ? SpecKind::kTraining
+                                                                                            : SpecKind::kExperiment);
+    bool beyond_previous = false;
+    for (const ContextSpec& c : s.contexts) {
+      SCOPED_TRACE(std::string(file) + "/" + c.name);
+      const nlohmann::json& t = c.json.at("terrain");
+      const std::string type = t.at("type");
+      if (type == "perlin") {
+        EXPECT_LE(t.at("amplitude_m").get<double>(), 0.2);
+      }
+      if (type == "slope") {
+        EXPECT_LE(std::abs(t.at("slope_rad").get<double>()), 0.35);
+      }
+      if (type == "stairs") {
+        EXPECT_LE(std::abs(t.at("step_height_m").get<double>()), 0.12);
+        beyond_previous |= std::abs(t.at("step_height_m").get<double>()) > 0.05;
+      }
+      if (type == "blocks") {
+        EXPECT_LE(t.at("block_height_m").get<double>(), 0.09);
+      }
+      if (c.json.contains("friction")) {
+        EXPECT_GE(c.json.at("friction").get<double>(), 0.15);
+      }
+      if (c.json.contains("payload_kg")) {
+        EXPECT_LE(c.json.at("payload_kg").get<double>(), 25.0);
+      }
+      if (c.json.contains("contact_stiffness_Npm")) {
+        EXPECT_GE(c.json.at("contact_stiffness_Npm").get<double>(), 1000.0);
+      }
+      if (c.json.contains("patches"))
+        for (const nlohmann::json& p : c.json.at("patches")) {
+          if (p.contains("friction")) {
+            EXPECT_GE(p.at("friction").get<double>(), 0.12);
+          }
+          if (p.contains("contact_stiffness_Npm")) {
+            EXPECT_GE(p.at("contact_stiffness_Npm").get<double>(), 1000.0);
+          }
+        }
+    }
+    EXPECT_TRUE(beyond_previous) << file << ": stairs beyond the previous splits' 0.05 m";
+  }
 }
 
 // The conditions of Table I (names, objective parameters, Strategy

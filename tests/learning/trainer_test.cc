@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/common/sha256.h"
+#include "core/learning/ars_training.h"
 #include "core/learning/policy_network.h"
 #include "core/plugin/registry.h"
 #include "core/store/result_store.h"
@@ -269,6 +270,45 @@ TEST_F(TrainerReproTest, GaitPolicyReadingZIsReproducibleAndDeclaresItsInputsAnd
     for (int r = 0; r < 6; ++r) z_columns += std::abs(theta(c * 6 + r));
   EXPECT_GT(gait_rows, 0.0);
   EXPECT_GT(z_columns, 0.0);
+}
+
+// The residual action: the trained file carries the nominal read from the
+// spec's command file (ω_z steered), ARS moved it, and the run's identity
+// follows the file's content. A residual spec without a nominal, or a
+// nominal with another action, is a validation error naming the key.
+TEST_F(TrainerReproTest, ResidualPolicyActsAroundTheNominalCommandFile) {
+  fs::create_directories(dir_);
+  const fs::path nominal = dir_ / "nominal.json";
+  std::ofstream(nominal) << R"({"v_x_mps": 0.35, "omega_z_radps": 0.2, "body_height_m": 0.29,
+                               "swing_height_m": 0.09, "gait_period_s": 0.45, "duty_factor": 0.62})";
+  const std::vector<std::string> residual = {"training.action=residual",
+                                             "training.nominal=\"" + nominal.string() + "\""};
+  const nlohmann::json a = Train("residual", 2, residual);
+  const policy::PolicyNetwork p = policy::PolicyNetwork::FromJson(a, "residual.json");
+  ASSERT_TRUE(p.action_space().residual.has_value());
+  EXPECT_EQ(p.action_space().residual->nominal, (std::vector<double>{0.35, 0.0, 0.29, 0.09, 0.45, 0.62}));
+  EXPECT_EQ(p.action_space().components[0].lower, 0.1);
+  EXPECT_GT(p.Parameters().norm(), 0.0) << "ARS never moved the policy";
+  std::ifstream in(dir_ / "residual.json");
+  const nlohmann::json meta = nlohmann::json::parse(in)["metadata"];
+  EXPECT_EQ(meta["residual_nominal"]["sha256"], Sha256FileHex(nominal));
+  const ExperimentSpec spec = Spec("residual", residual);
+  const std::string key = ArsTraining(spec, ParseTrainingOptions(spec), registry_, Run("residual", 1)).run_key();
+  std::ofstream(nominal) << R"({"v_x_mps": 0.3, "body_height_m": 0.29, "swing_height_m": 0.09,
+                               "gait_period_s": 0.45, "duty_factor": 0.62})";
+  EXPECT_NE(ArsTraining(spec, ParseTrainingOptions(spec), registry_, Run("residual", 1)).run_key(), key);
+  for (const std::vector<std::string>& bad :
+       {std::vector<std::string>{"training.action=residual"},
+        std::vector<std::string>{"training.action=gait", "training.nominal=\"" + nominal.string() + "\""}}) {
+    const ExperimentSpec b = Spec("bad", bad);
+    try {
+      ParseTrainingOptions(b);
+      ADD_FAILURE() << "accepted " << bad.back();
+    } catch (const ValidationError& e) {
+      ASSERT_EQ(e.issues().size(), 1u);
+      EXPECT_EQ(e.issues()[0].pointer, "/training/nominal");
+    }
+  }
 }
 
 TEST_F(TrainerReproTest, ShardedPopulationEvaluationGivesTheSamePolicyAsOneProcess) {

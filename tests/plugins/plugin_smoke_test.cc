@@ -10,11 +10,16 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <map>
 #include <string>
 
 #include "core/common/error.h"
 #include "core/common/param_list.h"
 #include "core/common/json_params.h"
+#include "core/experiment/runner.h"
+#include "core/experiment/spec.h"
+#include "core/experiment/steered_baseline.h"
+#include "core/store/result_store.h"
 #include "core/model/robot_model.h"
 #include "core/model/terrain.h"
 #include "core/plugin/registry.h"
@@ -179,6 +184,79 @@ TEST(SteeredStrategyTest, TakesTheFixedCommandsSpeedHeightAndGaitButNotItsYawRat
     ADD_FAILURE() << "a v_x of 3 m/s was accepted";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("bad.json: /v_x_mps: expected a number in [-1, 1]"), std::string::npos)
+        << e.what();
+  }
+  fs::remove_all(dir);
+}
+
+// `tracer baseline steered`: the ranking of a sweep's steered conditions
+// (goal rate, then the mean over contexts of the mean over episodes of
+// β_bal · C̄) recomputed here from the decision rows, and the best one's
+// constant command written for the steered and residual Strategies.
+TEST(SteeredBaselineTest, RanksTheSteeredConditionsAndWritesTheBestCommand) {
+  const fs::path dir = fs::temp_directory_path() / ("tracer_steered_rank_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  PluginRegistry registry{{fs::path(TRACER_PLUGIN_DIR)}};
+  const fs::path spec_file = fs::path(TRACER_SOURCE_DIR) / "tests/fixtures/specs/report_tiny.json";
+  std::vector<std::string> overrides;
+  const std::vector<double> speeds = {0.1, 0.45, 0.3};
+  for (std::size_t i = 0; i < speeds.size(); ++i)
+    overrides.push_back("conditions." + std::to_string(i) + ".strategy={\"plugin\": \"steered\", \"params\": " +
+                        "{\"v_x_mps\": " + std::to_string(speeds[i]) + ", \"swing_height_m\": 0.08}}");
+  overrides.push_back("conditions.0.role=null");
+  RunOptions run;
+  run.db = dir / "grid.sqlite";
+  run.jobs = 1;
+  RunSweep(LoadSpec(spec_file, overrides, registry), registry, run);
+
+  const SteeredChoice choice = RankSteeredConditions(run.db);
+  ASSERT_EQ(choice.ranked.size(), 3u) << "the constant conditions are not candidates";
+  auto store = ResultStore::Open(run.db, ResultStore::Access::kReadOnly);
+  std::map<std::string, std::map<std::string, std::vector<double>>> costs;  // condition → context → episodes
+  std::map<std::string, std::int64_t> goals;
+  const QueryResult episodes = store->Query("SELECT episode_id, condition, context, outcome FROM v_episode");
+  for (const auto& e : episodes.rows) {
+    const QueryResult d = store->Query("SELECT c_m, c_s, c_e FROM decision WHERE episode_id = :e", {{":e", e[0]}});
+    double sum = 0.0;
+    for (const auto& r : d.rows) sum += std::get<double>(r[0]) + std::get<double>(r[1]) + std::get<double>(r[2]);
+    const std::string condition = std::get<std::string>(e[1]);
+    costs[condition][std::get<std::string>(e[2])].push_back(sum / 3.0 / static_cast<double>(d.rows.size()));
+    goals[condition] += std::get<std::string>(e[3]) == "goal";
+  }
+  double previous = -1.0;
+  for (const SteeredCandidate& c : choice.ranked) {
+    double over_contexts = 0.0;
+    for (const auto& [context, values] : costs.at(c.condition)) {
+      double mean = 0.0;
+      for (double v : values) mean += v / static_cast<double>(values.size());
+      over_contexts += mean / static_cast<double>(costs.at(c.condition).size());
+    }
+    EXPECT_NEAR(c.mean_balanced_cost, over_contexts, 1e-12) << c.condition;
+    EXPECT_EQ(c.goals, goals.at(c.condition));
+    EXPECT_EQ(c.episodes, 2);
+    EXPECT_EQ(c.command["swing_height_m"], 0.08);
+    EXPECT_FALSE(c.command.contains("omega_z_radps")) << "ω_z is steered, not a constant";
+    // Same goal rate here (the joint-PD robot stands): ordered by cost.
+    EXPECT_EQ(c.goals, choice.ranked.front().goals);
+    EXPECT_GE(c.mean_balanced_cost, previous);
+    previous = c.mean_balanced_cost;
+  }
+  WriteSteeredCommand(choice, run.db, dir / "steered.json");
+  std::ifstream in(dir / "steered.json");
+  EXPECT_EQ(nlohmann::json::parse(in), choice.ranked.front().command);
+  EXPECT_THROW(WriteSteeredCommand(choice, run.db, run.db), InputError) << "the database is never overwritten";
+
+  RunOptions plain = run;
+  plain.db = dir / "constant.sqlite";
+  RunSweep(LoadSpec(spec_file, {}, registry), registry, plain);
+  try {
+    RankSteeredConditions(plain.db);
+    ADD_FAILURE() << "a sweep without steered conditions was ranked";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("constant.sqlite: experiment 'report_tiny' has no episode of a `steered` "
+                                         "condition"),
+              std::string::npos)
         << e.what();
   }
   fs::remove_all(dir);

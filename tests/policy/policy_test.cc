@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <random>
@@ -212,6 +213,127 @@ std::string ErrorOf(nlohmann::json j) {
     return e.what();
   }
   return "(no error)";
+}
+
+// The residual action (policy_network.h, ResidualForm): with zero weights a
+// residual policy is the steered constant command it is trained around,
+// checked against the `steered` Strategy plugin itself over goals on every
+// side, inside and beyond its yaw-rate limit.
+StrategyAction SteeredNominal() {
+  StrategyAction n;
+  n.v_x_mps = 0.3;
+  n.body_height_m = 0.28;
+  n.swing_height_m = 0.1;
+  n.gait_period_s = 0.5;
+  n.duty_factor = 0.6;
+  return n;
+}
+
+TEST(ResidualPolicyTest, ZeroWeightsAreTheSteeredCommandItIsTrainedAround) {
+  const PolicyNetwork p({}, policy::ActionSpace::ResidualAround(SteeredNominal(), "memory"));
+  PluginRegistry registry({fs::path(TRACER_PLUGIN_DIR)});
+  registry.Resolve("steered", LayerKind::kStrategy);
+  auto steered = registry.CreateAs<StrategyLayer>("steered");
+  const nlohmann::json params = {{"v_x_mps", 0.3},       {"body_height_m", 0.28}, {"swing_height_m", 0.1},
+                                 {"gait_period_s", 0.5}, {"duty_factor", 0.6}};
+  std::vector<ValidationIssue> issues;
+  JsonParamReader reader(&params, "", "", &issues);
+  steered->VisitParams(reader);
+  ASSERT_TRUE(issues.empty());
+  steered->Configure(LayerConfig{});
+  int saturated = 0;
+  for (const Eigen::Vector2d goal : {Eigen::Vector2d(3.0, 0.0), Eigen::Vector2d(2.0, 0.3), Eigen::Vector2d(2.0, -0.1),
+                                     Eigen::Vector2d(1.0, 1.0), Eigen::Vector2d(-1.0, -0.2)}) {
+    Observation o = SampleObservation();
+    o.goal_B_m = goal;
+    const StrategyAction a = p.Act(policy::Features(o, Conditioning::Balanced()));
+    const StrategyAction b = steered->Act(o, Task{}, Conditioning::Balanced(), InteractionLatent{});
+    EXPECT_DOUBLE_EQ(a.omega_z_radps, b.omega_z_radps) << goal.transpose();
+    EXPECT_DOUBLE_EQ(a.v_x_mps, 0.3);
+    EXPECT_DOUBLE_EQ(a.body_height_m, 0.28);
+    EXPECT_DOUBLE_EQ(a.swing_height_m.value(), 0.1);
+    EXPECT_DOUBLE_EQ(a.gait_period_s.value(), 0.5);
+    EXPECT_DOUBLE_EQ(a.duty_factor.value(), 0.6);
+    saturated += std::abs(a.omega_z_radps) == 0.5;
+  }
+  EXPECT_DOUBLE_EQ(p.Act(policy::Features(SampleObservation(), Conditioning::Balanced())).omega_z_radps,
+                   std::atan2(0.3, 2.0));
+  EXPECT_EQ(saturated, 2);  // (1, 1) and (−1, −0.2) are beyond the ±0.5 rad/s limit
+}
+
+TEST(ResidualPolicyTest, OutputsStayWithinTheHalfWidthsAndTheRobotNeverStandsStill) {
+  const policy::ActionSpace space = policy::ActionSpace::ResidualAround(SteeredNominal(), "memory");
+  PolicyNetwork p({}, space);
+  const Eigen::VectorXd f = policy::Features(SampleObservation(), Conditioning::Balanced());
+  const double bearing = std::atan2(0.3, 2.0);
+  for (const double sign : {-1.0, 1.0}) {
+    Eigen::VectorXd theta = Eigen::VectorXd::Zero(p.num_parameters());
+    theta.tail(space.size()).setConstant(sign * 50.0);  // the biases: tanh saturates
+    p.SetParameters(theta);
+    const StrategyAction a = p.Act(f);
+    EXPECT_NEAR(a.v_x_mps, 0.3 + sign * 0.15, 1e-9);
+    EXPECT_GE(a.v_x_mps, 0.1);
+    EXPECT_NEAR(a.omega_z_radps, bearing + sign * 0.15, 1e-9);
+    EXPECT_NEAR(a.body_height_m, 0.28 + sign * 0.03, 1e-9);
+    EXPECT_NEAR(a.swing_height_m.value(), 0.1 + sign * 0.04, 1e-9);
+    EXPECT_NEAR(a.gait_period_s.value(), 0.5 + sign * 0.1, 1e-9);
+    // the duty factor's −0.07 meets the action's lower bound 0.55 first
+    EXPECT_NEAR(a.duty_factor.value(), std::clamp(0.6 + sign * 0.07, 0.55, 0.75), 1e-9);
+  }
+  // Near a bound the clip holds: a nominal at v_x 0.15 saturates at 0.1, not 0.
+  StrategyAction slow = SteeredNominal();
+  slow.v_x_mps = 0.15;
+  PolicyNetwork q({}, policy::ActionSpace::ResidualAround(slow, "memory"));
+  Eigen::VectorXd theta = Eigen::VectorXd::Zero(q.num_parameters());
+  theta.tail(6).setConstant(-50.0);
+  q.SetParameters(theta);
+  EXPECT_DOUBLE_EQ(q.Act(f).v_x_mps, 0.1);
+}
+
+TEST(ResidualPolicyTest, AResidualPolicyFileRoundTripsAndABrokenOneIsRefusedWithThePath) {
+  PolicyNetwork p({}, policy::ActionSpace::ResidualAround(SteeredNominal(), "memory"));
+  Eigen::VectorXd theta = Eigen::VectorXd::LinSpaced(p.num_parameters(), -0.01, 0.01);
+  p.SetParameters(theta);
+  const PolicyNetwork q = PolicyNetwork::FromJson(p.ToJson(), "memory");
+  EXPECT_EQ(q.action_space(), p.action_space());
+  const Eigen::VectorXd f = policy::Features(SampleObservation(), Conditioning::Balanced());
+  EXPECT_EQ(q.Act(f).omega_z_radps, p.Act(f).omega_z_radps);
+  EXPECT_EQ(q.Act(f).duty_factor, p.Act(f).duty_factor);
+  nlohmann::json j = p.ToJson();
+  j["action_bounds"]["residual"]["half_width"][2] = -0.01;
+  EXPECT_NE(ErrorOf(j).find("residual half width of 'body_height_m' must be in [0, upper − lower]"),
+            std::string::npos)
+      << ErrorOf(j);
+  j = p.ToJson();
+  j["action_bounds"]["residual"]["nominal"][0] = 0.05;  // below v_x's floor of 0.1
+  EXPECT_NE(ErrorOf(j).find("residual nominal of 'v_x_mps' 0.05 outside its bounds [0.1, 0.5]"), std::string::npos)
+      << ErrorOf(j);
+  j = p.ToJson();
+  j["action_bounds"]["residual"]["nominal"].erase(5);
+  EXPECT_NE(ErrorOf(j).find("broken.json: /action_bounds/residual/nominal: expected an array of 6 numbers"),
+            std::string::npos)
+      << ErrorOf(j);
+  j = p.ToJson();
+  j["action_bounds"]["residual"].erase("heading_gain_per_s");
+  EXPECT_NE(ErrorOf(j).find("/action_bounds/residual/heading_gain_per_s: expected required key"), std::string::npos)
+      << ErrorOf(j);
+  StrategyAction no_gait = SteeredNominal();
+  no_gait.duty_factor.reset();
+  try {
+    policy::ActionSpace::ResidualAround(no_gait, "nominal.json");
+    ADD_FAILURE() << "a nominal without a duty factor was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("nominal.json: /duty_factor: expected the nominal's duty_factor"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(policy::ActionSpace::Named("residual"), InputError);
+  // A zero yaw half width: ω_z is the heading term whatever the weights.
+  PolicyNetwork still({}, policy::ActionSpace::ResidualAround(SteeredNominal(), "memory", 0.0));
+  Eigen::VectorXd big = Eigen::VectorXd::Constant(still.num_parameters(), 5.0);
+  still.SetParameters(big);
+  EXPECT_DOUBLE_EQ(still.Act(f).omega_z_radps, std::atan2(0.3, 2.0));
+  EXPECT_GT(still.Act(f).v_x_mps, 0.3) << "the other components still move";
 }
 
 TEST(PolicyNetworkTest, BrokenFilesNameThePathExpectedAndFound) {

@@ -118,6 +118,45 @@ TEST_F(StoreTest, CheckConstraintRejectsBadEnumWithoutPartialWrite) {
   EXPECT_EQ(std::get<std::int64_t>(s->Query("SELECT count(*) FROM episode").rows[0][0]), 0);
 }
 
+// A database written before a view existed (here: one dropped by hand) is
+// read through today's view on a read-only open, as a TEMP view of that
+// connection: the file is not touched, and a write-open stores the view.
+TEST_F(StoreTest, AReadOnlyOpenOfAnOlderDatabaseReadsThroughTodaysViews) {
+  const fs::path p = dir_ / "older.sqlite";
+  {
+    auto s = ResultStore::Open(p, ResultStore::Access::kReadWrite);
+    s->FindOrInsertTrainingRun("older", "{}", std::string(64, 'b'), "ARS V2-t", "{}", "abc");
+  }
+  {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open(p.c_str(), &db), SQLITE_OK);
+    ASSERT_EQ(sqlite3_exec(db, "DROP VIEW v_training_run;", nullptr, nullptr, nullptr), SQLITE_OK);
+    sqlite3_close(db);
+  }
+  const auto size_before = fs::file_size(p);
+  const auto time_before = fs::last_write_time(p);
+  {
+    auto s = ResultStore::Open(p, ResultStore::Access::kReadOnly);
+    const QueryResult q = s->Query("SELECT name FROM v_training_run");
+    ASSERT_EQ(q.rows.size(), 1u);
+    EXPECT_EQ(std::get<std::string>(q.rows[0][0]), "older");
+    EXPECT_EQ(std::get<std::int64_t>(
+                  s->Query("SELECT count(*) FROM sqlite_schema WHERE type = 'view' AND name = 'v_training_run'")
+                      .rows[0][0]),
+              0)
+        << "the stored schema is unchanged";
+  }
+  EXPECT_EQ(fs::file_size(p), size_before);
+  EXPECT_EQ(fs::last_write_time(p), time_before);
+  {
+    auto s = ResultStore::Open(p, ResultStore::Access::kReadWrite);
+    EXPECT_EQ(std::get<std::int64_t>(
+                  s->Query("SELECT count(*) FROM sqlite_schema WHERE type = 'view' AND name = 'v_training_run'")
+                      .rows[0][0]),
+              1);
+  }
+}
+
 TEST_F(StoreTest, RefusesNewerSchemaAndLeavesFileUntouched) {
   const fs::path p = dir_ / "future.sqlite";
   {

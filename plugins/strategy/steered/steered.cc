@@ -13,7 +13,7 @@
 #include <string>
 
 #include "core/plugin/plugin_abi.h"
-#include "plugins/strategy/constant_command.h"
+#include "core/layers/constant_command.h"
 
 namespace tracer::plugins {
 

@@ -1,9 +1,10 @@
 #pragma once
-// What the `constant` and `steered` Strategies share: Θ's components as
-// plugin parameters (each with the range every Execution accepts; the
-// optional ones left to the Execution when not set) and the constant
-// command file `tracer baseline fixed` writes. Header-only: each plugin is
-// its own shared object.
+// A constant command: Θ's components as plugin parameters (each with the
+// range every Execution accepts; the optional ones left to the Execution
+// when not set) and the constant command file `tracer baseline fixed`
+// writes. Shared by the `constant` and `steered` Strategies and by the
+// trainer (the nominal of a residual policy, policy_network.h).
+// Header-only: each plugin is its own shared object.
 
 #include <array>
 #include <filesystem>
@@ -19,7 +20,7 @@
 #include "core/layers/messages.h"
 #include "core/layers/theta.h"
 
-namespace tracer::plugins {
+namespace tracer {
 
 /// One value per component of Θ, in kThetaComponents order; an unset
 /// optional component is held at the Execution's nominal.
@@ -82,4 +83,4 @@ inline StrategyAction ActionOf(const ThetaValues& theta) {
   return a;
 }
 
-}  // namespace tracer::plugins
+}  // namespace tracer
