@@ -259,10 +259,13 @@ case "${1:-main}" in
     fi
     for SEED in ${TRACER_SEEDS:-7 8 9}; do
       RUN=train${TAG}_seed$SEED
-      POLICY=$(pwd)/$OUT/$RUN.json
+      POLICY=$OUT/$RUN.json
+      # training.output is relative to the spec, so that the run's identity
+      # (and the spec hash the policy records) does not depend on where the
+      # checkout lives.
       for N in ${TRACER_WIDE_STAGES:-30 60}; do
         "$TRACER" train experiments/hetero/wide/train.json "${TRAIN_SETS[@]}" --seed "$SEED" \
-          --set training.iterations="$N" --set training.output="$POLICY" --db "$OUT/$RUN.sqlite" \
+          --set training.iterations="$N" --set training.output="../../../$POLICY" --db "$OUT/$RUN.sqlite" \
           --checkpoints "$OUT/$RUN" --resume -j "$JOBS" -q
         # Repository-relative, as the Fixed command's provenance records it.
         CAND=$OUT/candidates/seed$SEED${TAG}_it$N
