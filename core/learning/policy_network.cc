@@ -99,6 +99,10 @@ ActionSpace ActionSpace::ResidualAround(const StrategyAction& nominal, const std
     } else {
       const std::optional<double> v = ActionValue(nominal, name);
       if (!v) throw InputError(source + ": /" + name + ": expected the nominal's " + name + ", found none");
+      const ActionComponent& c = a.components[i];
+      if (*v < c.lower || *v > c.upper)
+        throw InputError(source + ": /" + name + ": expected a value in [" + FormatReal(c.lower) + ", " +
+                         FormatReal(c.upper) + "] (the residual action's bounds), found " + FormatReal(*v));
       r.nominal.push_back(*v);
     }
     r.half_width.push_back(name == "omega_z_radps" ? yaw_half_width_radps : kResidualHalfWidths[i]);

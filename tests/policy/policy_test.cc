@@ -328,6 +328,19 @@ TEST(ResidualPolicyTest, AResidualPolicyFileRoundTripsAndABrokenOneIsRefusedWith
         << e.what();
   }
   EXPECT_THROW(policy::ActionSpace::Named("residual"), InputError);
+  // A nominal the residual action cannot hold (v_x below its floor of 0.1
+  // m/s) is refused with the file and the JSON pointer.
+  StrategyAction crawling = SteeredNominal();
+  crawling.v_x_mps = 0.05;
+  try {
+    policy::ActionSpace::ResidualAround(crawling, "nominal.json");
+    ADD_FAILURE() << "a nominal below the residual action's v_x floor was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("nominal.json: /v_x_mps: expected a value in [0.1, 0.5] (the residual "
+                                         "action's bounds), found 0.05"),
+              std::string::npos)
+        << e.what();
+  }
   // A zero yaw half width: ω_z is the heading term whatever the weights.
   PolicyNetwork still({}, policy::ActionSpace::ResidualAround(SteeredNominal(), "memory", 0.0));
   Eigen::VectorXd big = Eigen::VectorXd::Constant(still.num_parameters(), 5.0);
