@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <map>
 #include <tuple>
 
 #include "core/common/error.h"
@@ -12,6 +11,7 @@
 #include "core/common/output_file.h"
 #include "core/layers/theta.h"
 #include "core/store/result_store.h"
+#include "core/store/sql_value.h"
 
 namespace tracer {
 
@@ -19,17 +19,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
-
-double Real(const SqlValue& v) {
-  if (const auto* d = std::get_if<double>(&v)) return *d;
-  if (const auto* i = std::get_if<std::int64_t>(&v)) return static_cast<double>(*i);
-  return std::nan("");
-}
-
-std::string Text(const SqlValue& v) {
-  const auto* s = std::get_if<std::string>(&v);
-  return s ? *s : std::string();
-}
 
 // The constant components of a steered condition: its stored Θ bounds,
 // where lower == upper (ω_z, the heading term, has a range).
@@ -57,50 +46,40 @@ SteeredChoice RankSteeredConditions(const fs::path& db, const std::string& exper
   std::int64_t experiment_id = -1;
   SteeredChoice choice;
   for (const auto& row : experiments.rows)
-    if (experiment.empty() ? experiments.rows.size() == 1 : Text(row[1]) == experiment) {
-      experiment_id = std::get<std::int64_t>(row[0]);
-      choice.experiment = Text(row[1]);
+    if (experiment.empty() ? experiments.rows.size() == 1 : SqlText(row[1]) == experiment) {
+      experiment_id = SqlInt(row[0]);
+      choice.experiment = SqlText(row[1]);
     }
   if (experiment_id < 0)
     throw InputError(db.string() + ": " +
                      (experiment.empty() ? "expected one experiment (name it), found " +
                                                std::to_string(experiments.rows.size())
                                          : "no experiment named '" + experiment + "'"));
-  // Per condition and context: goals, episodes and the mean over episodes of
-  // β_bal · C̄ (C̄ = the episode's mean per-decision cost).
+  // Per condition: goals, episodes, and the mean over contexts of the mean
+  // over a context's episodes of β_bal · C̄ (C̄ = the episode's mean
+  // per-decision cost; an episode without decisions has none and is left
+  // out of the means, as avg leaves out NULL).
   const QueryResult rows = store->Query(
-      "WITH ep AS (SELECT e.episode_id, e.condition_id, e.context_id, e.outcome = 'goal' AS goal,"
+      "WITH ep AS (SELECT e.condition_id, e.context_id, e.outcome = 'goal' AS goal,"
       "                   (SELECT avg(d.c_m + d.c_s + d.c_e) / 3.0 FROM decision d"
       "                     WHERE d.episode_id = e.episode_id) AS cost"
-      "              FROM episode e WHERE e.experiment_id = :x)"
-      " SELECT k.name, k.theta_bounds_json, ep.context_id, sum(ep.goal), count(*), avg(ep.cost)"
-      "   FROM ep JOIN condition k ON k.condition_id = ep.condition_id"
+      "              FROM episode e WHERE e.experiment_id = :x),"
+      "      per_context AS (SELECT condition_id, sum(goal) AS goals, count(*) AS episodes, avg(cost) AS cost"
+      "                        FROM ep GROUP BY condition_id, context_id)"
+      " SELECT k.name, k.theta_bounds_json, sum(p.goals), sum(p.episodes), avg(p.cost)"
+      "   FROM per_context p JOIN condition k ON k.condition_id = p.condition_id"
       "  WHERE k.strategy_plugin = 'steered'"
-      "  GROUP BY k.condition_id, ep.context_id ORDER BY k.name, ep.context_id",
+      "  GROUP BY k.condition_id ORDER BY k.name",
       {{":x", experiment_id}});
-  std::map<std::string, SteeredCandidate> by_name;
-  std::map<std::string, std::pair<double, int>> cost_sum;
   for (const auto& r : rows.rows) {
-    const std::string name = Text(r[0]);
-    SteeredCandidate& c = by_name[name];
-    if (c.condition.empty()) {
-      c.condition = name;
-      c.command = ConstantCommand(Text(r[1]), db.string(), name);
-    }
-    c.goals += std::get<std::int64_t>(r[3]);
-    c.episodes += std::get<std::int64_t>(r[4]);
-    if (const double cost = Real(r[5]); std::isfinite(cost)) {
-      cost_sum[name].first += cost;
-      cost_sum[name].second += 1;
-    }
+    const std::string name = SqlText(r[0]);
+    const double cost = SqlReal(r[4]);
+    choice.ranked.push_back({name, SqlInt(r[2]), SqlInt(r[3]),
+                             std::isfinite(cost) ? cost : std::numeric_limits<double>::infinity(),
+                             ConstantCommand(SqlText(r[1]), db.string(), name)});
   }
-  if (by_name.empty())
+  if (choice.ranked.empty())
     throw InputError(db.string() + ": experiment '" + choice.experiment + "' has no episode of a `steered` condition");
-  for (auto& [name, c] : by_name) {
-    const auto& [sum, n] = cost_sum[name];
-    c.mean_balanced_cost = n > 0 ? sum / n : std::numeric_limits<double>::infinity();
-    choice.ranked.push_back(c);
-  }
   std::sort(choice.ranked.begin(), choice.ranked.end(), [](const SteeredCandidate& a, const SteeredCandidate& b) {
     const double ra = static_cast<double>(a.goals) / a.episodes, rb = static_cast<double>(b.goals) / b.episodes;
     return std::tie(rb, a.mean_balanced_cost, a.condition) < std::tie(ra, b.mean_balanced_cost, b.condition);

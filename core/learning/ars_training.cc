@@ -76,13 +76,13 @@ policy::ActionSpace TrainedActionSpace(const ExperimentSpec& spec, const Trainin
 
 namespace {
 
-json RunIdentity(const ExperimentSpec& spec, const TrainingOptions& o) {
+json RunIdentity(const ExperimentSpec& spec, const std::string& nominal_sha256) {
   // A run is identified by its spec without training.iterations, so that a
   // finished run can be extended with --resume --set training.iterations=N;
   // the residual nominal enters by content (the file may change, not its name).
   json identity = spec.effective;
   if (identity.contains("training")) identity["training"].erase("iterations");
-  if (o.action == "residual") identity["training"]["nominal_sha256"] = Sha256FileHex(spec.dir / o.nominal);
+  if (!nominal_sha256.empty()) identity["training"]["nominal_sha256"] = nominal_sha256;
   return identity;
 }
 
@@ -97,7 +97,8 @@ ArsTraining::ArsTraining(const ExperimentSpec& spec, const TrainingOptions& o, P
   rollouts_.trial = {&robot_, spec.task, spec.timing, spec.metrics, spec.dir, run.episode_budget_s, true};
   rollouts_.objective = o.objective;
   rollouts_.num_features = untrained_.num_inputs();
-  run_key_ = Sha256Hex(RunIdentity(spec, o).dump());
+  if (!o.nominal.empty()) nominal_sha256_ = Sha256FileHex(spec.dir / o.nominal);
+  run_key_ = Sha256Hex(RunIdentity(spec, nominal_sha256_).dump());
   checkpoint_ = run.checkpoint_dir / "checkpoint.json";
   // The policy file may replace an earlier policy, never an input.
   OutputRule rule{"the policy", {spec.file, run.db, checkpoint_}, [](const fs::path& p) {
@@ -203,9 +204,7 @@ TrainingIterationRecord ArsTraining::Apply(TrainerState& st, const IterationPlan
                        {"iterations_done", st.iterations_done}, {"training_wall_time_s", wall},
                        {"machine", MachineDescription()},   {"training_contexts", spec_.contexts.size()},
                        {"training_seed", o_.seed}};
-  if (!o_.nominal.empty())
-    st.net.metadata()["residual_nominal"] = {{"file", o_.nominal},
-                                             {"sha256", Sha256FileHex(spec_.dir / o_.nominal)}};
+  if (!o_.nominal.empty()) st.net.metadata()["residual_nominal"] = {{"file", o_.nominal}, {"sha256", nominal_sha256_}};
   WriteFileAtomically(spec_.dir / o_.output, st.net.ToJson().dump(1) + "\n", "the policy");
   WriteFileAtomically(checkpoint_, json{{"spec_hash", run_key_},
                                     {"iterations_done", st.iterations_done},

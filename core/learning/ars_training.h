@@ -75,6 +75,7 @@ class ArsTraining {
   policy::PolicyNetwork untrained_;
   RolloutSetting rollouts_;
   std::string run_key_;
+  std::string nominal_sha256_;  ///< of the residual nominal, read once (empty without one)
   std::filesystem::path checkpoint_;
   std::unique_ptr<ResultStore> store_;
   std::int64_t run_id_ = -1;
