@@ -121,9 +121,14 @@ ExperimentIds StoreExperiment(ResultStore& store, const ExperimentSpec& spec, Pl
     nlohmann::json bounds = nlohmann::json::object();
     for (const ThetaBound& b : c.theta_bounds) bounds[b.name] = {b.lower, b.upper};
     conditions.push_back({c.name, c.objective.plugin, c.interaction.plugin, c.strategy.plugin, c.preference,
-                          c.json.dump(), RoleName(c.role), c.theta_bounds.empty() ? std::string() : bounds.dump()});
-    used_plugins.insert({c.objective.plugin, c.interaction.plugin, c.strategy.plugin});
+                          c.json.dump(), RoleName(c.role), c.theta_bounds.empty() ? std::string() : bounds.dump(),
+                          c.execution.plugin});
+    used_plugins.insert({c.objective.plugin, c.interaction.plugin, c.strategy.plugin, c.execution.plugin});
     const std::string scope = "condition/" + c.name + "/";
+    // A condition's own Execution is listed under the condition; the others
+    // run the experiment's, listed once under "execution".
+    if (c.own_execution)
+      AddPluginParams<ExecutionLayer>(params, scope + "execution", registry, c.execution, config, spec.input_files);
     AddPluginParams<ObjectiveLayer>(params, scope + "objective", registry, c.objective, config, spec.input_files);
     AddPluginParams<InteractionLayer>(params, scope + "interaction", registry, c.interaction, config, spec.input_files);
     AddPluginParams<StrategyLayer>(params, scope + "strategy", registry, c.strategy, config, spec.input_files);

@@ -367,6 +367,7 @@ void SpecParser::ParseConditions(const json& doc, ExperimentSpec& spec) {
     if (doc.contains("condition_defaults")) Issue("/condition_defaults", "no condition defaults in a training spec", "an object");
     spec.training_layers.name = "training";
     ParseLayerChoices(doc, "", spec.training_layers);
+    spec.training_layers.execution = spec.execution;
     CheckStrategy(spec.training_layers, "");
     return;
   }
@@ -408,9 +409,13 @@ void SpecParser::ParseConditions(const json& doc, ExperimentSpec& spec) {
         if (!fresh)
           Issue(p + "/role", "a role no other condition has", "'" + role + "', the role of condition '" + other->second + "' too");
       }
-      for (const char* k : {"objective", "interaction", "strategy"}) reader.MarkKnown(k);
+      for (const char* k : {"objective", "interaction", "strategy", "execution"}) reader.MarkKnown(k);
       reader.ReportUnknownKeys();
       ParseLayerChoices(merged, p, cond);
+      cond.own_execution = merged.contains("execution");
+      cond.execution = cond.own_execution
+                           ? ParsePluginChoice(&merged["execution"], p + "/execution", LayerKind::kExecution)
+                           : spec.execution;
       CheckStrategy(cond, p);
       spec.conditions.push_back(std::move(cond));
     }

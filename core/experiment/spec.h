@@ -26,14 +26,19 @@ namespace tracer {
 class PluginRegistry;
 class RobotModel;
 
-/// A condition of a sweep: its Objective, Interaction and Strategy plugins
-/// (after `condition_defaults` are merged under it) and the preference η.
+/// A condition of a sweep: its Objective, Interaction, Strategy and
+/// Execution plugins (after `condition_defaults` are merged under it) and
+/// the preference η. A condition without an `execution` of its own runs the
+/// spec's top-level one, so that Executions can be compared and swapped
+/// inside one experiment.
 /// A training spec has one, `training_layers`, that names the layers the
 /// trainer runs (its β is drawn per rollout, not given).
 struct ConditionSpec {
   std::string name;
   Role role = Role::kNone;  ///< what it stands for (reports find conditions by role)
   PluginChoice objective, interaction, strategy;
+  PluginChoice execution;  ///< the condition's own, or the spec's top-level one
+  bool own_execution = false;  ///< whether the condition (or condition_defaults) names it
   std::array<double, 3> preference{1.0 / 3, 1.0 / 3, 1.0 / 3};  ///< η
   nlohmann::json json;  ///< the condition's effective JSON
   /// The bounds its configured Strategy commands Θ within (StrategyLayer::ThetaBounds).
@@ -78,7 +83,7 @@ struct ExperimentSpec {
   TaskSpec task;
   TimingSpec timing;
   MetricConstants metrics;          ///< the spec's "metrics" object over the defaults
-  PluginChoice execution;
+  PluginChoice execution;           ///< the top-level Execution: every condition's unless it names its own
   std::vector<ConditionSpec> conditions;
   std::vector<ContextSpec> contexts;
   ConditionSpec training_layers;    ///< training specs only: the layers `tracer train` runs
@@ -92,8 +97,8 @@ struct ExperimentSpec {
   /// hashes: two runs with the same identity read the same inputs.
   std::string identity_hash;
 
-  /// The four plugin choices of a condition with the spec's Execution.
-  LayerChoices LayersOf(const ConditionSpec& c) const { return {c.objective, c.interaction, c.strategy, execution}; }
+  /// The four plugin choices a condition runs.
+  LayerChoices LayersOf(const ConditionSpec& c) const { return {c.objective, c.interaction, c.strategy, c.execution}; }
 };
 
 /// Applies `--set a.b.0.c=VALUE` overrides to a document. VALUE is parsed as

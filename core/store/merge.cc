@@ -59,9 +59,9 @@ void MergeExperimentRows(Connection& c, const fs::path& shard, const ShardIdenti
   c.Exec("INSERT INTO plugin (experiment_id, name, layer, version, build_id, path, sha256) SELECT " + new_id +
          ", name, layer, version, build_id, path, sha256 FROM shard.plugin ORDER BY plugin_id");
   c.Exec("INSERT INTO condition (experiment_id, name, objective_plugin, interaction_plugin, strategy_plugin, "
-         "eta_m, eta_s, eta_e, spec_json, role, theta_bounds_json) SELECT " + new_id +
+         "eta_m, eta_s, eta_e, spec_json, role, theta_bounds_json, execution_plugin) SELECT " + new_id +
          ", name, objective_plugin, interaction_plugin, strategy_plugin, eta_m, eta_s, eta_e, spec_json, role, "
-         "theta_bounds_json FROM shard.condition ORDER BY condition_id");
+         "theta_bounds_json, execution_plugin FROM shard.condition ORDER BY condition_id");
   c.Exec("INSERT INTO context (experiment_id, name, terrain_type, terrain_seed, friction, payload_kg, spec_json) "
          "SELECT " + new_id + ", name, terrain_type, terrain_seed, friction, payload_kg, spec_json FROM "
          "shard.context ORDER BY context_id");

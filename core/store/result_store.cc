@@ -364,7 +364,7 @@ ExperimentIds ResultStore::InsertExperiment(const ExperimentRecord& e, const std
   {
     Statement s = c_->Prepare(
         "INSERT INTO condition (experiment_id, name, objective_plugin, interaction_plugin, strategy_plugin, "
-        "eta_m, eta_s, eta_e, spec_json, role, theta_bounds_json) VALUES (?,?,?,?,?,?,?,?,?,?,?)");
+        "eta_m, eta_s, eta_e, spec_json, role, theta_bounds_json, execution_plugin) VALUES (?,?,?,?,?,?,?,?,?,?,?,?)");
     for (const auto& k : conditions) {
       s.Bind(1, ids.experiment_id).Bind(2, k.name).Bind(3, k.objective_plugin).Bind(4, k.interaction_plugin);
       s.Bind(5, k.strategy_plugin).Bind(6, k.eta[0]).Bind(7, k.eta[1]).Bind(8, k.eta[2]).Bind(9, k.spec_json);
@@ -372,6 +372,8 @@ ExperimentIds ResultStore::InsertExperiment(const ExperimentRecord& e, const std
       else s.Bind(10, k.role);
       if (k.theta_bounds_json.empty()) s.BindNull(11);
       else s.Bind(11, k.theta_bounds_json);
+      if (k.execution_plugin.empty()) s.BindNull(12);
+      else s.Bind(12, k.execution_plugin);
       s.Run();
       ids.condition_id[k.name] = c_->LastInsertRowId();
     }

@@ -61,6 +61,7 @@ struct ConditionRecord {
   std::string spec_json;
   std::string role;               ///< RoleName (core/records/role.h); empty: none
   std::string theta_bounds_json;  ///< {"v_x_mps": [lower, upper], ...}; empty: unknown
+  std::string execution_plugin;   ///< the Execution it runs (its own or the experiment's)
 };
 
 struct ContextRecord {

@@ -291,11 +291,18 @@ ALTER TABLE condition ADD COLUMN theta_bounds_json TEXT CHECK (theta_bounds_json
 CREATE UNIQUE INDEX condition_role ON condition(experiment_id, role) WHERE role IS NOT NULL;
 )SQL";
 
+// Schema v10: the Execution a condition runs (a condition may name its own
+// beside the experiment's), so that Executions are compared and swapped
+// inside one experiment. NULL in rows written before: the experiment's.
+constexpr std::string_view kV10 = R"SQL(
+ALTER TABLE condition ADD COLUMN execution_plugin TEXT;
+)SQL";
+
 }  // namespace
 
 const std::vector<Migration>& Migrations() {
   static const std::vector<Migration> kAll = {{1, kV1}, {2, kV2}, {3, kV3}, {4, kV4}, {5, kV5},
-                                              {6, kV6}, {7, kV7}, {8, kV8}, {9, kV9}};
+                                              {6, kV6}, {7, kV7}, {8, kV8}, {9, kV9}, {10, kV10}};
   return kAll;
 }
 

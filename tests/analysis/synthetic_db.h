@@ -39,7 +39,7 @@ inline ContextRecord FlatContext(const std::string& name, const std::string& mem
 inline ConditionRecord Condition(const std::string& name) {
   ConditionRecord c{name, "anchor", "none", "constant", {1.0 / 3, 1.0 / 3, 1.0 / 3}, "{}", {},
                     R"({"v_x_mps":[0,0.5],"omega_z_radps":[-0.5,0.5],"body_height_m":[0.22,0.32],)"
-                    R"("swing_height_m":[0.04,0.16],"gait_period_s":[0.35,0.65],"duty_factor":[0.55,0.75]})"};
+                    R"("swing_height_m":[0.04,0.16],"gait_period_s":[0.35,0.65],"duty_factor":[0.55,0.75]})", "nmpc"};
   if (name == "fixed" || name == "balanced") c.role = name;
   if (name == "motion" || name == "stability" || name == "energy") c.role = "anchor:" + name;
   return c;

@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <set>
 
+#include <fmt/format.h>
+
 #include "core/common/error.h"
 #include "core/model/perturbation.h"
 #include "core/trial/episode.h"
@@ -190,6 +192,38 @@ TEST_F(RunnerTest, RecordsEveryDecisionAndEpisode) {
                 store->Query("SELECT value_json FROM param WHERE scope = 'condition/balanced/strategy' AND "
                              "name = 'v_x_mps'").rows[0][0]),
             "0.2");
+}
+
+// A condition may name its own Execution: it runs that one, the others the
+// experiment's; the condition row says which, and its parameters are listed
+// under the condition. Weaker joint gains change only that condition's
+// episodes.
+TEST_F(RunnerTest, AConditionRunsItsOwnExecutionAndOnlyItsEpisodesChange) {
+  Run(dir_ / "shared.sqlite", 1);
+  Run(dir_ / "own.sqlite", 1, false, {},
+      {R"(conditions.1.execution={"plugin": "joint_pd", "params": {"kp_Nmprad": 10, "kd_Nmsprad": 0.5}})"});
+  const char* per_condition =
+      "SELECT condition, context, energy_J, roll_rms_rad, pitch_rms_rad FROM v_episode WHERE condition = '{}' "
+      "ORDER BY episode_id";
+  for (const char* condition : {"balanced", "motion"}) {
+    const std::string shared = Dump(dir_ / "shared.sqlite", fmt::format(fmt::runtime(per_condition), condition));
+    const std::string own = Dump(dir_ / "own.sqlite", fmt::format(fmt::runtime(per_condition), condition));
+    ASSERT_FALSE(shared.empty());
+    if (std::string(condition) == "balanced") EXPECT_EQ(own, shared) << "the other condition's episodes moved";
+    else EXPECT_NE(own, shared) << "the condition's own Execution was not run";
+  }
+  auto store = ResultStore::Open(dir_ / "own.sqlite", ResultStore::Access::kReadOnly);
+  EXPECT_EQ(Dump(dir_ / "own.sqlite", "SELECT name, execution_plugin FROM condition ORDER BY condition_id"),
+            Dump(dir_ / "shared.sqlite", "SELECT name, execution_plugin FROM condition ORDER BY condition_id"));
+  EXPECT_EQ(std::get<std::string>(store->Query("SELECT value_json FROM param WHERE scope = "
+                                               "'condition/motion/execution' AND name = 'kp_Nmprad'").rows[0][0]),
+            "10");
+  EXPECT_EQ(std::get<std::int64_t>(
+                store->Query("SELECT count(*) FROM param WHERE scope = 'condition/balanced/execution'").rows[0][0]),
+            0);
+  EXPECT_EQ(std::get<std::string>(
+                store->Query("SELECT execution_plugin FROM condition WHERE name = 'motion'").rows[0][0]),
+            "joint_pd");
 }
 
 TEST_F(RunnerTest, ResumeRunsOnlyWhatIsMissingAndEndsEqualToAFullRun) {

@@ -38,7 +38,7 @@ class StoreTest : public ::testing::Test {
     e.tracer_version = "0.1.0";
     e.constants_json = "{}";
     return s.InsertExperiment(e, {{"anchor", "objective", "1.0.0", "b", "/p/tracer_anchor.so", std::string(64, 'f')}},
-                              {{"balanced", "anchor", "none", "constant", {1.0 / 3, 1.0 / 3, 1.0 / 3}, "{}", "balanced", {}}},
+                              {{"balanced", "anchor", "none", "constant", {1.0 / 3, 1.0 / 3, 1.0 / 3}, "{}", "balanced", {}, "joint_pd"}},
                               {{"rough_1", "perlin", 11, 1.0, 0.0, "{}"}},
                               {{"execution", "gain", "1.5", "1", {}}});
   }
