@@ -62,7 +62,7 @@ std::vector<std::string> FeatureNamesWith(int z_dim) {
 }  // namespace
 
 ActionSpace ActionSpace::Paper() {
-  return {{{"v_x_mps", 0.0, 0.5}, {"omega_z_radps", -0.5, 0.5}, {"body_height_m", 0.22, 0.32}}};
+  return {{{"v_x_mps", 0.0, 0.5}, {"omega_z_radps", -0.5, 0.5}, {"body_height_m", 0.22, 0.32}}, std::nullopt};
 }
 
 ActionSpace ActionSpace::Gait() {
@@ -367,6 +367,18 @@ json PolicyNetwork::ToJson() const {
   }
   j["metadata"] = metadata_;
   return j;
+}
+
+Eigen::VectorXd PolicyNetwork::FeaturesFor(const Observation& o, const Conditioning& beta,
+                                           const InteractionLatent& z) const {
+  if (const std::string why = InteractionMismatch(interaction_, z); !why.empty()) throw InputError("policy: " + why);
+  return interaction_.z_dim > 0 ? Features(o, beta, z.z) : Features(o, beta);
+}
+
+std::vector<ThetaBound> PolicyNetwork::ThetaBounds() const {
+  std::vector<ThetaBound> out;
+  for (const ActionComponent& c : action_.components) out.push_back({c.name, c.lower, c.upper});
+  return out;
 }
 
 StrategyAction PolicyNetwork::Act(const Eigen::VectorXd& features) const {

@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/layers/messages.h"
+#include "core/layers/theta.h"
 
 namespace tracer::policy {
 
@@ -129,6 +130,14 @@ class PolicyNetwork {
 
   /// Θ for the feature vector. Deterministic, allocation-light.
   StrategyAction Act(const Eigen::VectorXd& features) const;
+
+  /// The feature vector this network reads for (o, β, z): Features(o, β),
+  /// followed by z when the network reads z. Throws InputError naming the
+  /// mismatch when z is not the z of the Interaction model it was trained with.
+  Eigen::VectorXd FeaturesFor(const Observation& o, const Conditioning& beta, const InteractionLatent& z) const;
+
+  /// The bounds of each component of Θ it outputs (its action space).
+  std::vector<ThetaBound> ThetaBounds() const;
 
   /// Length of the feature vector the network reads.
   int num_inputs() const { return sizes_.front(); }

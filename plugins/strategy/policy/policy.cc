@@ -43,10 +43,7 @@ class PolicyStrategy final : public StrategyLayer, public learning::TrainableStr
     stats_ = learning::RunningStats(network_->num_inputs());
   }
   std::vector<ThetaBound> DoThetaBounds() const override {
-    std::vector<ThetaBound> out;
-    if (network_)
-      for (const policy::ActionComponent& c : network_->action_space().components) out.push_back({c.name, c.lower, c.upper});
-    return out;
+    return network_ ? network_->ThetaBounds() : std::vector<ThetaBound>{};
   }
   std::string DoInteractionProblem(const InteractionLatent& z) const override {
     return network_ ? policy::InteractionMismatch(network_->interaction(), z) : std::string();
@@ -54,9 +51,7 @@ class PolicyStrategy final : public StrategyLayer, public learning::TrainableStr
   StrategyAction DoAct(const Observation& o, const Task&, const Conditioning& beta,
                        const InteractionLatent& z) override {
     if (!network_) throw InputError("policy: Act called before a network was given (file or trainer)");
-    const policy::InteractionInput& in = network_->interaction();
-    if (const std::string why = policy::InteractionMismatch(in, z); !why.empty()) throw InputError("policy: " + why);
-    const Eigen::VectorXd f = in.z_dim > 0 ? policy::Features(o, beta, z.z) : policy::Features(o, beta);
+    const Eigen::VectorXd f = network_->FeaturesFor(o, beta, z);
     stats_.Add(f);
     return network_->Act(f);
   }

@@ -1,0 +1,1 @@
+tracer_add_plugin(NAME fault_execution SOURCES fault_execution.cc LIBS tracer_nmpc_core)

@@ -1,0 +1,1 @@
+tracer_add_plugin(NAME fault_interaction SOURCES fault_interaction.cc LIBS tracer_interaction)

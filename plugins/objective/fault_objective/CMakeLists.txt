@@ -1,0 +1,1 @@
+tracer_add_plugin(NAME fault_objective SOURCES fault_objective.cc)
