@@ -15,6 +15,7 @@
 #include "analysis/sql_sources.h"
 #include "core/common/error.h"
 #include "core/common/json_file.h"
+#include "analysis/common/stored_run.h"
 #include "core/common/sha256.h"
 #include "core/experiment/runner.h"
 #include "core/experiment/spec.h"
@@ -178,50 +179,6 @@ StoredEpisode LoadStored(ResultStore& store, const std::string& db, std::int64_t
   return s;
 }
 
-// The run's spec: the one given, else where the run found it (its absolute
-// path, so a replay from another folder finds it), else the path as the
-// run was given it.
-std::filesystem::path SpecOf(const StoredEpisode& e, const ReplayOptions& o) {
-  if (o.spec) return *o.spec;
-  std::error_code ec;
-  if (!e.spec_path.empty() && std::filesystem::is_regular_file(e.spec_path, ec)) return e.spec_path;
-  return e.spec_file;
-}
-
-// The plugin files the run loaded, where they still are with the same
-// contents: the replay uses them rather than whatever the search path finds
-// today. Missing or changed ones are left to the search path (the decision
-// check then decides whether the episode is the same).
-void LoadRunPlugins(ResultStore& store, std::int64_t experiment_id, PluginRegistry& registry) {
-  for (const QueryRows::Row row : RunQuery(store, sql::k_replay_plugins_sql, {{":experiment_id", experiment_id}})) {
-    const std::filesystem::path path = row.Text("path");
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(path, ec) || Sha256FileHex(path) != row.Text("sha256")) continue;
-    try {
-      registry.LoadFile(path);
-    } catch (const PluginError&) {
-      // e.g. a plugin of that name already loaded from elsewhere: the search path decides
-    }
-  }
-}
-
-// The spec must be the run's: same text and input files. Plugin builds may
-// differ (a rebuild changes their hashes); the decision check then decides.
-void CheckSameInputs(ResultStore& store, const std::string& db, const StoredEpisode& e, const ExperimentSpec& spec) {
-  if (spec.hash != e.spec_hash)
-    throw InputError(fmt::format("{}: the spec {} is not the one episode's experiment ran (spec hash {}, stored {}); "
-                                 "give the run's spec with --spec",
-                                 db, spec.file, spec.hash, e.spec_hash));
-  for (const QueryRows::Row row : RunQuery(store, sql::k_replay_inputs_sql, {{":experiment_id", e.experiment_id}})) {
-    const std::string pointer = row.Text("pointer"), stored = row.Text("sha256");
-    const auto it = std::find_if(spec.input_files.begin(), spec.input_files.end(),
-                                 [&](const InputFile& f) { return f.pointer == pointer; });
-    if (it == spec.input_files.end() || it->sha256 != stored)
-      throw InputError(fmt::format("{}: the input file at {} changed since the run (stored SHA-256 {}, now {})", db,
-                                   pointer, stored, it == spec.input_files.end() ? std::string("absent") : it->sha256));
-  }
-}
-
 // What every replay of one experiment shares: its spec (loaded and checked
 // once), the robot and its URDF text and meshes.
 struct ReplaySource {
@@ -233,9 +190,14 @@ struct ReplaySource {
 
 ReplaySource LoadSource(ResultStore& store, const std::string& db_label, const StoredEpisode& e,
                         const ReplayOptions& options, PluginRegistry& registry) {
-  LoadRunPlugins(store, e.experiment_id, registry);
-  ExperimentSpec spec = LoadSpec(SpecOf(e, options), e.overrides, registry);
-  CheckSameInputs(store, db_label, e, spec);
+  StoredRun run;
+  run.experiment_id = e.experiment_id;
+  run.name = e.experiment;
+  run.spec_file = e.spec_file;
+  run.spec_path = e.spec_path;
+  run.spec_hash = e.spec_hash;
+  run.overrides = e.overrides;
+  ExperimentSpec spec = LoadRunSpec(store, db_label, run, options.spec, registry);
   RobotModel robot = RobotModel::FromUrdfFile(spec.robot);
   std::string urdf = json_io::ReadText(spec.robot, "the robot file");
   // The meshes are the experiment's input files (core/model/robot_meshes.h):

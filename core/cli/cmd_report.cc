@@ -3,7 +3,10 @@
 #include <filesystem>
 #include <functional>
 
+#include <unistd.h>
+
 #include "analysis/commands.h"
+#include "analysis/diagnose/interventional.h"
 #include "analysis/replay/replay_episode.h"
 #include "analysis/replay/replay_page.h"
 #include "analysis/strategy/seed_spread.h"
@@ -260,6 +263,55 @@ void AddReplayCommand(CLI::App& app, Action& action) {
       analysis::WriteReplayPage(r.data, a->out);
       fmt::print("wrote {}/index.html: {} frames at 50 Hz, {} decisions re-simulated equal to the stored ones\n",
                  a->out, r.data.frames.t_s.size(), r.check.decisions);
+      return 0;
+    };
+  });
+}
+
+
+void AddDiagnoseCommand(CLI::App& app, Action& action) {
+  auto* cmd = app.add_subcommand(
+      "diagnose", "Which layer lost each preference: counterfactual episodes that swap one layer at a time "
+                  "(docs/analysis.md, \"Interventional diagnosis\")");
+  auto a = std::make_shared<ReportArgs>();
+  struct DiagnoseArgs {
+    std::string out_db, spec;
+    std::vector<std::string> conditions, contexts;
+    int jobs = static_cast<int>(::sysconf(_SC_NPROCESSORS_ONLN));
+    bool dry_run = false;
+  };
+  auto d = std::make_shared<DiagnoseArgs>();
+  AddSelector(cmd, a);
+  AddFormat(cmd, a, {"md", "json"});
+  cmd->add_option("--counterfactual-db", d->out_db,
+                  "Database the counterfactual episodes are stored in (default: <db>.diagnose.sqlite beside the "
+                  "study's; a rerun resumes it)");
+  cmd->add_option("--condition", d->conditions, "Examine only these conditions (repeatable)");
+  cmd->add_option("--context", d->contexts, "Examine only these contexts (repeatable)");
+  cmd->add_option("--spec", d->spec, "The run's spec, when it is no longer where the run found it");
+  cmd->add_option("-j,--jobs", d->jobs, "Worker processes")->check(CLI::Range(0, 256));
+  cmd->add_flag("--dry-run", d->dry_run, "Count the counterfactual episodes; run and write nothing");
+  cmd->callback([&action, a, d] {
+    action = [a, d]() -> int {
+      analysis::InterventionOptions o;
+      o.db = a->db;
+      o.out_db = d->out_db.empty() ? std::filesystem::path(a->db).replace_extension(".diagnose.sqlite")
+                                   : std::filesystem::path(d->out_db);
+      std::error_code ec;
+      if (std::filesystem::exists(o.out_db, ec) && std::filesystem::equivalent(o.out_db, o.db, ec))
+        throw InputError("--counterfactual-db " + o.out_db.string() +
+                         " is the study's own database: the counterfactual episodes go into one of their own");
+      o.selector = a->selector;
+      o.conditions = d->conditions;
+      o.contexts = d->contexts;
+      if (!d->spec.empty()) o.spec = d->spec;
+      o.jobs = d->jobs;
+      o.dry_run = d->dry_run;
+      PluginRegistry registry;
+      const analysis::InterventionalDiagnosis r = analysis::RunInterventionalDiagnosis(o, registry);
+      Emit(*a, {a->format == "json" ? "diagnose_interventional.json" : "diagnose_interventional.md",
+                a->format == "json" ? analysis::RenderInterventionJson(r) + "\n"
+                                    : analysis::RenderInterventionMarkdown(r)});
       return 0;
     };
   });

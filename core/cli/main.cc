@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   tracer::cli::AddBenchCommand(app, action);
   tracer::cli::AddReportCommand(app, action);
   tracer::cli::AddReplayCommand(app, action);
+  tracer::cli::AddDiagnoseCommand(app, action);
   tracer::cli::AddTrainCommand(app, action);
   tracer::cli::AddBaselineCommand(app, action);
   tracer::cli::AddMergeCommand(app, action);

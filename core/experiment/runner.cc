@@ -48,7 +48,7 @@ std::vector<Trial> ExpandTrials(const ExperimentSpec& spec, const std::vector<st
     for (int c = 0; c < static_cast<int>(spec.contexts.size()); ++c)
       for (int r = 0; r < spec.repeats; ++r, ++index) {
         if (!keep(conditions, spec.conditions[k].name) || !keep(contexts, spec.contexts[c].name)) continue;
-        trials.push_back({index, k, c, r, EpisodeSeed(spec.seed, spec.conditions[k].name, spec.contexts[c].name, r),
+        trials.push_back({index, k, c, r, EpisodeSeed(spec.seed, spec.conditions[k].seed_name, spec.contexts[c].name, r),
                           PerturbationSeed(spec.seed, spec.contexts[c].name, r)});
       }
   return trials;

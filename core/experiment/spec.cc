@@ -404,6 +404,14 @@ void SpecParser::ParseConditions(const json& doc, ExperimentSpec& spec) {
                                    "anchor (reports find conditions by role)"},
                    role, RoleNames());
       cond.role = ParseRole(role).value_or(Role::kNone);
+      std::string seed_as;
+      reader.Visit({.name = "seed_as",
+                    .description = "draw the episode seeds as the named condition does (a counterfactual of it with "
+                                   "one layer swapped sees the same per-episode randomness); default: its own name"},
+                   seed_as, {});
+      if (!seed_as.empty() && !std::regex_match(seed_as, kNamePattern))
+        Issue(p + "/seed_as", "a condition name of letters, digits, '_', '-' or '.'", "'" + seed_as + "'");
+      cond.seed_name = seed_as.empty() ? cond.name : seed_as;
       if (cond.role != Role::kNone) {
         const auto [other, fresh] = by_role.emplace(cond.role, cond.name);
         if (!fresh)

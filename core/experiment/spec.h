@@ -35,6 +35,10 @@ class RobotModel;
 /// trainer runs (its β is drawn per rollout, not given).
 struct ConditionSpec {
   std::string name;
+  /// The name its episode seeds are drawn under (EpisodeSeed): its own, or
+  /// with `seed_as` another condition's, so that a counterfactual of that
+  /// condition (one layer swapped) sees the same per-episode randomness.
+  std::string seed_name;
   Role role = Role::kNone;  ///< what it stands for (reports find conditions by role)
   PluginChoice objective, interaction, strategy;
   PluginChoice execution;  ///< the condition's own, or the spec's top-level one

@@ -109,7 +109,7 @@ TEST_F(ReplayCliTest, RefusesASpecThatChangedSinceTheRun) {
   std::ofstream(dir_ / "walk.json") << spec;
   EXPECT_EQ(Replay((dir_ / "page").string()), 1);
   const std::string log = ReadFile(dir_ / "replay.log");
-  EXPECT_NE(log.find("is not the one episode's experiment ran"), std::string::npos) << log;
+  EXPECT_NE(log.find("is not the one experiment 'replay_walk' ran"), std::string::npos) << log;
   EXPECT_FALSE(fs::exists(dir_ / "page" / "index.html"));
 }
 

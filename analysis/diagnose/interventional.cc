@@ -1,0 +1,424 @@
+#include "analysis/diagnose/interventional.h"
+
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <map>
+#include <set>
+#include <utility>
+
+#include <nlohmann/json.hpp>
+
+#include "analysis/calibration/calibration.h"
+#include "analysis/common/cells.h"
+#include "analysis/common/rows.h"
+#include "analysis/common/stored_run.h"
+#include "analysis/common/text.h"
+#include "analysis/sql_sources.h"
+#include "core/calibration/outcome.h"
+#include "core/common/error.h"
+#include "core/experiment/runner.h"
+#include "core/layers/messages.h"
+#include "core/store/result_store.h"
+
+namespace tracer::analysis {
+
+namespace {
+
+using nlohmann::json;
+using Key = std::pair<std::string, std::string>;  // (condition, context)
+
+bool IsBalancedWeights(const std::array<double, 3>& w) {
+  return std::abs(w[0] - 1.0 / 3) < 1e-6 && std::abs(w[1] - 1.0 / 3) < 1e-6 && std::abs(w[2] - 1.0 / 3) < 1e-6;
+}
+
+// The preference a condition stands for: its η when that is not Balanced,
+// else the anchor β of its anchor role (the Table I anchors leave η
+// Balanced and put the objective in β); none for the reference and baselines.
+std::optional<std::array<double, 3>> PreferenceOf(const Study& study, const std::string& condition) {
+  if (const auto it = study.eta.find(condition); it != study.eta.end() && !IsBalancedWeights(it->second))
+    return it->second;
+  switch (study.RoleOf(condition)) {
+    case Role::kMotion: return kConditioningAnchors[1];
+    case Role::kStability: return kConditioningAnchors[2];
+    case Role::kEnergy: return kConditioningAnchors[3];
+    default: return std::nullopt;
+  }
+}
+
+struct CellEpisodes {
+  std::vector<std::int64_t> ids;
+  int failed = 0;
+  std::string failure;  ///< the first failed episode's reason
+};
+
+std::map<Key, CellEpisodes> EpisodesOf(ResultStore& store, std::int64_t experiment_id) {
+  std::map<Key, CellEpisodes> out;
+  for (const QueryRows::Row row : RunQuery(store, sql::k_cell_episodes_sql, {{":experiment_id", experiment_id}})) {
+    CellEpisodes& c = out[{row.Text("condition"), row.Text("context")}];
+    c.ids.push_back(row.Int("episode_id"));
+    if (row.Text("status") != "done") {
+      ++c.failed;
+      if (c.failure.empty()) c.failure = row.Text("status") + ": " + row.Text("failure_reason");
+    }
+  }
+  return out;
+}
+
+std::string Triple(const std::array<double, 3>& w) { return FormatTriple(w); }
+
+std::string JoinIds(const std::vector<std::int64_t>& ids) {
+  std::string o;
+  for (std::size_t i = 0; i < ids.size(); ++i) o += (i ? ", " : "") + std::to_string(ids[i]);
+  return o.empty() ? "—" : o;
+}
+
+// What a counterfactual condition is to be: its name, what it stands for,
+// and the layer choice that replaces the case's.
+struct Planned {
+  std::string name, description;
+  json choice;
+};
+
+struct PlannedSwap {
+  Swap swap;
+  std::vector<Planned> planned;
+};
+
+std::vector<PlannedSwap> PlanSwaps(const ExperimentSpec& spec, const ConditionSpec& c, const std::array<double, 3>& eta,
+                                   const InterventionOptions& o) {
+  std::vector<PlannedSwap> out;
+  const std::string base = c.name + ".";
+  {  // Objective: the best β for η among η and the four anchors.
+    PlannedSwap p;
+    p.swap.layer = "objective";
+    p.swap.reference = "the best β for η among η, β_bal, β_M, β_S, β_E (anchor)";
+    std::vector<std::array<double, 3>> betas = {eta};
+    for (const auto& a : kConditioningAnchors)
+      if (std::find(betas.begin(), betas.end(), a) == betas.end()) betas.push_back(a);
+    for (std::size_t k = 0; k < betas.size(); ++k)
+      p.planned.push_back({base + "objective." + std::to_string(k), "β = " + Triple(betas[k]),
+                           {{"plugin", "anchor"}, {"params", {{"beta", betas[k]}}}}});
+    out.push_back(std::move(p));
+  }
+  {  // Interaction: the history model of the condition's own model file.
+    PlannedSwap p;
+    p.swap.layer = "interaction";
+    const std::string file = c.interaction.params.value("file", "");
+    p.swap.reference = "the history plugin over the condition's model file";
+    const json reference = {{"plugin", "history"}, {"params", {{"file", file}}}};
+    if (file.empty()) {
+      p.swap.applicable = false;
+      p.swap.not_applicable = "the condition's Interaction (" + c.interaction.plugin + ") reads no model file";
+    } else if (c.interaction.plugin == "history" && c.interaction.params == reference["params"]) {
+      p.swap.applicable = false;
+      p.swap.not_applicable = "the condition runs the reference Interaction already";
+    } else {
+      p.swap.reference = "history over " + file;
+      p.planned.push_back({base + "interaction.0", "history over " + file, reference});
+    }
+    out.push_back(std::move(p));
+  }
+  {  // Strategy: the best steered constant command of the grid.
+    PlannedSwap p;
+    p.swap.layer = "strategy";
+    p.swap.reference = "the best steered constant command of v_x × swing apex, h_body 0.28 m";
+    int k = 0;
+    for (double v : o.grid_v_x_mps)
+      for (double s : o.grid_swing_height_m)
+        p.planned.push_back(
+            {base + "strategy." + std::to_string(k++), fmt::format("steered v_x {:.2f} m/s, swing apex {:.2f} m", v, s),
+             {{"plugin", "steered"},
+              {"params", {{"v_x_mps", v}, {"swing_height_m", s}, {"body_height_m", 0.28}}}}});
+    out.push_back(std::move(p));
+  }
+  {  // Execution: the nmpc with a longer horizon and a higher re-solve rate.
+    PlannedSwap p;
+    p.swap.layer = "execution";
+    json params = spec.execution.plugin == "nmpc" ? spec.execution.params : json::object();
+    if (!params.is_object()) params = json::object();
+    params["horizon_stages"] = o.reference_horizon_stages;
+    params["mpc_rate_hz"] = o.reference_mpc_rate_hz;
+    p.swap.reference = fmt::format("nmpc, {} stages at {:g} Hz", o.reference_horizon_stages, o.reference_mpc_rate_hz);
+    if (c.execution.plugin == "nmpc" && c.execution.params == params) {
+      p.swap.applicable = false;
+      p.swap.not_applicable = "the condition runs the reference Execution already";
+    } else {
+      p.planned.push_back({base + "execution.0", p.swap.reference, {{"plugin", "nmpc"}, {"params", params}}});
+    }
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
+struct PlannedCase {
+  InterventionCase result;
+  std::vector<PlannedSwap> swaps;
+};
+
+// The counterfactual experiment of one context: the run's spec with that
+// context alone and, for each case there, one condition per candidate —
+// the case's condition with one layer replaced, no role, drawing its
+// episode seeds as the case's condition does.
+json CounterfactualSpec(const ExperimentSpec& spec, const std::string& context,
+                        const std::vector<const PlannedCase*>& cases) {
+  json doc = spec.effective;
+  doc["name"] = spec.name + ".diagnose." + context;
+  doc["description"] = "Counterfactual episodes of tracer diagnose: the lost cases of experiment '" + spec.name +
+                       "' on context '" + context + "', one layer swapped per condition.";
+  json contexts = json::array();
+  for (const json& c : spec.effective.at("contexts"))
+    if (c.value("name", "") == context) contexts.push_back(c);
+  doc["contexts"] = contexts;
+  doc.erase("condition_defaults");
+  json conditions = json::array();
+  for (const PlannedCase* pc : cases) {
+    const ConditionSpec& c =
+        *std::find_if(spec.conditions.begin(), spec.conditions.end(),
+                      [&](const ConditionSpec& k) { return k.name == pc->result.condition; });
+    for (const PlannedSwap& s : pc->swaps)
+      for (const Planned& p : s.planned) {
+        json k = c.json;
+        k["name"] = p.name;
+        k.erase("role");
+        k["seed_as"] = c.seed_name;
+        k[s.swap.layer] = p.choice;
+        conditions.push_back(k);
+      }
+  }
+  doc["conditions"] = conditions;
+  return doc;
+}
+
+// Attribution: the highest layer whose swap alone recovered the preference;
+// a failed counterfactual episode anywhere leaves the case undecided.
+std::string Attribute(const std::vector<Swap>& swaps) {
+  for (const Swap& s : swaps)
+    if (s.undecided) return "undecided";
+  for (const Swap& s : swaps)
+    if (s.recovered) return s.layer;
+  return "none";
+}
+
+}  // namespace
+
+const std::vector<std::string>& DiagnosedLayers() {
+  static const std::vector<std::string> kLayers = {"objective", "interaction", "strategy", "execution"};
+  return kLayers;
+}
+
+InterventionalDiagnosis RunInterventionalDiagnosis(const InterventionOptions& options, PluginRegistry& registry) {
+  InterventionalDiagnosis out;
+  out.db = options.db.string();
+  out.out_db = options.out_db.string();
+  out.dry_run = options.dry_run;
+  auto store = ResultStore::Open(options.db, ResultStore::Access::kReadOnly);
+  out.experiment = SelectExperiment(*store, options.selector);
+  const Study study = LoadStudy(*store, out.experiment);
+  const std::string& balanced =
+      study.RequireRole(Role::kBalanced, "the diagnosis measures every preference against it");
+  for (const std::string& c : options.conditions)
+    if (std::find(study.conditions.begin(), study.conditions.end(), c) == study.conditions.end())
+      throw InputError(fmt::format("{}: experiment '{}' has no condition '{}'", out.db, out.experiment.name, c));
+  for (const std::string& c : options.contexts)
+    if (std::find(study.contexts.begin(), study.contexts.end(), c) == study.contexts.end())
+      throw InputError(fmt::format("{}: experiment '{}' has no context '{}'", out.db, out.experiment.name, c));
+  const StoredRun run = LoadStoredRun(*store, out.db, out.experiment.id);
+  const ExperimentSpec spec = LoadRunSpec(*store, out.db, run, options.spec, registry);
+  const std::map<Key, CellEpisodes> episodes = EpisodesOf(*store, out.experiment.id);
+  const auto wanted = [](const std::vector<std::string>& subset, const std::string& name) {
+    return subset.empty() || std::find(subset.begin(), subset.end(), name) != subset.end();
+  };
+
+  // The lost cases.
+  std::vector<PlannedCase> planned;
+  bool any_preference = false;
+  for (const std::string& condition : study.conditions) {
+    if (condition == balanced || !wanted(options.conditions, condition)) continue;
+    const std::optional<std::array<double, 3>> eta = PreferenceOf(study, condition);
+    if (!eta) continue;
+    any_preference = true;
+    const ConditionSpec& cspec = *std::find_if(spec.conditions.begin(), spec.conditions.end(),
+                                               [&](const ConditionSpec& k) { return k.name == condition; });
+    for (const std::string& context : study.contexts) {
+      if (!wanted(options.contexts, context)) continue;
+      const auto& row = study.cells.at(context);
+      const auto cell = row.find(condition), bal = row.find(balanced);
+      if (cell == row.end()) continue;
+      if (bal == row.end() || !bal->second.AllReachedGoal()) {
+        out.skipped.push_back(condition + " on " + context + ": Balanced did not reach the goal in every episode");
+        continue;
+      }
+      ++out.examined;
+      const calibration::PhysicalOutcome ref = PhysicalOutcomeOf(bal->second);
+      InterventionCase c;
+      c.context = context;
+      c.condition = condition;
+      c.eta = *eta;
+      c.reached_goal = cell->second.AllReachedGoal();
+      c.omega = calibration::Omega(*eta, calibration::Normalise(PhysicalOutcomeOf(cell->second), ref));
+      if (c.reached_goal && c.omega < 1.0) {
+        ++out.preserved;
+        continue;
+      }
+      if (const auto e = episodes.find({condition, context}); e != episodes.end()) c.episode_ids = e->second.ids;
+      if (const auto e = episodes.find({balanced, context}); e != episodes.end()) c.balanced_episode_ids = e->second.ids;
+      PlannedCase pc{c, PlanSwaps(spec, cspec, *eta, options)};
+      for (const PlannedSwap& s : pc.swaps) out.episodes_planned += static_cast<int>(s.planned.size() * spec.repeats);
+      planned.push_back(std::move(pc));
+    }
+  }
+  if (!any_preference)
+    throw InputError(fmt::format("{}: experiment '{}' has no condition with a preference to diagnose (a `preference` "
+                                 "other than Balanced, or an anchor role)",
+                                 out.db, out.experiment.name));
+
+  // One counterfactual experiment per context.
+  std::map<std::string, std::vector<PlannedCase*>> by_context;
+  for (PlannedCase& pc : planned) by_context[pc.result.context].push_back(&pc);
+  if (!options.dry_run) {
+    for (auto& [context, cases] : by_context) {
+      std::vector<const PlannedCase*> view(cases.begin(), cases.end());
+      const json doc = CounterfactualSpec(spec, context, view);
+      const ExperimentSpec cf =
+          LoadSpecText(doc.dump(2), SpecFileOf(run, options.spec), {}, registry, SpecKind::kExperiment);
+      RunOptions ro;
+      ro.db = options.out_db;
+      ro.jobs = options.jobs;
+      ro.resume = true;
+      const RunSummary summary = RunSweep(cf, registry, ro);
+      out.episodes_run += summary.ran + summary.rerun;
+      auto cf_store = ResultStore::Open(options.out_db, ResultStore::Access::kReadOnly);
+      const ExperimentSummary cf_summary = SelectExperiment(*cf_store, ExperimentSelector::Id(summary.experiment_id));
+      std::optional<Study> cf_study;
+      try {
+        cf_study = LoadStudy(*cf_store, cf_summary);
+      } catch (const InputError&) {
+        // no episode finished: every candidate is undecided below
+      }
+      const std::map<Key, CellEpisodes> cf_episodes = EpisodesOf(*cf_store, summary.experiment_id);
+      for (PlannedCase* pc : cases) {
+        InterventionCase& c = pc->result;
+        c.counterfactual_experiment = cf.name;
+        c.counterfactual_experiment_id = summary.experiment_id;
+        const calibration::PhysicalOutcome ref = PhysicalOutcomeOf(study.cells.at(context).at(balanced));
+        for (PlannedSwap& s : pc->swaps) {
+          for (const Planned& p : s.planned) {
+            SwapCandidate k;
+            k.condition = p.name;
+            k.description = p.description;
+            if (const auto e = cf_episodes.find({p.name, context}); e != cf_episodes.end()) {
+              k.episode_ids = e->second.ids;
+              k.n_episodes = static_cast<int>(e->second.ids.size());
+              k.n_failed = e->second.failed;
+              k.failure = e->second.failure;
+            }
+            k.omega = calibration::kFailedComponent;
+            if (cf_study) {
+              const auto& cells = cf_study->cells.at(context);
+              if (const auto cell = cells.find(p.name); cell != cells.end()) {
+                k.n_goal = cell->second.n_goal;
+                if (cell->second.AllReachedGoal())
+                  k.omega = calibration::Omega(c.eta, calibration::Normalise(PhysicalOutcomeOf(cell->second), ref));
+                k.recovered = cell->second.AllReachedGoal() && k.omega < 1.0;
+              }
+            }
+            s.swap.recovered = s.swap.recovered || k.recovered;
+            s.swap.undecided = s.swap.undecided || k.n_failed > 0 || k.n_episodes == 0;
+            s.swap.candidates.push_back(std::move(k));
+          }
+        }
+      }
+    }
+  }
+  for (PlannedCase& pc : planned) {
+    for (PlannedSwap& s : pc.swaps) pc.result.swaps.push_back(s.swap);
+    pc.result.interface = options.dry_run ? "" : Attribute(pc.result.swaps);
+    out.cases.push_back(std::move(pc.result));
+  }
+  return out;
+}
+
+namespace {
+
+std::string SwapCell(const Swap& s) {
+  if (!s.applicable) return "n/a";
+  if (s.candidates.empty()) return "—";
+  const auto best = std::min_element(s.candidates.begin(), s.candidates.end(),
+                                     [](const SwapCandidate& a, const SwapCandidate& b) { return a.omega < b.omega; });
+  std::string o = s.undecided ? "undecided" : s.recovered ? "**recovers**" : "no";
+  o += fmt::format(" (best Ω {:.3f}: {})", best->omega, best->description);
+  return o;
+}
+
+}  // namespace
+
+std::string RenderInterventionMarkdown(const InterventionalDiagnosis& d) {
+  std::string o = "# Interventional diagnosis: " + d.experiment.name + "\n\n";
+  o += fmt::format(
+      "{} (context, condition) pairs examined against Balanced; the preference was preserved in {}, lost in {}.\n\n",
+      d.examined, d.preserved, d.cases.size());
+  if (d.dry_run) {
+    o += fmt::format("Dry run: {} counterfactual episodes would run into {}.\n", d.episodes_planned, d.out_db);
+    return o;
+  }
+  o += fmt::format("{} counterfactual episodes planned, {} run now (the rest were stored), in {}.\n\n",
+                   d.episodes_planned, d.episodes_run, d.out_db);
+  if (!d.cases.empty()) {
+    std::map<std::string, int> by;
+    for (const InterventionCase& c : d.cases) ++by[c.interface];
+    o += "| attributed to | cases |\n|---|---|\n";
+    for (const std::string& i : DiagnosedLayers()) o += fmt::format("| {} | {} |\n", i, by[i]);
+    o += fmt::format("| none (no single swap recovers) | {} |\n| undecided (a counterfactual failed) | {} |\n\n",
+                     by["none"], by["undecided"]);
+    o += "| context | condition | η | Ω_η as run | interface | objective swap | interaction swap | strategy swap | "
+         "execution swap | episodes (case; counterfactuals) |\n|---|---|---|---|---|---|---|---|---|---|\n";
+    for (const InterventionCase& c : d.cases) {
+      o += fmt::format("| {} | {} | {} | {} | **{}** |", c.context, c.condition, Triple(c.eta),
+                       c.reached_goal ? fmt::format("{:.3f}", c.omega) : std::string("goal missed"), c.interface);
+      for (const Swap& s : c.swaps) o += " " + SwapCell(s) + " |";
+      o += fmt::format(" {}; experiment {} of the counterfactual database |\n", JoinIds(c.episode_ids),
+                       c.counterfactual_experiment_id);
+    }
+  }
+  if (!d.skipped.empty()) {
+    o += "\nNot examined:\n\n";
+    for (const std::string& s : d.skipped) o += "- " + s + "\n";
+  }
+  o += "\nRule: the highest layer whose swap alone recovers the preference (every episode reaches the goal and "
+       "Ω_η(J / J_Balanced) < 1); docs/analysis.md, \"Interventional diagnosis\".\n";
+  return o;
+}
+
+std::string RenderInterventionJson(const InterventionalDiagnosis& d) {
+  json entries = json::array();
+  for (const InterventionCase& c : d.cases) {
+    json swaps = json::array();
+    for (const Swap& s : c.swaps) {
+      json candidates = json::array();
+      for (const SwapCandidate& k : s.candidates)
+        candidates.push_back({{"condition", k.condition}, {"description", k.description}, {"episodes", k.n_episodes},
+                              {"goals", k.n_goal}, {"failed", k.n_failed}, {"omega", k.omega},
+                              {"recovered", k.recovered}, {"episode_ids", k.episode_ids}, {"failure", k.failure}});
+      swaps.push_back({{"layer", s.layer}, {"reference", s.reference}, {"applicable", s.applicable},
+                       {"not_applicable", s.not_applicable}, {"recovered", s.recovered}, {"undecided", s.undecided},
+                       {"candidates", candidates}});
+    }
+    entries.push_back({{"context", c.context},
+                       {"condition", c.condition},
+                       {"preference", c.eta},
+                       {"interface", c.interface},
+                       {"swaps", swaps},
+                       {"evidence",
+                        {{"episode_ids", c.episode_ids},
+                         {"balanced_episode_ids", c.balanced_episode_ids},
+                         {"omega", c.omega},
+                         {"reached_goal", c.reached_goal},
+                         {"counterfactual_experiment", c.counterfactual_experiment},
+                         {"counterfactual_experiment_id", c.counterfactual_experiment_id},
+                         {"counterfactual_db", d.out_db}}}});
+  }
+  return entries.dump(1);
+}
+
+}  // namespace tracer::analysis

@@ -1,0 +1,113 @@
+#pragma once
+// The interventional diagnosis (docs/analysis.md, "Interventional
+// diagnosis"): for every (context, condition) whose preference η is lost
+// against the Balanced-role condition, counterfactual episodes on the same
+// context, repeats and episode seeds, each replacing exactly one layer of
+// the condition by a reference and keeping the others:
+//   objective    the best β for η among {η, β_bal, β_M, β_S, β_E} (`anchor`)
+//   interaction  the `history` plugin over the condition's own model file
+//   strategy     the best steered constant command of a stated grid (`steered`)
+//   execution    the `nmpc` with a longer horizon and a higher re-solve rate
+// A swap recovers the preference when every episode reaches the goal and
+// Ω_η(J / J_Balanced) < 1 against the stored Balanced cell. The failing
+// layer is the highest one whose swap alone recovers it; no swap: "none";
+// a counterfactual episode that failed (a layer crashed, the wall-clock
+// budget): "undecided". Counterfactual episodes are stored as their own
+// experiment per context (named "<experiment>.diagnose.<context>") in a
+// database of their own, so every attribution links to its episodes.
+
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "analysis/common/experiment.h"
+
+namespace tracer {
+class PluginRegistry;
+}
+
+namespace tracer::analysis {
+
+struct InterventionOptions {
+  std::filesystem::path db;      ///< the study's database (read only)
+  std::filesystem::path out_db;  ///< where the counterfactual episodes go
+  ExperimentSelector selector;
+  std::vector<std::string> conditions, contexts;  ///< cases to examine (empty: all)
+  std::optional<std::filesystem::path> spec;      ///< the run's spec, when it moved
+  int jobs = 1;
+  bool dry_run = false;  ///< plan only: count the episodes, run nothing, write nothing
+  /// The Strategy reference's grid: steered constant commands at these
+  /// forward velocities × swing apexes (h_body 0.28 m, the Execution's
+  /// nominal period and duty).
+  std::vector<double> grid_v_x_mps = {0.2, 0.3, 0.4};
+  std::vector<double> grid_swing_height_m = {0.07, 0.10};
+  /// The Execution reference: the nmpc with these over the spec's nmpc parameters.
+  int reference_horizon_stages = 16;
+  double reference_mpc_rate_hz = 100.0;
+};
+
+/// One counterfactual condition of a swap: its episodes and outcome.
+struct SwapCandidate {
+  std::string condition;    ///< its name in the counterfactual experiment
+  std::string description;  ///< e.g. "β = (0.7, 0.15, 0.15)"
+  int n_episodes = 0, n_goal = 0, n_failed = 0;
+  double omega = 0.0;       ///< Ω_η(J / J_Balanced); kFailedComponent when not every episode reached the goal
+  bool recovered = false;
+  std::vector<std::int64_t> episode_ids;
+  std::string failure;      ///< the first failed episode's reason
+};
+
+struct Swap {
+  std::string layer;      ///< objective | interaction | strategy | execution
+  std::string reference;  ///< what replaced the layer, in words
+  bool applicable = true;
+  std::string not_applicable;  ///< why not (e.g. the condition runs the reference already)
+  std::vector<SwapCandidate> candidates;
+  bool recovered = false;  ///< some candidate recovered the preference
+  bool undecided = false;  ///< some candidate's episode failed
+};
+
+struct InterventionCase {
+  std::string context, condition;
+  std::array<double, 3> eta{};
+  bool reached_goal = false;
+  double omega = 0.0;  ///< of the condition as run
+  std::vector<std::int64_t> episode_ids, balanced_episode_ids;
+  std::vector<Swap> swaps;   ///< objective, interaction, strategy, execution
+  std::string interface;     ///< objective | interaction | strategy | execution | none | undecided
+  std::string counterfactual_experiment;
+  std::int64_t counterfactual_experiment_id = 0;
+};
+
+struct InterventionalDiagnosis {
+  ExperimentSummary experiment;
+  std::string db, out_db;
+  int examined = 0, preserved = 0;
+  std::vector<std::string> skipped;  ///< not examined, and why
+  std::vector<InterventionCase> cases;  ///< the lost ones, by condition then context
+  int episodes_planned = 0, episodes_run = 0;
+  bool dry_run = false;
+};
+
+/// The order swaps are tried in and attributed by (highest first).
+const std::vector<std::string>& DiagnosedLayers();
+
+/// Finds the lost cases, runs their counterfactual episodes (resuming what
+/// the out database holds) and attributes each. Throws InputError, writing
+/// nothing, when the experiment has no Balanced-role condition, no condition
+/// with a preference, or its spec or input files changed since the run.
+InterventionalDiagnosis RunInterventionalDiagnosis(const InterventionOptions& options, PluginRegistry& registry);
+
+std::string RenderInterventionMarkdown(const InterventionalDiagnosis& d);
+/// A list of entries {"context", "condition", "preference", "interface",
+/// "swaps": [{"layer", "reference", "applicable", "recovered", "undecided",
+/// "candidates": [{"condition", "description", "episodes", "goals", "failed",
+/// "omega", "recovered", "episode_ids", "failure"}]}], "evidence":
+/// {"episode_ids", "balanced_episode_ids", "omega", "reached_goal",
+/// "counterfactual_experiment", "counterfactual_experiment_id", "counterfactual_db"}}.
+std::string RenderInterventionJson(const InterventionalDiagnosis& d);
+
+}  // namespace tracer::analysis
