@@ -14,6 +14,7 @@
 #include "analysis/common/rows.h"
 #include "analysis/common/stored_run.h"
 #include "analysis/common/text.h"
+#include "analysis/diagnose/diagnose.h"
 #include "analysis/sql_sources.h"
 #include "core/calibration/outcome.h"
 #include "core/common/error.h"
@@ -190,6 +191,16 @@ json CounterfactualSpec(const ExperimentSpec& spec, const std::string& context,
   return doc;
 }
 
+// The layer whose plugin is an injected fault (plugins/*/fault_*), or "".
+std::string InjectedLayer(const ConditionSpec& c) {
+  const std::pair<const char*, const PluginChoice*> layers[] = {
+      {"objective", &c.objective}, {"interaction", &c.interaction}, {"strategy", &c.strategy},
+      {"execution", &c.execution}};
+  for (const auto& [layer, choice] : layers)
+    if (choice->plugin.rfind("fault_", 0) == 0) return layer;
+  return "";
+}
+
 // Attribution: the highest layer whose swap alone recovered the preference;
 // a failed counterfactual episode anywhere leaves the case undecided.
 std::string Attribute(const std::vector<Swap>& swaps) {
@@ -230,8 +241,10 @@ InterventionalDiagnosis RunInterventionalDiagnosis(const InterventionOptions& op
     return subset.empty() || std::find(subset.begin(), subset.end(), name) != subset.end();
   };
 
-  // The lost cases.
+  // The lost cases; and, by (condition, context), whether each examined
+  // cell kept its preference (the injected-fault validation reads it).
   std::vector<PlannedCase> planned;
+  std::map<Key, bool> kept;
   bool any_preference = false;
   for (const std::string& condition : study.conditions) {
     if (condition == balanced || !wanted(options.conditions, condition)) continue;
@@ -257,6 +270,7 @@ InterventionalDiagnosis RunInterventionalDiagnosis(const InterventionOptions& op
       c.eta = *eta;
       c.reached_goal = cell->second.AllReachedGoal();
       c.omega = calibration::Omega(*eta, calibration::Normalise(PhysicalOutcomeOf(cell->second), ref));
+      kept[{condition, context}] = c.reached_goal && c.omega < 1.0;
       if (c.reached_goal && c.omega < 1.0) {
         ++out.preserved;
         continue;
@@ -331,10 +345,44 @@ InterventionalDiagnosis RunInterventionalDiagnosis(const InterventionOptions& op
       }
     }
   }
+  std::map<Key, std::string> attributed;
   for (PlannedCase& pc : planned) {
     for (PlannedSwap& s : pc.swaps) pc.result.swaps.push_back(s.swap);
     pc.result.interface = options.dry_run ? "" : Attribute(pc.result.swaps);
+    attributed[{pc.result.condition, pc.result.context}] = pc.result.interface;
     out.cases.push_back(std::move(pc.result));
+  }
+
+  // Injected faults: each against its healthy counterpart, with both diagnoses.
+  std::map<Key, std::string> rule_list;
+  bool any_fault = false;
+  for (const ConditionSpec& c : spec.conditions) any_fault = any_fault || !InjectedLayer(c).empty();
+  if (any_fault) {
+    try {
+      for (const DiagnosisEntry& e : ComputeDiagnosis(*store, study).entries) rule_list[{e.objective, e.context}] = e.interface;
+    } catch (const InputError&) {
+      // the rule list examines nothing here: its column stays empty
+    }
+  }
+  for (const ConditionSpec& c : spec.conditions) {
+    const std::string injected = InjectedLayer(c);
+    if (injected.empty() || !wanted(options.conditions, c.name)) continue;
+    const std::optional<std::array<double, 3>> eta = PreferenceOf(study, c.name);
+    const ConditionSpec* healthy = nullptr;
+    for (const ConditionSpec& h : spec.conditions)
+      if (h.name != balanced && InjectedLayer(h).empty() && eta && PreferenceOf(study, h.name) == eta) healthy = &h;
+    for (const std::string& context : study.contexts) {
+      if (!wanted(options.contexts, context)) continue;
+      FaultCase f{context, c.name, injected, "no reference", "", ""};
+      const auto mine = kept.find({c.name, context});
+      const auto theirs = healthy ? kept.find({healthy->name, context}) : kept.end();
+      if (mine != kept.end() && theirs != kept.end()) {
+        f.status = mine->second ? "not lost" : !theirs->second ? "healthy lost" : "lost";
+        if (const auto a = attributed.find({c.name, context}); a != attributed.end()) f.attributed = a->second;
+        if (const auto r = rule_list.find({c.name, context}); r != rule_list.end()) f.rule_list = r->second;
+      }
+      out.faults.push_back(f);
+    }
   }
   return out;
 }
@@ -348,6 +396,45 @@ std::string SwapCell(const Swap& s) {
                                      [](const SwapCandidate& a, const SwapCandidate& b) { return a.omega < b.omega; });
   std::string o = s.undecided ? "undecided" : s.recovered ? "**recovers**" : "no";
   o += fmt::format(" (best Ω {:.3f}: {})", best->omega, best->description);
+  return o;
+}
+
+// The confusion matrix of injected layer × attributed layer over the lost
+// cases, the share correct per layer, for `attributed_of` (the
+// interventional diagnosis, or the rule list).
+std::string ConfusionMatrix(const std::vector<FaultCase>& faults, std::string FaultCase::*attributed_of,
+                            const std::vector<std::string>& columns) {
+  std::string o = "| injected \\ attributed |";
+  for (const std::string& c : columns) o += " " + c + " |";
+  o += " correct |\n|---|";
+  for (std::size_t i = 0; i <= columns.size(); ++i) o += "---|";
+  o += "\n";
+  for (const std::string& layer : DiagnosedLayers()) {
+    std::map<std::string, int> n;
+    int total = 0;
+    for (const FaultCase& f : faults)
+      if (f.status == "lost" && f.injected == layer) ++n[(f.*attributed_of).empty() ? "not listed" : f.*attributed_of], ++total;
+    o += "| " + layer + " |";
+    for (const std::string& c : columns) o += fmt::format(" {} |", n[c]);
+    o += total > 0 ? fmt::format(" {}/{} ({:.0f} %) |\n", n[layer], total, 100.0 * n[layer] / total) : " — |\n";
+  }
+  return o;
+}
+
+std::string RenderFaultValidation(const std::vector<FaultCase>& faults) {
+  std::map<std::string, int> by_status;
+  for (const FaultCase& f : faults) ++by_status[f.status];
+  std::string o = fmt::format(
+      "\n## Injected faults\n\n{} (context, fault condition) pairs: {} lost where the healthy counterpart kept the "
+      "preference (counted below), {} not lost (the fault did not cost the preference), {} where the healthy "
+      "counterpart lost it too (no known cause), {} without a reference.\n\n",
+      faults.size(), by_status["lost"], by_status["not lost"], by_status["healthy lost"], by_status["no reference"]);
+  o += "Interventional diagnosis:\n\n";
+  o += ConfusionMatrix(faults, &FaultCase::attributed,
+                       {"objective", "interaction", "strategy", "execution", "none", "undecided"});
+  o += "\nThe rule list (`tracer report diagnose`) on the same cases:\n\n";
+  o += ConfusionMatrix(faults, &FaultCase::rule_list,
+                       {"objective", "interaction", "strategy", "execution", "not listed"});
   return o;
 }
 
@@ -381,6 +468,7 @@ std::string RenderInterventionMarkdown(const InterventionalDiagnosis& d) {
                        c.counterfactual_experiment_id);
     }
   }
+  if (!d.faults.empty()) o += RenderFaultValidation(d.faults);
   if (!d.skipped.empty()) {
     o += "\nNot examined:\n\n";
     for (const std::string& s : d.skipped) o += "- " + s + "\n";
@@ -391,6 +479,8 @@ std::string RenderInterventionMarkdown(const InterventionalDiagnosis& d) {
 }
 
 std::string RenderInterventionJson(const InterventionalDiagnosis& d) {
+  std::map<Key, const FaultCase*> injected;
+  for (const FaultCase& f : d.faults) injected[{f.condition, f.context}] = &f;
   json entries = json::array();
   for (const InterventionCase& c : d.cases) {
     json swaps = json::array();
@@ -417,6 +507,11 @@ std::string RenderInterventionJson(const InterventionalDiagnosis& d) {
                          {"counterfactual_experiment", c.counterfactual_experiment},
                          {"counterfactual_experiment_id", c.counterfactual_experiment_id},
                          {"counterfactual_db", d.out_db}}}});
+    if (const auto f = injected.find({c.condition, c.context}); f != injected.end()) {
+      entries.back()["injected"] = f->second->injected;
+      entries.back()["injected_status"] = f->second->status;
+      entries.back()["rule_list"] = f->second->rule_list;
+    }
   }
   return entries.dump(1);
 }

@@ -82,6 +82,22 @@ struct InterventionCase {
   std::int64_t counterfactual_experiment_id = 0;
 };
 
+/// A condition running one of the injected-fault plugins (plugins/*/fault_*)
+/// in one context: whether its preference was lost where its healthy
+/// counterpart (same preference, no fault) kept it, and which layer each
+/// diagnosis names.
+struct FaultCase {
+  std::string context, condition;
+  std::string injected;  ///< the layer whose plugin is a fault_ one
+  /// "lost" (the case the confusion matrix counts), "not lost" (the fault
+  /// did not lose the preference), "healthy lost" (the healthy counterpart
+  /// lost it too: no known cause), "no reference" (Balanced or the healthy
+  /// counterpart is missing or did not reach the goal).
+  std::string status;
+  std::string attributed;  ///< the interventional diagnosis (lost cases)
+  std::string rule_list;   ///< `tracer report diagnose`'s rule list on the same case ("" when it did not list it)
+};
+
 struct InterventionalDiagnosis {
   ExperimentSummary experiment;
   std::string db, out_db;
@@ -90,6 +106,10 @@ struct InterventionalDiagnosis {
   std::vector<InterventionCase> cases;  ///< the lost ones, by condition then context
   int episodes_planned = 0, episodes_run = 0;
   bool dry_run = false;
+  /// Every (context, condition) with an injected fault; empty when the
+  /// experiment has none. RenderInterventionMarkdown turns it into the
+  /// confusion matrix of injected × attributed layer, beside the rule list's.
+  std::vector<FaultCase> faults;
 };
 
 /// The order swaps are tried in and attributed by (highest first).

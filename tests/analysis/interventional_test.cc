@@ -76,6 +76,15 @@ TEST_F(InterventionalDiagnosisTest, EachInjectedFaultIsAttributedToItsLayer) {
   }
   EXPECT_EQ(d.episodes_planned, 45);
   EXPECT_EQ(d.episodes_run, 45);
+  // The injected-fault validation: each fault lost the preference the
+  // healthy Motion condition kept, and is attributed to its own layer.
+  ASSERT_EQ(d.faults.size(), 4u);
+  for (const FaultCase& f : d.faults) {
+    EXPECT_EQ(f.status, "lost") << f.condition;
+    EXPECT_EQ(f.attributed, f.injected) << f.condition;
+  }
+  EXPECT_NE(RenderInterventionMarkdown(d).find("| strategy | 0 | 0 | 1 | 0 | 0 | 0 | 1/1 (100 %) |"), std::string::npos)
+      << RenderInterventionMarkdown(d);
 
   // The objective swap's β = η candidate of the objective fault runs what
   // the healthy Motion condition runs (anchor β_M there, identity with η_M
