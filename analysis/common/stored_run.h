@@ -37,8 +37,9 @@ std::filesystem::path SpecFileOf(const StoredRun& run, const std::optional<std::
 
 /// The plugin files the run loaded, where they still are with the same
 /// contents, loaded into `registry`: the run's builds rather than whatever
-/// the search path finds today. Missing or changed ones are left to the
-/// search path.
+/// the search path finds today. Missing or changed ones, and ones whose
+/// name this tracer's search path offers in another file (another build or
+/// install), are left to the search path.
 void LoadRunPlugins(ResultStore& store, std::int64_t experiment_id, PluginRegistry& registry);
 
 /// InputError unless `spec` is the run's: the same spec hash, and every
