@@ -147,12 +147,10 @@ ReplayTerrain TerrainOf(const TerrainContext& ctx, const Eigen::Vector2d& goal) 
 }
 
 struct StoredEpisode {
-  std::int64_t experiment_id = 0;
-  std::string experiment, condition, context, outcome, spec_file, spec_hash, identity_hash;
-  std::vector<std::string> overrides;
+  std::string experiment, condition, context, outcome;
+  StoredRun run;  ///< the experiment's spec, as the run read it
   int repeat = 0;
   std::int64_t seed = 0;
-  std::string spec_path;              ///< absolute, when the run recorded it (schema 8)
   std::string status, failure_reason; ///< as stored
 };
 
@@ -162,20 +160,15 @@ StoredEpisode LoadStored(ResultStore& store, const std::string& db, std::int64_t
     throw InputError(fmt::format("{}: no episode {} (tracer db info lists the experiments)", db, episode_id));
   const QueryRows::Row r = q[0];
   StoredEpisode s;
-  s.experiment_id = r.Int("experiment_id");
   s.experiment = r.Text("experiment");
   s.condition = r.Text("condition");
   s.context = r.Text("context");
   s.outcome = r.Text("outcome");
-  s.spec_file = r.Text("spec_file");
-  s.spec_hash = r.Text("spec_hash");
-  s.identity_hash = r.Text("identity_hash");
   s.repeat = static_cast<int>(r.Int("repeat_index"));
   s.seed = r.Int("seed");
-  s.spec_path = r.Text("spec_path");
   s.status = r.Text("status");
   s.failure_reason = r.Text("failure_reason");
-  for (const auto& o : nlohmann::json::parse(r.Text("overrides_json"))) s.overrides.push_back(o.get<std::string>());
+  s.run = LoadStoredRun(store, db, r.Int("experiment_id"));
   return s;
 }
 
@@ -190,14 +183,7 @@ struct ReplaySource {
 
 ReplaySource LoadSource(ResultStore& store, const std::string& db_label, const StoredEpisode& e,
                         const ReplayOptions& options, PluginRegistry& registry) {
-  StoredRun run;
-  run.experiment_id = e.experiment_id;
-  run.name = e.experiment;
-  run.spec_file = e.spec_file;
-  run.spec_path = e.spec_path;
-  run.spec_hash = e.spec_hash;
-  run.overrides = e.overrides;
-  ExperimentSpec spec = LoadRunSpec(store, db_label, run, options.spec, registry);
+  ExperimentSpec spec = LoadRunSpec(store, db_label, e.run, options.spec, registry);
   RobotModel robot = RobotModel::FromUrdfFile(spec.robot);
   std::string urdf = json_io::ReadText(spec.robot, "the robot file");
   // The meshes are the experiment's input files (core/model/robot_meshes.h):

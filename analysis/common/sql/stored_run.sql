@@ -4,7 +4,7 @@
 SELECT experiment_id,
        name,
        spec_file,
-       spec_path,
+       coalesce(spec_path, '') AS spec_path,
        spec_hash,
        overrides_json
 FROM v_experiment
