@@ -15,6 +15,11 @@
 #                         command, the residual Strategy's seeds and stages on
 #                         validation (≈ 1 h on two cores)
 #   ./run.sh wide-test    the chosen residual policy on the widened test split
+#   ./run.sh table1-choice  the Table I baselines' steered grid and the policy's
+#                         candidates (training objective × iterations) trained
+#                         and run on the Perlin validation split (≈ 1 h on two cores)
+#   ./run.sh table1-retrain the shipped Table I policy and its Fixed command
+#                         retrained from experiments/train_hl.json as committed
 set -euo pipefail
 cd "$(dirname "$0")"
 
@@ -299,6 +304,51 @@ case "${1:-main}" in
     "$TRACER" run experiments/hetero/wide/test.json --db "$DB" -q -j "$JOBS" || rc=$?
     [ "$rc" -le 1 ] || exit "$rc"
     "$TRACER" report table1 --db "$DB" ;;
+  table1-choice)
+    # The Table I policy's two training choices made on validation
+    # (docs/study_protocol.md): each objective of TRACER_T1_OBJECTIVES
+    # (default mean_cost sum) trained from experiments/train_hl.json in
+    # stages of TRACER_T1_STAGES iterations (default 30 60 90); after each
+    # stage the policy and its Fixed command are copied to
+    # results/table1_choice/candidates/ and the five Table I conditions run
+    # on experiments/table1_validation.json with them.
+    TRACER=${TRACER_STUDY_BIN:-$BUILD_DIR/bin/tracer}
+    OUT=results/table1_choice
+    mkdir -p "$OUT/candidates"
+    # The best steered constant command of a stated grid on the same
+    # validation contexts: Table I's steered_best baseline.
+    rm -f "$OUT/steered_grid.sqlite"*
+    "$TRACER" run experiments/table1_steered_grid.json --db "$OUT/steered_grid.sqlite" -q -j "$JOBS"
+    "$TRACER" baseline steered --db "$OUT/steered_grid.sqlite" --out experiments/policies/table1_steered.json
+    for OBJ in ${TRACER_T1_OBJECTIVES:-mean_cost sum}; do
+      RUN=train_$OBJ
+      for N in ${TRACER_T1_STAGES:-30 60 90}; do
+        "$TRACER" train experiments/train_hl.json --set training.objective="$OBJ" \
+          --set training.iterations="$N" --set training.output="../$OUT/$RUN.json" --db "$OUT/$RUN.sqlite" \
+          --checkpoints "$OUT/$RUN" --resume -j "$JOBS" -q
+        CAND=$OUT/candidates/${OBJ}_it$N
+        cp "$OUT/$RUN.json" "$CAND.json"
+        "$TRACER" baseline fixed --spec experiments/train_hl.json --policy "$CAND.json" \
+          --out "${CAND}_fixed.json" --db "$OUT/fixed_${OBJ}_it$N.sqlite" -j "$JOBS"
+        DB=$OUT/validation_${OBJ}_it$N.sqlite
+        rm -f "$DB" "$DB-wal" "$DB-shm"
+        policy_overrides "$(pwd)/$CAND.json" "$(pwd)/${CAND}_fixed.json"
+        SET_FILES+=(--set "conditions.5.strategy.params.file=$(pwd)/${CAND}_fixed.json")
+        rc=0
+        "$TRACER" run experiments/table1_validation.json "${SET_FILES[@]}" --db "$DB" -q -j "$JOBS" || rc=$?
+        [ "$rc" -le 1 ] || exit "$rc"
+        echo "== validation: objective $OBJ after $N iterations"
+        "$TRACER" report table1 --db "$DB"
+      done
+    done ;;
+  table1-retrain)
+    # The shipped Table I policy and Fixed command, from the committed
+    # training spec (whose objective and iterations are the validation
+    # choice): what ShippedArtifactsTest checks the files against.
+    TRACER=${TRACER_STUDY_BIN:-$BUILD_DIR/bin/tracer}
+    "$TRACER" train experiments/train_hl.json -j "$JOBS" -q
+    "$TRACER" baseline fixed --spec experiments/train_hl.json --policy experiments/policies/go2_hl.json \
+      --out experiments/policies/fixed_command.json -j "$JOBS" ;;
   *)
-    echo "usage: ./run.sh [main|test|build|hetero|interaction|calibration|strategy|seeds|wide|wide-test]" >&2; exit 2 ;;
+    echo "usage: ./run.sh [main|test|build|hetero|interaction|calibration|strategy|seeds|wide|wide-test|table1-choice|table1-retrain]" >&2; exit 2 ;;
 esac

@@ -13,15 +13,18 @@
 
 namespace tracer {
 
+/// The `file` parameter of every plugin over a ResponseModel file.
+inline void VisitResponseModelFile(ParamVisitor& v, std::string& file) {
+  v.Visit({.name = "file", .unit = "",
+           .description = "interaction model file (tracer fit interaction), relative to the spec",
+           .required = true, .file = true},
+          file, {});
+}
+
 template <bool kWithHistory>
 class ResponseModelLayer : public InteractionLayer {
  private:
-  void DoVisitParams(ParamVisitor& v) override {
-    v.Visit({.name = "file", .unit = "",
-             .description = "interaction model file (tracer fit interaction), relative to the spec",
-             .required = true, .file = true},
-            file_, {});
-  }
+  void DoVisitParams(ParamVisitor& v) override { VisitResponseModelFile(v, file_); }
 
   void DoConfigure(const LayerConfig& config) override {
     model_ = LoadResponseModel(config.ResolveFile(file_));

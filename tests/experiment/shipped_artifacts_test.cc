@@ -7,6 +7,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <string>
 #include <vector>
@@ -33,45 +34,47 @@ class ShippedArtifactsTest : public ::testing::Test {
   PluginRegistry registry_{{fs::path(TRACER_PLUGIN_DIR)}};
 };
 
-TEST_F(ShippedArtifactsTest, TrainingContextsAreDisjointFromTheHeldOutOnes) {
+// The Table I policy's three Perlin splits: training (train_hl.json),
+// validation, where its objective and iteration count were chosen
+// (table1_validation.json), and the held-out contexts of Table I
+// (table1.json) share no terrain; validation runs Table I's conditions.
+TEST_F(ShippedArtifactsTest, TableOneSplitsAreDisjointAndValidationRunsItsConditions) {
   const ExperimentSpec train = LoadSpec(kExperiments / "train_hl.json", {}, registry_, SpecKind::kTraining);
+  const ExperimentSpec validation = LoadSpec(kExperiments / "table1_validation.json", {}, registry_);
   const ExperimentSpec table1 = LoadSpec(kExperiments / "table1.json", {}, registry_);
   ASSERT_EQ(table1.contexts.size(), 9u);
+  ASSERT_EQ(validation.contexts.size(), 9u);
   ASSERT_GE(train.contexts.size(), 1u);
-  std::set<std::string> training_terrains;
-  std::set<std::uint64_t> training_seeds;
-  for (const ContextSpec& c : train.contexts) {
-    training_terrains.insert(c.json.dump());
-    training_seeds.insert(static_cast<std::uint64_t>(c.terrain.terrain.seed));
+  std::map<std::uint64_t, std::string> seen;  // terrain seed → split
+  for (const auto& [split, spec] : {std::pair<std::string, const ExperimentSpec*>{"train_hl", &train},
+                                    {"table1_validation", &validation},
+                                    {"table1", &table1}}) {
+    for (const ContextSpec& c : spec->contexts) {
+      EXPECT_EQ(c.terrain.terrain.type, "perlin") << split << " " << c.name;
+      const auto seed = static_cast<std::uint64_t>(c.terrain.terrain.seed);
+      const auto [it, fresh] = seen.emplace(seed, split);
+      EXPECT_TRUE(fresh) << split << " " << c.name << " shares terrain seed " << seed << " with " << it->second;
+    }
   }
-  for (const ContextSpec& c : table1.contexts) {
-    EXPECT_EQ(training_terrains.count(c.json.dump()), 0u) << c.name << " is also a training context";
-    EXPECT_EQ(training_seeds.count(static_cast<std::uint64_t>(c.terrain.terrain.seed)), 0u)
-        << c.name << " shares its terrain seed with a training context";
+  ASSERT_EQ(validation.conditions.size(), table1.conditions.size());
+  for (std::size_t i = 0; i < table1.conditions.size(); ++i) {
+    EXPECT_EQ(validation.conditions[i].json, table1.conditions[i].json) << "condition " << i;
   }
+  EXPECT_EQ(validation.effective.at("repeats"), table1.effective.at("repeats"));
+  EXPECT_EQ(validation.effective.at("task"), table1.effective.at("task"));
+  EXPECT_NE(validation.effective.at("seed"), table1.effective.at("seed"));
 }
 
-// The shipped policy was trained before training specs named their layers:
-// the trainer then ran `none` as Interaction, its own β as Objective and the
-// policy network as Strategy — what train_hl.json's `interaction`,
-// `objective` and `strategy` now say (docs/training.md, "Shipped policy").
-// Its recorded hash is that of train_hl.json without those three keys.
-std::string HashWithoutLayerChoices(const ExperimentSpec& spec) {
-  nlohmann::json doc = spec.effective;
-  for (const char* k : {"objective", "interaction", "strategy"}) doc.erase(k);
-  return Sha256Hex(doc.dump());
-}
-
+// `./run.sh table1-retrain` (tracer train experiments/train_hl.json) wrote the
+// shipped policy from the committed spec, whose objective and iterations are
+// the validation choice (docs/study_protocol.md).
 TEST_F(ShippedArtifactsTest, ShippedPolicyWasTrainedFromTheShippedSpec) {
   const ExperimentSpec train = LoadSpec(kExperiments / "train_hl.json", {}, registry_, SpecKind::kTraining);
   const nlohmann::json policy = ReadJson(kExperiments / "policies/go2_hl.json");
   const nlohmann::json& meta = policy.at("metadata");
-  EXPECT_EQ(train.training_layers.interaction.plugin, "none");
-  EXPECT_EQ(train.training_layers.objective.plugin, "identity");
-  EXPECT_EQ(train.training_layers.strategy.plugin, "policy");
-  EXPECT_EQ(meta.at("training_spec_hash"), HashWithoutLayerChoices(train))
+  EXPECT_EQ(meta.at("training_spec_hash"), train.hash)
       << "experiments/policies/go2_hl.json was trained from another version of experiments/train_hl.json: "
-         "retrain (tracer train experiments/train_hl.json) or restore the spec";
+         "retrain (./run.sh table1-retrain) or restore the spec";
   EXPECT_EQ(meta.at("iterations_done"), train.effective.at("training").at("iterations"));
   EXPECT_EQ(meta.at("training_contexts"), train.contexts.size());
 }

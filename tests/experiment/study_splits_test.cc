@@ -160,12 +160,19 @@ TEST_F(StudySplitsTest, TestSplitIsTheHeterogeneousStudyUnderTheConditionsOfTabl
   const ExperimentSpec validation = Load("hetero/validation.json");
   const ExperimentSpec table1 = Load("table1.json");
   EXPECT_GE(test.contexts.size(), 9u);
-  ASSERT_EQ(test.conditions.size(), table1.conditions.size());
-  for (std::size_t i = 0; i < test.conditions.size(); ++i) {
-    EXPECT_EQ(test.conditions[i].name, table1.conditions[i].name);
-    EXPECT_EQ(test.conditions[i].objective.params, table1.conditions[i].objective.params) << test.conditions[i].name;
-    EXPECT_EQ(test.conditions[i].strategy.plugin, table1.conditions[i].strategy.plugin) << test.conditions[i].name;
+  // Table I's five roles (its steered baselines belong to the Perlin study).
+  std::size_t with_role = 0;
+  for (const ConditionSpec& t1 : table1.conditions) {
+    if (t1.role == Role::kNone) continue;
+    ASSERT_LT(with_role, test.conditions.size());
+    const ConditionSpec& t = test.conditions[with_role++];
+    EXPECT_EQ(t.name, t1.name);
+    EXPECT_EQ(t.role, t1.role) << t.name;
+    EXPECT_EQ(t.objective.params, t1.objective.params) << t.name;
+    EXPECT_EQ(t.strategy.plugin, t1.strategy.plugin) << t.name;
   }
+  EXPECT_EQ(with_role, 5u);
+  EXPECT_EQ(test.conditions.size(), with_role);
   auto files = [](const ExperimentSpec& spec) {
     std::map<std::string, std::string> f;
     for (const InputFile& file : spec.input_files)

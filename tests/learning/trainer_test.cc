@@ -311,6 +311,39 @@ TEST_F(TrainerReproTest, ResidualPolicyActsAroundTheNominalCommandFile) {
   }
 }
 
+// The shipped Table I policy is reproduced by its documented command
+// (docs/training.md "The shipped policy"; a full retrain is ≈ 10 min). Here
+// the first iteration of that very training — experiments/train_hl.json as
+// committed, nmpc rollouts on the twelve Perlin contexts — is retrained and
+// compared with a frozen checkpoint of it, weights and normalisation bit for
+// bit. The frozen file records the spec hash it came from, so a change to the
+// training spec fails here with the command that refreshes it.
+TEST_F(TrainerReproTest, TableOneTrainingReproducesItsFrozenFirstIteration) {
+  const fs::path source = TRACER_SOURCE_DIR;
+  const fs::path frozen = source / "tests/fixtures/policies/train_hl_first_iteration.json";
+  const ExperimentSpec as_frozen =
+      LoadSpec(source / "experiments/train_hl.json",
+               {"training.iterations=1", "training.output=\"../tests/fixtures/policies/train_hl_first_iteration.json\""},
+               registry_, SpecKind::kTraining);
+  std::ifstream in(frozen);
+  nlohmann::json want = nlohmann::json::parse(in);
+  ASSERT_EQ(want.at("metadata").at("training_spec_hash"), as_frozen.hash)
+      << frozen << " was frozen from another experiments/train_hl.json; refresh it with\n  tracer train "
+      << "experiments/train_hl.json --set training.iterations=1 --set "
+         "training.output=../tests/fixtures/policies/train_hl_first_iteration.json --db results/train_hl_prefix.sqlite --checkpoints results/train_hl_prefix";
+  want.erase("metadata");
+
+  const ExperimentSpec spec =
+      LoadSpec(source / "experiments/train_hl.json",
+               {"training.iterations=1", "training.output=\"" + (dir_ / "prefix.json").string() + "\""}, registry_,
+               SpecKind::kTraining);
+  learning::Train(spec, ParseTrainingOptions(spec), registry_, Run("prefix", 2));
+  const nlohmann::json got = Policy("prefix");
+  EXPECT_GT(policy::PolicyNetwork::FromJson(got, "prefix.json").Parameters().norm(), 0.0)
+      << "ARS never moved the policy: the comparison would be vacuous";
+  EXPECT_EQ(got.dump(), want.dump());
+}
+
 TEST_F(TrainerReproTest, ShardedPopulationEvaluationGivesTheSamePolicyAsOneProcess) {
   const nlohmann::json whole = Train("whole", 1);
   const ExperimentSpec spec = Spec("sharded");

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "core/interaction/response_model.h"
+#include "plugins/interaction/response_model_layer.h"
 #include "core/model/portable_random.h"
 #include "core/plugin/plugin_abi.h"
 
@@ -24,10 +25,7 @@ namespace tracer::plugins {
 class FaultInteraction final : public InteractionLayer {
  private:
   void DoVisitParams(ParamVisitor& v) override {
-    v.Visit({.name = "file", .unit = "",
-             .description = "interaction model file (tracer fit interaction), relative to the spec",
-             .required = true, .file = true},
-            file_, {});
+    VisitResponseModelFile(v, file_);
     v.Visit({.name = "mode",
              .description = "shuffle: the z of a random earlier decision; noise: z replaced by Gaussian noise"},
             mode_, {"shuffle", "noise"});
