@@ -167,6 +167,16 @@ TEST_F(HostileInputTest, AMeshIsPartOfTheInputsAndASwappedOneIsNotReplayed) {
 
 // ---- outputs that name inputs ---------------------------------------------
 
+// The counterfactual episodes of a diagnosis go into a database of their
+// own: naming the study's (by another spelling too) is refused before
+// anything runs, and the study's database is left as it was.
+TEST_F(HostileInputTest, ADiagnosisIntoTheStudysOwnDatabaseIsRefused) {
+  const std::string before = ReadFile(dir_ / "train.sqlite");
+  EXPECT_REFUSED(Tracer("diagnose --db train.sqlite --counterfactual-db ./train.sqlite", dir_), 1,
+                 "is the study's own database");
+  EXPECT_EQ(ReadFile(dir_ / "train.sqlite"), before);
+}
+
 TEST_F(HostileInputTest, AFitWhoseOutputIsItsTrainingDatabaseIsRefusedAndTheDatabaseKept) {
   const std::string before = Sha256FileHex(dir_ / "train.sqlite");
   WriteFile(dir_ / "fit_self.json", ObjectiveFit("train.sqlite").dump());
