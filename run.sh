@@ -61,14 +61,20 @@ case "${1:-main}" in
     exit "$rc" ;;
   main)
     # The main job: the paper's Table I study on the shipped defaults —
-    # experiments/table1.json (nine held-out rough contexts, five conditions,
-    # the nmpc Execution) with the shipped policy and Fixed command in
-    # experiments/policies/. TRACER_MAIN_SPEC picks another spec.
+    # experiments/table1.json (nine held-out rough contexts, the five
+    # conditions and two steered baselines, the nmpc Execution) with the
+    # shipped policy, Fixed and steered commands in experiments/policies/.
+    # TRACER_MAIN_SPEC picks another spec.
     SPEC=${TRACER_MAIN_SPEC:-experiments/table1.json}
     DB=results/$(basename "$SPEC" .json).sqlite
     rm -f "$DB" "$DB-wal" "$DB-shm"
     "$BUILD_DIR/bin/tracer" validate "$SPEC"
-    "$BUILD_DIR/bin/tracer" run "$SPEC" --db "$DB"
+    # Exit 1 = some episode is stored failed with its reason (the paper's
+    # Fixed command walks off the terrain grid): a result the report shows,
+    # not an error of the run.
+    rc=0
+    "$BUILD_DIR/bin/tracer" run "$SPEC" --db "$DB" || rc=$?
+    [ "$rc" -le 1 ] || exit "$rc"
     "$BUILD_DIR/bin/tracer" db info "$DB"
     "$BUILD_DIR/bin/tracer" report table1 --db "$DB"
     "$BUILD_DIR/bin/tracer" report pca --db "$DB"

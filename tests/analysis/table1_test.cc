@@ -231,7 +231,8 @@ TEST(Table1RolesTest, RenamingEveryConditionOfTheStudyGivesTheSameTableI) {
   for (int k = 0; k < 2; ++k) {
     const fs::path db = dir / (std::to_string(k) + ".sqlite"), out = dir / (std::to_string(k) + ".json");
     const std::string run = tracer + " run " + spec + " --contexts heldout_1,heldout_2 --set repeats=1 -q --db " + db.string() +
-                            (k == 1 ? renamed : "") + " && " + tracer + " report table1 --format json --db " +
+                            (k == 1 ? renamed : "") + "; [ $? -le 1 ] && " + tracer +  // 1: the Fixed episodes stored failed
+                            " report table1 --format json --db " +
                             db.string() + " > " + out.string();
     ASSERT_EQ(std::system(run.c_str()), 0) << run;
     std::ifstream in(out);
