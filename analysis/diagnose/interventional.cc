@@ -287,36 +287,84 @@ InterventionalDiagnosis RunInterventionalDiagnosis(const InterventionOptions& op
                                  "other than Balanced, or an anchor role)",
                                  out.db, out.experiment.name));
 
-  // One counterfactual experiment per context.
+  // One counterfactual experiment per context; and, where an execution swap
+  // runs, Balanced under the reference Execution as an experiment of its own.
   std::map<std::string, std::vector<PlannedCase*>> by_context;
   for (PlannedCase& pc : planned) by_context[pc.result.context].push_back(&pc);
+  std::map<std::string, json> reference_execution;  // by context
+  for (auto& [context, cases] : by_context)
+    for (const PlannedCase* pc : cases)
+      for (const PlannedSwap& s : pc->swaps)
+        if (s.swap.layer == "execution" && !s.planned.empty()) reference_execution[context] = s.planned[0].choice;
+  out.episodes_planned += static_cast<int>(reference_execution.size() * spec.repeats);
+  struct Ran {
+    std::string name;
+    std::int64_t experiment_id = 0;
+    std::optional<Study> study;
+    std::map<Key, CellEpisodes> episodes;
+  };
+  const auto run_counterfactual = [&](const json& doc) {
+    const ExperimentSpec cf =
+        LoadSpecText(doc.dump(2), SpecFileOf(run, options.spec), {}, registry, SpecKind::kExperiment);
+    RunOptions ro;
+    ro.db = options.out_db;
+    ro.jobs = options.jobs;
+    ro.resume = true;
+    const RunSummary summary = RunSweep(cf, registry, ro);
+    out.episodes_run += summary.ran + summary.rerun;
+    auto cf_store = ResultStore::Open(options.out_db, ResultStore::Access::kReadOnly);
+    Ran r{cf.name, summary.experiment_id, std::nullopt, EpisodesOf(*cf_store, summary.experiment_id)};
+    try {
+      r.study = LoadStudy(*cf_store, SelectExperiment(*cf_store, ExperimentSelector::Id(summary.experiment_id)));
+    } catch (const InputError&) {
+      // no episode finished: every candidate is undecided below
+    }
+    return r;
+  };
+  const ConditionSpec& balanced_spec = *std::find_if(spec.conditions.begin(), spec.conditions.end(),
+                                                     [&](const ConditionSpec& k) { return k.name == balanced; });
   if (!options.dry_run) {
     for (auto& [context, cases] : by_context) {
-      std::vector<const PlannedCase*> view(cases.begin(), cases.end());
-      const json doc = CounterfactualSpec(spec, context, view);
-      const ExperimentSpec cf =
-          LoadSpecText(doc.dump(2), SpecFileOf(run, options.spec), {}, registry, SpecKind::kExperiment);
-      RunOptions ro;
-      ro.db = options.out_db;
-      ro.jobs = options.jobs;
-      ro.resume = true;
-      const RunSummary summary = RunSweep(cf, registry, ro);
-      out.episodes_run += summary.ran + summary.rerun;
-      auto cf_store = ResultStore::Open(options.out_db, ResultStore::Access::kReadOnly);
-      const ExperimentSummary cf_summary = SelectExperiment(*cf_store, ExperimentSelector::Id(summary.experiment_id));
-      std::optional<Study> cf_study;
-      try {
-        cf_study = LoadStudy(*cf_store, cf_summary);
-      } catch (const InputError&) {
-        // no episode finished: every candidate is undecided below
+      // Balanced under the reference Execution, the execution swap's yardstick.
+      std::optional<calibration::PhysicalOutcome> ref_execution;
+      std::vector<std::int64_t> ref_execution_ids;
+      if (const auto e = reference_execution.find(context); e != reference_execution.end()) {
+        json doc = CounterfactualSpec(spec, context, {});
+        doc["name"] = spec.name + ".diagnose." + context + ".reference_execution";
+        doc["description"] = "Balanced of experiment '" + spec.name + "' on context '" + context +
+                             "' under the reference Execution of tracer diagnose.";
+        const std::string ref_name = balanced + ".execution.reference";
+        json k = balanced_spec.json;
+        k["name"] = ref_name;
+        k.erase("role");
+        k["seed_as"] = balanced_spec.seed_name;
+        k["execution"] = e->second;
+        doc["conditions"] = json::array({k});
+        const Ran r = run_counterfactual(doc);
+        if (const auto ids = r.episodes.find({ref_name, context}); ids != r.episodes.end())
+          ref_execution_ids = ids->second.ids;
+        if (r.study)
+          if (const auto cell = r.study->cells.at(context).find(ref_name);
+              cell != r.study->cells.at(context).end() && cell->second.AllReachedGoal())
+            ref_execution = PhysicalOutcomeOf(cell->second);
       }
-      const std::map<Key, CellEpisodes> cf_episodes = EpisodesOf(*cf_store, summary.experiment_id);
+      std::vector<const PlannedCase*> view(cases.begin(), cases.end());
+      const Ran cfr = run_counterfactual(CounterfactualSpec(spec, context, view));
+      const std::optional<Study>& cf_study = cfr.study;
+      const std::map<Key, CellEpisodes>& cf_episodes = cfr.episodes;
       for (PlannedCase* pc : cases) {
         InterventionCase& c = pc->result;
-        c.counterfactual_experiment = cf.name;
-        c.counterfactual_experiment_id = summary.experiment_id;
-        const calibration::PhysicalOutcome ref = PhysicalOutcomeOf(study.cells.at(context).at(balanced));
+        c.counterfactual_experiment = cfr.name;
+        c.counterfactual_experiment_id = cfr.experiment_id;
         for (PlannedSwap& s : pc->swaps) {
+          std::optional<calibration::PhysicalOutcome> ref = PhysicalOutcomeOf(study.cells.at(context).at(balanced));
+          if (s.swap.layer == "execution" && !s.planned.empty()) {
+            s.swap.judged_against = "Balanced under the reference Execution";
+            s.swap.reference_episode_ids = ref_execution_ids;
+            ref = ref_execution;
+            // No goal-reaching reference Balanced: nothing to judge against.
+            s.swap.undecided = s.swap.undecided || !ref;
+          }
           for (const Planned& p : s.planned) {
             SwapCandidate k;
             k.condition = p.name;
@@ -332,9 +380,9 @@ InterventionalDiagnosis RunInterventionalDiagnosis(const InterventionOptions& op
               const auto& cells = cf_study->cells.at(context);
               if (const auto cell = cells.find(p.name); cell != cells.end()) {
                 k.n_goal = cell->second.n_goal;
-                if (cell->second.AllReachedGoal())
-                  k.omega = calibration::Omega(c.eta, calibration::Normalise(PhysicalOutcomeOf(cell->second), ref));
-                k.recovered = cell->second.AllReachedGoal() && k.omega < 1.0;
+                if (cell->second.AllReachedGoal() && ref)
+                  k.omega = calibration::Omega(c.eta, calibration::Normalise(PhysicalOutcomeOf(cell->second), *ref));
+                k.recovered = cell->second.AllReachedGoal() && ref && k.omega < 1.0;
               }
             }
             s.swap.recovered = s.swap.recovered || k.recovered;
@@ -492,6 +540,7 @@ std::string RenderInterventionJson(const InterventionalDiagnosis& d) {
                               {"recovered", k.recovered}, {"episode_ids", k.episode_ids}, {"failure", k.failure}});
       swaps.push_back({{"layer", s.layer}, {"reference", s.reference}, {"applicable", s.applicable},
                        {"not_applicable", s.not_applicable}, {"recovered", s.recovered}, {"undecided", s.undecided},
+                       {"judged_against", s.judged_against}, {"reference_episode_ids", s.reference_episode_ids},
                        {"candidates", candidates}});
     }
     entries.push_back({{"context", c.context},

@@ -9,7 +9,10 @@
 //   strategy     the best steered constant command of a stated grid (`steered`)
 //   execution    the `nmpc` with a longer horizon and a higher re-solve rate
 // A swap recovers the preference when every episode reaches the goal and
-// Ω_η(J / J_Balanced) < 1 against the stored Balanced cell. The failing
+// Ω_η(J / J_Balanced) < 1: against the stored Balanced cell, and for the
+// execution swap against Balanced run under the reference Execution too
+// (a reference stronger than the study's own would otherwise recover
+// losses it did not cause). The failing
 // layer is the highest one whose swap alone recovers it; no swap: "none";
 // a counterfactual episode that failed (a layer crashed, the wall-clock
 // budget): "undecided". Counterfactual episodes are stored as their own
@@ -67,7 +70,13 @@ struct Swap {
   std::string not_applicable;  ///< why not (e.g. the condition runs the reference already)
   std::vector<SwapCandidate> candidates;
   bool recovered = false;  ///< some candidate recovered the preference
-  bool undecided = false;  ///< some candidate's episode failed
+  bool undecided = false;  ///< some candidate's episode failed, or the reference Balanced is missing
+  /// What the candidates' J is divided by: the stored Balanced cell, or (the
+  /// execution swap) Balanced run under the reference Execution itself, so
+  /// that what the stronger reference adds on its own does not count as a
+  /// recovery.
+  std::string judged_against = "Balanced as stored";
+  std::vector<std::int64_t> reference_episode_ids;  ///< that Balanced's episodes, when run
 };
 
 struct InterventionCase {

@@ -74,8 +74,17 @@ TEST_F(InterventionalDiagnosisTest, EachInjectedFaultIsAttributedToItsLayer) {
     for (const Swap& s : c.swaps)
       for (const SwapCandidate& k : s.candidates) EXPECT_EQ(k.episode_ids.size(), 1u) << k.condition;
   }
-  EXPECT_EQ(d.episodes_planned, 45);
-  EXPECT_EQ(d.episodes_run, 45);
+  // 45 counterfactuals of the four cases, and Balanced under the reference
+  // Execution (the execution swap's yardstick).
+  EXPECT_EQ(d.episodes_planned, 46);
+  EXPECT_EQ(d.episodes_run, 46);
+  // The strategy fault ignores β: under the reference Execution it commands
+  // what Balanced does there, so that swap must not count as recovering.
+  const InterventionCase& strategy_fault =
+      *std::find_if(d.cases.begin(), d.cases.end(), [](const auto& c) { return c.condition == "motion.fault_strategy"; });
+  EXPECT_EQ(strategy_fault.swaps[3].judged_against, "Balanced under the reference Execution");
+  EXPECT_EQ(strategy_fault.swaps[3].reference_episode_ids.size(), 1u);
+  EXPECT_FALSE(strategy_fault.swaps[3].recovered);
   // The injected-fault validation: each fault lost the preference the
   // healthy Motion condition kept, and is attributed to its own layer.
   ASSERT_EQ(d.faults.size(), 4u);
@@ -117,7 +126,7 @@ TEST_F(InterventionalDiagnosisTest, ADryRunCountsTheEpisodesAndWritesNothing) {
   InterventionOptions o = Options("dry.sqlite");
   o.dry_run = true;
   const InterventionalDiagnosis d = RunInterventionalDiagnosis(o, registry_);
-  EXPECT_EQ(d.episodes_planned, 45);
+  EXPECT_EQ(d.episodes_planned, 46);
   EXPECT_EQ(d.episodes_run, 0);
   EXPECT_FALSE(fs::exists(o.out_db));
   o = Options("one.sqlite");
@@ -125,7 +134,8 @@ TEST_F(InterventionalDiagnosisTest, ADryRunCountsTheEpisodesAndWritesNothing) {
   o.conditions = {"motion.fault_strategy"};
   // β = η is β_M: four objective candidates, no interaction swap (it runs the
   // reference), six steered commands, one Execution.
-  EXPECT_EQ(RunInterventionalDiagnosis(o, registry_).episodes_planned, 4 + 0 + 6 + 1);
+  // and Balanced once under the reference Execution.
+  EXPECT_EQ(RunInterventionalDiagnosis(o, registry_).episodes_planned, 4 + 0 + 6 + 1 + 1);
 }
 
 TEST_F(InterventionalDiagnosisTest, BadInputIsRefusedAndNothingIsWritten) {
