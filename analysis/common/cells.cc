@@ -50,6 +50,10 @@ std::string OutcomeSummary(const CellMeans& cell) {
   return out.empty() ? "none" : out;
 }
 
+bool IsBalanced(const std::array<double, 3>& w) {
+  return std::abs(w[0] - 1.0 / 3) < 1e-6 && std::abs(w[1] - 1.0 / 3) < 1e-6 && std::abs(w[2] - 1.0 / 3) < 1e-6;
+}
+
 const Quantity& FindQuantity(std::string_view name) {
   if (const Quantity* q = Lookup(name)) return *q;
   std::string known;

@@ -4,6 +4,7 @@
 // cell holds: one table of names, labels and sides, so every rendering and
 // every comparison reads a quantity the same way.
 
+#include <array>
 #include <map>
 #include <string>
 #include <string_view>
@@ -67,6 +68,10 @@ const std::vector<Quantity>& Quantities();
 /// "2 goal, 1 fall": the cell's stored episodes by outcome ("failed": not
 /// completed).
 std::string OutcomeSummary(const CellMeans& cell);
+
+/// Whether simplex weights (η or β) are the Balanced (1/3, 1/3, 1/3),
+/// within 1e-6 (a spec writes the thirds to 16 digits).
+bool IsBalanced(const std::array<double, 3>& w);
 
 /// The quantity of that name; throws InputError naming the known ones.
 const Quantity& FindQuantity(std::string_view name);

@@ -44,12 +44,7 @@ void LoadRunPlugins(ResultStore& store, std::int64_t experiment_id, PluginRegist
     // A file of the same name on this tracer's search path (another build or
     // install than the run's) is the one used: two files of one name are
     // refused, and the search path's is what this tracer was built with.
-    bool shadowed = false;
-    for (const std::filesystem::path& dir : registry.search_path()) {
-      const std::filesystem::path here = dir / path.filename();
-      shadowed = shadowed || (std::filesystem::exists(here, ec) && !std::filesystem::equivalent(here, path, ec));
-    }
-    if (shadowed) continue;
+    if (registry.SearchPathOffersAnotherThan(path)) continue;
     try {
       registry.LoadFile(path);
     } catch (const PluginError&) {

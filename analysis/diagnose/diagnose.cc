@@ -41,10 +41,6 @@ struct CellDecisions {
   }
 };
 
-bool IsBalanced(const std::array<double, 3>& w) {
-  return std::abs(w[0] - 1.0 / 3) < 1e-6 && std::abs(w[1] - 1.0 / 3) < 1e-6 && std::abs(w[2] - 1.0 / 3) < 1e-6;
-}
-
 std::array<double, 3> Corner(const std::array<double, 3>& w) {
   const auto k = std::max_element(w.begin(), w.end()) - w.begin();
   std::array<double, 3> c{0, 0, 0};

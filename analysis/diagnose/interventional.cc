@@ -29,15 +29,11 @@ namespace {
 using nlohmann::json;
 using Key = std::pair<std::string, std::string>;  // (condition, context)
 
-bool IsBalancedWeights(const std::array<double, 3>& w) {
-  return std::abs(w[0] - 1.0 / 3) < 1e-6 && std::abs(w[1] - 1.0 / 3) < 1e-6 && std::abs(w[2] - 1.0 / 3) < 1e-6;
-}
-
 // The preference a condition stands for: its η when that is not Balanced,
 // else the anchor β of its anchor role (the Table I anchors leave η
 // Balanced and put the objective in β); none for the reference and baselines.
 std::optional<std::array<double, 3>> PreferenceOf(const Study& study, const std::string& condition) {
-  if (const auto it = study.eta.find(condition); it != study.eta.end() && !IsBalancedWeights(it->second))
+  if (const auto it = study.eta.find(condition); it != study.eta.end() && !IsBalanced(it->second))
     return it->second;
   switch (study.RoleOf(condition)) {
     case Role::kMotion: return kConditioningAnchors[1];
@@ -66,7 +62,31 @@ std::map<Key, CellEpisodes> EpisodesOf(ResultStore& store, std::int64_t experime
   return out;
 }
 
-std::string Triple(const std::array<double, 3>& w) { return FormatTriple(w); }
+const ConditionSpec& ConditionNamed(const ExperimentSpec& spec, const std::string& name) {
+  return *std::find_if(spec.conditions.begin(), spec.conditions.end(),
+                       [&](const ConditionSpec& k) { return k.name == name; });
+}
+
+// A counterfactual of condition `c`: its JSON with `layer` replaced by
+// `choice`, renamed, without a role, drawing its episode seeds as `c` does.
+json SwappedCondition(const ConditionSpec& c, const std::string& name, const std::string& layer, const json& choice) {
+  json k = c.json;
+  k["name"] = name;
+  k.erase("role");
+  k["seed_as"] = c.seed_name;
+  k[layer] = choice;
+  return k;
+}
+
+// The Execution reference: the nmpc with a longer horizon and a higher
+// re-solve rate over the spec's nmpc parameters.
+json ReferenceExecution(const ExperimentSpec& spec, const InterventionOptions& o) {
+  json params = spec.execution.plugin == "nmpc" && spec.execution.params.is_object() ? spec.execution.params
+                                                                                     : json::object();
+  params["horizon_stages"] = o.reference_horizon_stages;
+  params["mpc_rate_hz"] = o.reference_mpc_rate_hz;
+  return {{"plugin", "nmpc"}, {"params", params}};
+}
 
 std::string JoinIds(const std::vector<std::int64_t>& ids) {
   std::string o;
@@ -98,7 +118,7 @@ std::vector<PlannedSwap> PlanSwaps(const ExperimentSpec& spec, const ConditionSp
     for (const auto& a : kConditioningAnchors)
       if (std::find(betas.begin(), betas.end(), a) == betas.end()) betas.push_back(a);
     for (std::size_t k = 0; k < betas.size(); ++k)
-      p.planned.push_back({base + "objective." + std::to_string(k), "β = " + Triple(betas[k]),
+      p.planned.push_back({base + "objective." + std::to_string(k), "β = " + FormatTriple(betas[k]),
                            {{"plugin", "anchor"}, {"params", {{"beta", betas[k]}}}}});
     out.push_back(std::move(p));
   }
@@ -136,16 +156,13 @@ std::vector<PlannedSwap> PlanSwaps(const ExperimentSpec& spec, const ConditionSp
   {  // Execution: the nmpc with a longer horizon and a higher re-solve rate.
     PlannedSwap p;
     p.swap.layer = "execution";
-    json params = spec.execution.plugin == "nmpc" ? spec.execution.params : json::object();
-    if (!params.is_object()) params = json::object();
-    params["horizon_stages"] = o.reference_horizon_stages;
-    params["mpc_rate_hz"] = o.reference_mpc_rate_hz;
+    const json reference = ReferenceExecution(spec, o);
     p.swap.reference = fmt::format("nmpc, {} stages at {:g} Hz", o.reference_horizon_stages, o.reference_mpc_rate_hz);
-    if (c.execution.plugin == "nmpc" && c.execution.params == params) {
+    if (c.execution.plugin == "nmpc" && c.execution.params == reference["params"]) {
       p.swap.applicable = false;
       p.swap.not_applicable = "the condition runs the reference Execution already";
     } else {
-      p.planned.push_back({base + "execution.0", p.swap.reference, {{"plugin", "nmpc"}, {"params", params}}});
+      p.planned.push_back({base + "execution.0", p.swap.reference, reference});
     }
     out.push_back(std::move(p));
   }
@@ -174,18 +191,9 @@ json CounterfactualSpec(const ExperimentSpec& spec, const std::string& context,
   doc.erase("condition_defaults");
   json conditions = json::array();
   for (const PlannedCase* pc : cases) {
-    const ConditionSpec& c =
-        *std::find_if(spec.conditions.begin(), spec.conditions.end(),
-                      [&](const ConditionSpec& k) { return k.name == pc->result.condition; });
+    const ConditionSpec& c = ConditionNamed(spec, pc->result.condition);
     for (const PlannedSwap& s : pc->swaps)
-      for (const Planned& p : s.planned) {
-        json k = c.json;
-        k["name"] = p.name;
-        k.erase("role");
-        k["seed_as"] = c.seed_name;
-        k[s.swap.layer] = p.choice;
-        conditions.push_back(k);
-      }
+      for (const Planned& p : s.planned) conditions.push_back(SwappedCondition(c, p.name, s.swap.layer, p.choice));
   }
   doc["conditions"] = conditions;
   return doc;
@@ -251,8 +259,7 @@ InterventionalDiagnosis RunInterventionalDiagnosis(const InterventionOptions& op
     const std::optional<std::array<double, 3>> eta = PreferenceOf(study, condition);
     if (!eta) continue;
     any_preference = true;
-    const ConditionSpec& cspec = *std::find_if(spec.conditions.begin(), spec.conditions.end(),
-                                               [&](const ConditionSpec& k) { return k.name == condition; });
+    const ConditionSpec& cspec = ConditionNamed(spec, condition);
     for (const std::string& context : study.contexts) {
       if (!wanted(options.contexts, context)) continue;
       const auto& row = study.cells.at(context);
@@ -291,12 +298,12 @@ InterventionalDiagnosis RunInterventionalDiagnosis(const InterventionOptions& op
   // runs, Balanced under the reference Execution as an experiment of its own.
   std::map<std::string, std::vector<PlannedCase*>> by_context;
   for (PlannedCase& pc : planned) by_context[pc.result.context].push_back(&pc);
-  std::map<std::string, json> reference_execution;  // by context
+  std::set<std::string> with_execution_swap;  // contexts
   for (auto& [context, cases] : by_context)
     for (const PlannedCase* pc : cases)
       for (const PlannedSwap& s : pc->swaps)
-        if (s.swap.layer == "execution" && !s.planned.empty()) reference_execution[context] = s.planned[0].choice;
-  out.episodes_planned += static_cast<int>(reference_execution.size() * spec.repeats);
+        if (s.swap.layer == "execution" && !s.planned.empty()) with_execution_swap.insert(context);
+  out.episodes_planned += static_cast<int>(with_execution_swap.size() * spec.repeats);
   struct Ran {
     std::string name;
     std::int64_t experiment_id = 0;
@@ -321,25 +328,20 @@ InterventionalDiagnosis RunInterventionalDiagnosis(const InterventionOptions& op
     }
     return r;
   };
-  const ConditionSpec& balanced_spec = *std::find_if(spec.conditions.begin(), spec.conditions.end(),
-                                                     [&](const ConditionSpec& k) { return k.name == balanced; });
+  const ConditionSpec& balanced_spec = ConditionNamed(spec, balanced);
   if (!options.dry_run) {
     for (auto& [context, cases] : by_context) {
       // Balanced under the reference Execution, the execution swap's yardstick.
       std::optional<calibration::PhysicalOutcome> ref_execution;
       std::vector<std::int64_t> ref_execution_ids;
-      if (const auto e = reference_execution.find(context); e != reference_execution.end()) {
+      if (with_execution_swap.count(context)) {
         json doc = CounterfactualSpec(spec, context, {});
         doc["name"] = spec.name + ".diagnose." + context + ".reference_execution";
         doc["description"] = "Balanced of experiment '" + spec.name + "' on context '" + context +
                              "' under the reference Execution of tracer diagnose.";
         const std::string ref_name = balanced + ".execution.reference";
-        json k = balanced_spec.json;
-        k["name"] = ref_name;
-        k.erase("role");
-        k["seed_as"] = balanced_spec.seed_name;
-        k["execution"] = e->second;
-        doc["conditions"] = json::array({k});
+        doc["conditions"] =
+            json::array({SwappedCondition(balanced_spec, ref_name, "execution", ReferenceExecution(spec, options))});
         const Ran r = run_counterfactual(doc);
         if (const auto ids = r.episodes.find({ref_name, context}); ids != r.episodes.end())
           ref_execution_ids = ids->second.ids;
@@ -352,12 +354,13 @@ InterventionalDiagnosis RunInterventionalDiagnosis(const InterventionOptions& op
       const Ran cfr = run_counterfactual(CounterfactualSpec(spec, context, view));
       const std::optional<Study>& cf_study = cfr.study;
       const std::map<Key, CellEpisodes>& cf_episodes = cfr.episodes;
+      const calibration::PhysicalOutcome balanced_as_stored = PhysicalOutcomeOf(study.cells.at(context).at(balanced));
       for (PlannedCase* pc : cases) {
         InterventionCase& c = pc->result;
         c.counterfactual_experiment = cfr.name;
         c.counterfactual_experiment_id = cfr.experiment_id;
         for (PlannedSwap& s : pc->swaps) {
-          std::optional<calibration::PhysicalOutcome> ref = PhysicalOutcomeOf(study.cells.at(context).at(balanced));
+          std::optional<calibration::PhysicalOutcome> ref = balanced_as_stored;
           if (s.swap.layer == "execution" && !s.planned.empty()) {
             s.swap.judged_against = "Balanced under the reference Execution";
             s.swap.reference_episode_ids = ref_execution_ids;
@@ -509,7 +512,7 @@ std::string RenderInterventionMarkdown(const InterventionalDiagnosis& d) {
     o += "| context | condition | η | Ω_η as run | interface | objective swap | interaction swap | strategy swap | "
          "execution swap | episodes (case; counterfactuals) |\n|---|---|---|---|---|---|---|---|---|---|\n";
     for (const InterventionCase& c : d.cases) {
-      o += fmt::format("| {} | {} | {} | {} | **{}** |", c.context, c.condition, Triple(c.eta),
+      o += fmt::format("| {} | {} | {} | {} | **{}** |", c.context, c.condition, FormatTriple(c.eta),
                        c.reached_goal ? fmt::format("{:.3f}", c.omega) : std::string("goal missed"), c.interface);
       for (const Swap& s : c.swaps) o += " " + SwapCell(s) + " |";
       o += fmt::format(" {}; experiment {} of the counterfactual database |\n", JoinIds(c.episode_ids),

@@ -127,7 +127,7 @@ ExperimentIds StoreExperiment(ResultStore& store, const ExperimentSpec& spec, Pl
     const std::string scope = "condition/" + c.name + "/";
     // A condition's own Execution is listed under the condition; the others
     // run the experiment's, listed once under "execution".
-    if (c.own_execution)
+    if (c.json.contains("execution"))
       AddPluginParams<ExecutionLayer>(params, scope + "execution", registry, c.execution, config, spec.input_files);
     AddPluginParams<ObjectiveLayer>(params, scope + "objective", registry, c.objective, config, spec.input_files);
     AddPluginParams<InteractionLayer>(params, scope + "interaction", registry, c.interaction, config, spec.input_files);

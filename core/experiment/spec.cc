@@ -420,8 +420,7 @@ void SpecParser::ParseConditions(const json& doc, ExperimentSpec& spec) {
       for (const char* k : {"objective", "interaction", "strategy", "execution"}) reader.MarkKnown(k);
       reader.ReportUnknownKeys();
       ParseLayerChoices(merged, p, cond);
-      cond.own_execution = merged.contains("execution");
-      cond.execution = cond.own_execution
+      cond.execution = merged.contains("execution")
                            ? ParsePluginChoice(&merged["execution"], p + "/execution", LayerKind::kExecution)
                            : spec.execution;
       CheckStrategy(cond, p);

@@ -41,8 +41,7 @@ struct ConditionSpec {
   std::string seed_name;
   Role role = Role::kNone;  ///< what it stands for (reports find conditions by role)
   PluginChoice objective, interaction, strategy;
-  PluginChoice execution;  ///< the condition's own, or the spec's top-level one
-  bool own_execution = false;  ///< whether the condition (or condition_defaults) names it
+  PluginChoice execution;  ///< the condition's own (`json` has "execution"), or the spec's top-level one
   std::array<double, 3> preference{1.0 / 3, 1.0 / 3, 1.0 / 3};  ///< η
   nlohmann::json json;  ///< the condition's effective JSON
   /// The bounds its configured Strategy commands Θ within (StrategyLayer::ThetaBounds).

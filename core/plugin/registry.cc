@@ -159,6 +159,27 @@ std::vector<std::string> PluginRegistry::DiscoverAll() {
   return problems;
 }
 
+std::vector<fs::path> PluginRegistry::OnSearchPath(const std::string& file_name) const {
+  std::vector<fs::path> found;
+  for (const fs::path& dir : search_path_) {
+    const fs::path candidate = dir / file_name;
+    std::error_code ec;
+    if (fs::exists(candidate, ec)) {
+      const fs::path c = fs::weakly_canonical(candidate, ec);
+      if (std::find(found.begin(), found.end(), c) == found.end()) found.push_back(c);
+    }
+  }
+  return found;
+}
+
+bool PluginRegistry::SearchPathOffersAnotherThan(const fs::path& file) const {
+  std::error_code ec;
+  const fs::path self = fs::weakly_canonical(file, ec);
+  for (const fs::path& f : OnSearchPath(file.filename().string()))
+    if (f != self) return true;
+  return false;
+}
+
 const PluginDescriptor& PluginRegistry::Resolve(const std::string& name, LayerKind layer,
                                                 const std::optional<fs::path>& explicit_path) {
   const PluginDescriptor* found = nullptr;
@@ -173,15 +194,7 @@ const PluginDescriptor& PluginRegistry::Resolve(const std::string& name, LayerKi
       throw PluginError(TwoFiles(name, d->second.first, d->second.second));
     // Every file of that name on the search path: two are an error, not a
     // silent precedence.
-    std::vector<fs::path> candidates;
-    for (const fs::path& dir : search_path_) {
-      const fs::path candidate = dir / ("tracer_" + name + ".so");
-      std::error_code ec;
-      if (fs::exists(candidate, ec)) {
-        const fs::path c = fs::weakly_canonical(candidate, ec);
-        if (std::find(candidates.begin(), candidates.end(), c) == candidates.end()) candidates.push_back(c);
-      }
-    }
+    const std::vector<fs::path> candidates = OnSearchPath("tracer_" + name + ".so");
     if (candidates.size() > 1) throw PluginError(TwoFiles(name, candidates[0], candidates[1]));
     if (auto it = by_name_.find(name); it != by_name_.end()) {
       found = &it->second->descriptor;

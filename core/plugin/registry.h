@@ -92,7 +92,14 @@ class PluginRegistry {
   std::vector<std::string> NamesOf(LayerKind layer) const;
   const std::vector<std::filesystem::path>& search_path() const { return search_path_; }
 
+  /// Whether a folder of the search path holds a plugin file of `file`'s
+  /// name other than `file` itself (another build or install of it), which
+  /// Resolve would then find beside it.
+  bool SearchPathOffersAnotherThan(const std::filesystem::path& file) const;
+
  private:
+  /// Every `file_name` in the search path's folders, canonical, each once.
+  std::vector<std::filesystem::path> OnSearchPath(const std::string& file_name) const;
   struct Entry;
   [[noreturn]] void ThrowWrongType(const std::string& name, LayerKind wanted) const;
 

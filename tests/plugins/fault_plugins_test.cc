@@ -45,6 +45,12 @@ class FaultPluginsTest : public ::testing::Test {
     layer->Reset(episode);
     return layer;
   }
+  static StrategyAction Command(double v_x) {
+    StrategyAction a;
+    a.v_x_mps = v_x;
+    a.body_height_m = 0.28;
+    return a;
+  }
   static Observation At(double goal_x, double goal_y, double v_x) {
     Observation o;
     o.goal_B_m = {goal_x, goal_y};
@@ -108,7 +114,7 @@ TEST_F(FaultPluginsTest, InteractionFaultShufflesOrReplacesTheModelsZReproducibl
     InteractionHistory h;  // one interval (the shipped model's K = 1)
     h.observations.push_back(At(3.1 - 0.05 * t, 0.02 * t, 0.1 + 0.005 * t));
     h.observations.push_back(At(3.0 - 0.05 * t, 0.02 * t, 0.1 + 0.005 * t));
-    h.actions.push_back(StrategyAction{0.1 + 0.005 * t, 0.0, 0.28});
+    h.actions.push_back(Command(0.1 + 0.005 * t));
     Response r;
     r.values = {0.1 + 0.004 * t, 0.0, 0.28, 0.01 * (t % 7), 50.0 + t, 0.001 * (t % 3)};
     h.responses.push_back(r);
@@ -128,7 +134,9 @@ TEST_F(FaultPluginsTest, InteractionFaultShufflesOrReplacesTheModelsZReproducibl
   for (std::size_t t = 0; t < histories.size(); ++t) {
     const InteractionLatent s = shuffle->Infer(histories[t]);
     EXPECT_EQ(s.model_sha256, sha);
-    if (t == 0) EXPECT_EQ(s.z, truth[0]);
+    if (t == 0) {
+      EXPECT_EQ(s.z, truth[0]);
+    }
     for (std::size_t u = 0; u < t; ++u) earlier += s.z == truth[u] && truth[u] != truth[t];
     const InteractionLatent z = noise->Infer(histories[t]);
     EXPECT_EQ(z.model_sha256, sha);
@@ -151,7 +159,7 @@ TEST_F(FaultPluginsTest, ExecutionFaultDeliversAFractionOfTheNmpcTorques) {
   x.qd_radps = Eigen::VectorXd::Zero(robot_.num_joints());
   x.p_W_base_m = {0.0, 0.0, robot_.nominal_standing_height_m()};
   x.foot_contact = {true, true, true, true};
-  const StrategyAction theta{0.3, 0.0, 0.28};
+  const StrategyAction theta = Command(0.3);
   for (int step = 0; step < 3; ++step) {
     const Eigen::VectorXd full = healthy->Control(x, theta).tau_Nm;
     ASSERT_GT(full.norm(), 1.0) << "the nmpc holds the robot up with real torques";

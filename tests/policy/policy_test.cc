@@ -242,7 +242,7 @@ TEST(ResidualPolicyTest, ZeroWeightsAreTheSteeredCommandItIsTrainedAround) {
   ASSERT_TRUE(issues.empty());
   steered->Configure(LayerConfig{});
   int saturated = 0;
-  for (const Eigen::Vector2d goal : {Eigen::Vector2d(3.0, 0.0), Eigen::Vector2d(2.0, 0.3), Eigen::Vector2d(2.0, -0.1),
+  for (const Eigen::Vector2d& goal : {Eigen::Vector2d(3.0, 0.0), Eigen::Vector2d(2.0, 0.3), Eigen::Vector2d(2.0, -0.1),
                                      Eigen::Vector2d(1.0, 1.0), Eigen::Vector2d(-1.0, -0.2)}) {
     Observation o = SampleObservation();
     o.goal_B_m = goal;
