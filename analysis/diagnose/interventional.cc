@@ -231,6 +231,12 @@ InterventionalDiagnosis RunInterventionalDiagnosis(const InterventionOptions& op
   out.db = options.db.string();
   out.out_db = options.out_db.string();
   out.dry_run = options.dry_run;
+  out.task_index = options.task_index;
+  out.task_count = options.task_count;
+  const bool sharded = options.task_count > 1;
+  if (options.task_index < 0 || options.task_index >= options.task_count)
+    throw InputError(fmt::format("--task-index {}: expected 0 to {} (--task-count {})", options.task_index,
+                                 options.task_count - 1, options.task_count));
   auto store = ResultStore::Open(options.db, ResultStore::Access::kReadOnly);
   out.experiment = SelectExperiment(*store, options.selector);
   const Study study = LoadStudy(*store, out.experiment);
@@ -317,8 +323,11 @@ InterventionalDiagnosis RunInterventionalDiagnosis(const InterventionOptions& op
     ro.db = options.out_db;
     ro.jobs = options.jobs;
     ro.resume = true;
+    ro.task_index = options.task_index;
+    ro.task_count = options.task_count;
     const RunSummary summary = RunSweep(cf, registry, ro);
     out.episodes_run += summary.ran + summary.rerun;
+    if (sharded) return Ran{cf.name, summary.experiment_id, std::nullopt, {}};  // attributed after the merge
     auto cf_store = ResultStore::Open(options.out_db, ResultStore::Access::kReadOnly);
     Ran r{cf.name, summary.experiment_id, std::nullopt, EpisodesOf(*cf_store, summary.experiment_id)};
     try {
@@ -352,6 +361,7 @@ InterventionalDiagnosis RunInterventionalDiagnosis(const InterventionOptions& op
       }
       std::vector<const PlannedCase*> view(cases.begin(), cases.end());
       const Ran cfr = run_counterfactual(CounterfactualSpec(spec, context, view));
+      if (sharded) continue;
       const std::optional<Study>& cf_study = cfr.study;
       const std::map<Key, CellEpisodes>& cf_episodes = cfr.episodes;
       const calibration::PhysicalOutcome balanced_as_stored = PhysicalOutcomeOf(study.cells.at(context).at(balanced));
@@ -399,7 +409,7 @@ InterventionalDiagnosis RunInterventionalDiagnosis(const InterventionOptions& op
   std::map<Key, std::string> attributed;
   for (PlannedCase& pc : planned) {
     for (PlannedSwap& s : pc.swaps) pc.result.swaps.push_back(s.swap);
-    pc.result.interface = options.dry_run ? "" : Attribute(pc.result.swaps);
+    pc.result.interface = options.dry_run || sharded ? "" : Attribute(pc.result.swaps);
     attributed[{pc.result.condition, pc.result.context}] = pc.result.interface;
     out.cases.push_back(std::move(pc.result));
   }
@@ -408,6 +418,7 @@ InterventionalDiagnosis RunInterventionalDiagnosis(const InterventionOptions& op
   std::map<Key, std::string> rule_list;
   bool any_fault = false;
   for (const ConditionSpec& c : spec.conditions) any_fault = any_fault || !InjectedLayer(c).empty();
+  if (options.dry_run || sharded) return out;  // nothing attributed to compare
   if (any_fault) {
     try {
       for (const DiagnosisEntry& e : ComputeDiagnosis(*store, study).entries) rule_list[{e.objective, e.context}] = e.interface;
@@ -500,6 +511,14 @@ std::string RenderInterventionMarkdown(const InterventionalDiagnosis& d) {
     o += fmt::format("Dry run: {} counterfactual episodes would run into {}.\n", d.episodes_planned, d.out_db);
     return o;
   }
+  if (d.task_count > 1) {
+    o += fmt::format(
+        "Shard {} of {}: {} of the {} counterfactual episodes run now into {}. Nothing is attributed until every "
+        "shard is merged (`tracer merge --several-experiments`) and `tracer diagnose` runs over the merged "
+        "database.\n",
+        d.task_index, d.task_count, d.episodes_run, d.episodes_planned, d.out_db);
+    return o;
+  }
   o += fmt::format("{} counterfactual episodes planned, {} run now (the rest were stored), in {}.\n\n",
                    d.episodes_planned, d.episodes_run, d.out_db);
   if (!d.cases.empty()) {
@@ -530,6 +549,13 @@ std::string RenderInterventionMarkdown(const InterventionalDiagnosis& d) {
 }
 
 std::string RenderInterventionJson(const InterventionalDiagnosis& d) {
+  if (d.dry_run || d.task_count > 1)
+    return json{{"experiment", d.experiment.name},     {"examined", d.examined},
+                {"lost", d.cases.size()},               {"episodes_planned", d.episodes_planned},
+                {"episodes_run", d.episodes_run},       {"counterfactual_db", d.out_db},
+                {"dry_run", d.dry_run},                 {"task_index", d.task_index},
+                {"task_count", d.task_count}}
+        .dump(1);
   std::map<Key, const FaultCase*> injected;
   for (const FaultCase& f : d.faults) injected[{f.condition, f.context}] = &f;
   json entries = json::array();

@@ -42,6 +42,12 @@ struct InterventionOptions {
   std::optional<std::filesystem::path> spec;      ///< the run's spec, when it moved
   int jobs = 1;
   bool dry_run = false;  ///< plan only: count the episodes, run nothing, write nothing
+  /// Shard `task_index` of `task_count` (`tracer submit slurm --diagnose`):
+  /// runs the trials with index % task_count == task_index of every
+  /// counterfactual experiment into out_db and attributes nothing; the
+  /// shards merged (`tracer merge --several-experiments`) and diagnosed
+  /// again give the single-process result with no episode run.
+  int task_index = 0, task_count = 1;
   /// The Strategy reference's grid: steered constant commands at these
   /// forward velocities × swing apexes (h_body 0.28 m, the Execution's
   /// nominal period and duty).
@@ -115,6 +121,7 @@ struct InterventionalDiagnosis {
   std::vector<InterventionCase> cases;  ///< the lost ones, by condition then context
   int episodes_planned = 0, episodes_run = 0;
   bool dry_run = false;
+  int task_index = 0, task_count = 1;  ///< a shard when task_count > 1: nothing attributed
   /// Every (context, condition) with an injected fault; empty when the
   /// experiment has none. RenderInterventionMarkdown turns it into the
   /// confusion matrix of injected × attributed layer, beside the rule list's.
@@ -137,6 +144,9 @@ std::string RenderInterventionMarkdown(const InterventionalDiagnosis& d);
 /// "omega", "recovered", "episode_ids", "failure"}]}], "evidence":
 /// {"episode_ids", "balanced_episode_ids", "omega", "reached_goal",
 /// "counterfactual_experiment", "counterfactual_experiment_id", "counterfactual_db"}}.
+/// A dry run or a shard prints the plan instead: {"experiment", "examined",
+/// "lost", "episodes_planned", "episodes_run", "counterfactual_db",
+/// "dry_run", "task_index", "task_count"}.
 std::string RenderInterventionJson(const InterventionalDiagnosis& d);
 
 }  // namespace tracer::analysis

@@ -5,15 +5,40 @@
 
 namespace tracer::cli {
 
+namespace {
+
+// The merged database's integrity check, printed; 0 when it passes.
+int ReportMerged(ResultStore& store, const std::string& out, int added, std::size_t shards) {
+  const QueryResult check = store.Query("PRAGMA integrity_check");
+  const std::string verdict = std::get<std::string>(check.rows.at(0).at(0));
+  fmt::print("{}: {} episodes added from {} shards; integrity {}\n", out, added, shards, verdict);
+  return verdict == "ok" ? 0 : 1;
+}
+
+}  // namespace
+
 void AddMergeCommand(CLI::App& app, Action& action) {
   auto* cmd = app.add_subcommand("merge", "Merge shard databases of one spec into one database (idempotent)");
   auto out = std::make_shared<std::string>();
   auto shards = std::make_shared<std::vector<std::string>>();
   cmd->add_option("OUT", *out, "Merged database (created if absent)")->required();
   cmd->add_option("SHARD", *shards, "Shard databases")->required();
-  cmd->callback([&action, out, shards] {
-    action = [out, shards]() -> int {
+  auto several = std::make_shared<bool>(false);
+  cmd->add_flag("--several-experiments", *several,
+                "Shards holding several experiments each (the counterfactual shards of `tracer diagnose "
+                "--task-index`): every experiment is merged");
+  cmd->callback([&action, out, shards, several] {
+    action = [out, shards, several]() -> int {
       auto store = ResultStore::Open(*out, ResultStore::Access::kReadWrite);
+      if (*several) {
+        int total = 0;
+        for (const std::string& s : *shards) {
+          const int added = store->MergeShardExperiments(s);
+          total += added;
+          fmt::print("{}: {} episodes added\n", s, added);
+        }
+        return ReportMerged(*store, *out, total, shards->size());
+      }
       std::string hash;
       {
         const QueryResult existing = store->Query("SELECT spec_hash FROM experiment");
@@ -27,10 +52,7 @@ void AddMergeCommand(CLI::App& app, Action& action) {
         total += added;
         fmt::print("{}: {} episodes added\n", s, added);
       }
-      const QueryResult check = store->Query("PRAGMA integrity_check");
-      const std::string verdict = std::get<std::string>(check.rows.at(0).at(0));
-      fmt::print("{}: {} episodes added from {} shards; integrity {}\n", *out, total, shards->size(), verdict);
-      return verdict == "ok" ? 0 : 1;
+      return ReportMerged(*store, *out, total, shards->size());
     };
   });
 }

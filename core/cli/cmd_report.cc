@@ -278,6 +278,7 @@ void AddDiagnoseCommand(CLI::App& app, Action& action) {
     std::string out_db, spec;
     std::vector<std::string> conditions, contexts;
     int jobs = static_cast<int>(::sysconf(_SC_NPROCESSORS_ONLN));
+    int task_index = 0, task_count = 1;
     bool dry_run = false;
   };
   auto d = std::make_shared<DiagnoseArgs>();
@@ -291,6 +292,11 @@ void AddDiagnoseCommand(CLI::App& app, Action& action) {
   cmd->add_option("--spec", d->spec, "The run's spec, when it is no longer where the run found it");
   cmd->add_option("-j,--jobs", d->jobs, "Worker processes")->check(CLI::Range(0, 256));
   cmd->add_flag("--dry-run", d->dry_run, "Count the counterfactual episodes; run and write nothing");
+  cmd->add_option("--task-index", d->task_index,
+                  "Shard: run the counterfactual trials with index % task-count == task-index, attribute nothing "
+                  "(tracer submit slurm --diagnose writes the array)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--task-count", d->task_count, "Shards in all")->check(CLI::PositiveNumber);
   cmd->callback([&action, a, d] {
     action = [a, d]() -> int {
       analysis::InterventionOptions o;
@@ -307,6 +313,8 @@ void AddDiagnoseCommand(CLI::App& app, Action& action) {
       if (!d->spec.empty()) o.spec = d->spec;
       o.jobs = d->jobs;
       o.dry_run = d->dry_run;
+      o.task_index = d->task_index;
+      o.task_count = d->task_count;
       PluginRegistry registry;
       const analysis::InterventionalDiagnosis r = analysis::RunInterventionalDiagnosis(o, registry);
       Emit(*a, {a->format == "json" ? "diagnose_interventional.json" : "diagnose_interventional.md",

@@ -1,5 +1,9 @@
 // ResultStore::MergeShard: `tracer merge` of shard databases written by
-// `tracer run --task-index/--task-count` (docs/scaling.md).
+// `tracer run --task-index/--task-count`, and MergeShardExperiments: of the
+// shards of `tracer diagnose --task-index/--task-count`, which hold one
+// counterfactual experiment per context each (docs/scaling.md).
+
+#include <vector>
 
 #include "core/common/error.h"
 #include "core/store/result_store.h"
@@ -19,17 +23,30 @@ struct ShardIdentity {
 };
 
 // Every check Open does (not SQLite, foreign, newer schema), then: this
-// schema version, exactly one experiment, of the expected spec.
-ShardIdentity CheckShardFile(const fs::path& shard, int schema_version, const std::string& expected_hash) {
+// schema version; the shard's experiments in id order (the order a
+// single-process run stored them in).
+std::vector<ShardIdentity> ShardExperiments(const fs::path& shard, int schema_version) {
   const std::string p = shard.string();
   auto in = ResultStore::Open(shard, ResultStore::Access::kReadOnly);
   if (in->schema_version() != schema_version)
     throw StoreError(p + ": expected schema version " + std::to_string(schema_version) + ", found " +
                      std::to_string(in->schema_version()));
-  const QueryResult x = in->Query("SELECT spec_hash, coalesce(identity_hash, '') AS identity_hash FROM experiment");
-  if (x.rows.size() != 1)
-    throw StoreError(p + ": expected a shard holding exactly one experiment, found " + std::to_string(x.rows.size()));
-  ShardIdentity id{std::get<std::string>(x.rows[0][0]), std::get<std::string>(x.rows[0][1])};
+  const QueryResult x = in->Query(
+      "SELECT spec_hash, coalesce(identity_hash, '') AS identity_hash FROM experiment ORDER BY experiment_id");
+  std::vector<ShardIdentity> out;
+  for (const auto& row : x.rows) out.push_back({std::get<std::string>(row[0]), std::get<std::string>(row[1])});
+  return out;
+}
+
+// A sweep's shard: exactly one experiment, of the expected spec.
+ShardIdentity CheckShardFile(const fs::path& shard, int schema_version, const std::string& expected_hash) {
+  const std::string p = shard.string();
+  const std::vector<ShardIdentity> x = ShardExperiments(shard, schema_version);
+  if (x.size() != 1)
+    throw StoreError(p + ": expected a shard holding exactly one experiment, found " + std::to_string(x.size()) +
+                     (x.size() > 1 ? " (the shards of `tracer diagnose` hold several: tracer merge --several-experiments)"
+                                   : ""));
+  const ShardIdentity& id = x.front();
   if (!expected_hash.empty() && id.spec_hash != expected_hash)
     throw StoreError(p + ": expected a shard of spec " + expected_hash.substr(0, 12) + ", found spec " +
                      id.spec_hash.substr(0, 12) + " (shards of different specs cannot be merged)");
@@ -49,26 +66,31 @@ void MergeExperimentRows(Connection& c, const fs::path& shard, const ShardIdenti
                        ": a robot, policy, model file or plugin differs between the shards");
     return;
   }
-  c.Exec(
-      "INSERT INTO experiment (name, spec_file, spec_json, spec_hash, overrides_json, seed, git_commit, "
-      "tracer_version, constants_json, created_utc, identity_hash, spec_path) SELECT name, spec_file, spec_json, "
-      "spec_hash, overrides_json, seed, git_commit, tracer_version, constants_json, created_utc, identity_hash, "
-      "spec_path FROM shard.experiment");
-  const std::string new_id =
-      "(SELECT experiment_id FROM main.experiment WHERE spec_hash = (SELECT spec_hash FROM shard.experiment))";
-  c.Exec("INSERT INTO plugin (experiment_id, name, layer, version, build_id, path, sha256) SELECT " + new_id +
-         ", name, layer, version, build_id, path, sha256 FROM shard.plugin ORDER BY plugin_id");
-  c.Exec("INSERT INTO condition (experiment_id, name, objective_plugin, interaction_plugin, strategy_plugin, "
-         "eta_m, eta_s, eta_e, spec_json, role, theta_bounds_json, execution_plugin) SELECT " + new_id +
-         ", name, objective_plugin, interaction_plugin, strategy_plugin, eta_m, eta_s, eta_e, spec_json, role, "
-         "theta_bounds_json, execution_plugin FROM shard.condition ORDER BY condition_id");
-  c.Exec("INSERT INTO context (experiment_id, name, terrain_type, terrain_seed, friction, payload_kg, spec_json) "
-         "SELECT " + new_id + ", name, terrain_type, terrain_seed, friction, payload_kg, spec_json FROM "
-         "shard.context ORDER BY context_id");
-  c.Exec("INSERT INTO param (experiment_id, scope, name, value_json, unit, sha256) SELECT " + new_id +
-         ", scope, name, value_json, unit, sha256 FROM shard.param");
-  c.Exec("INSERT INTO input_file (experiment_id, pointer, path, sha256) SELECT " + new_id +
-         ", pointer, path, sha256 FROM shard.input_file ORDER BY rowid");
+  // Each statement copies the rows of this experiment (?1 = its spec hash).
+  const auto copy = [&](const std::string& sql) {
+    Statement q = c.Prepare(sql);
+    q.Bind(1, id.spec_hash);
+    q.Run();
+  };
+  copy("INSERT INTO experiment (name, spec_file, spec_json, spec_hash, overrides_json, seed, git_commit, "
+       "tracer_version, constants_json, created_utc, identity_hash, spec_path) SELECT name, spec_file, spec_json, "
+       "spec_hash, overrides_json, seed, git_commit, tracer_version, constants_json, created_utc, identity_hash, "
+       "spec_path FROM shard.experiment WHERE spec_hash = ?1");
+  const std::string new_id = "(SELECT experiment_id FROM main.experiment WHERE spec_hash = ?1)";
+  const std::string of_shard = " WHERE experiment_id = (SELECT experiment_id FROM shard.experiment WHERE spec_hash = ?1)";
+  copy("INSERT INTO plugin (experiment_id, name, layer, version, build_id, path, sha256) SELECT " + new_id +
+       ", name, layer, version, build_id, path, sha256 FROM shard.plugin" + of_shard + " ORDER BY plugin_id");
+  copy("INSERT INTO condition (experiment_id, name, objective_plugin, interaction_plugin, strategy_plugin, "
+       "eta_m, eta_s, eta_e, spec_json, role, theta_bounds_json, execution_plugin) SELECT " + new_id +
+       ", name, objective_plugin, interaction_plugin, strategy_plugin, eta_m, eta_s, eta_e, spec_json, role, "
+       "theta_bounds_json, execution_plugin FROM shard.condition" + of_shard + " ORDER BY condition_id");
+  copy("INSERT INTO context (experiment_id, name, terrain_type, terrain_seed, friction, payload_kg, spec_json) "
+       "SELECT " + new_id + ", name, terrain_type, terrain_seed, friction, payload_kg, spec_json FROM "
+       "shard.context" + of_shard + " ORDER BY context_id");
+  copy("INSERT INTO param (experiment_id, scope, name, value_json, unit, sha256) SELECT " + new_id +
+       ", scope, name, value_json, unit, sha256 FROM shard.param" + of_shard);
+  copy("INSERT INTO input_file (experiment_id, pointer, path, sha256) SELECT " + new_id +
+       ", pointer, path, sha256 FROM shard.input_file" + of_shard + " ORDER BY rowid");
 }
 
 // Episode ids keep their trial index under the new experiment id
@@ -121,29 +143,45 @@ int MergeEpisodeRows(Connection& c) {
 
 }  // namespace
 
-std::pair<std::string, int> ResultStore::MergeShard(const fs::path& shard, const std::string& expected_hash) {
-  const ShardIdentity id = CheckShardFile(shard, schema_version_, expected_hash);
+namespace {
+
+// Attaches the shard, merges the experiments `ids` and every episode of the
+// shard in one transaction, detaches it; returns the episodes added.
+int MergeAttached(Connection& c, const fs::path& shard, const std::vector<ShardIdentity>& ids) {
   {
-    Statement a = c_->Prepare("ATTACH DATABASE ? AS shard");
+    Statement a = c.Prepare("ATTACH DATABASE ? AS shard");
     a.Bind(1, shard.string());
     a.Run();
   }
   int added = 0;
   try {
-    Transaction tx(*c_);
-    MergeExperimentRows(*c_, shard, id);
-    added = MergeEpisodeRows(*c_);
+    Transaction tx(c);
+    for (const ShardIdentity& id : ids) MergeExperimentRows(c, shard, id);
+    added = MergeEpisodeRows(c);
     tx.Commit();
   } catch (...) {
     try {
-      c_->Exec("DROP TABLE IF EXISTS temp.episode_map");
-      c_->Exec("DETACH DATABASE shard");
+      c.Exec("DROP TABLE IF EXISTS temp.episode_map");
+      c.Exec("DETACH DATABASE shard");
     } catch (...) {
     }
     throw;
   }
-  c_->Exec("DETACH DATABASE shard");
-  return {id.spec_hash, added};
+  c.Exec("DETACH DATABASE shard");
+  return added;
+}
+
+}  // namespace
+
+std::pair<std::string, int> ResultStore::MergeShard(const fs::path& shard, const std::string& expected_hash) {
+  const ShardIdentity id = CheckShardFile(shard, schema_version_, expected_hash);
+  return {id.spec_hash, MergeAttached(*c_, shard, {id})};
+}
+
+int ResultStore::MergeShardExperiments(const fs::path& shard) {
+  const std::vector<ShardIdentity> ids = ShardExperiments(shard, schema_version_);
+  if (ids.empty()) throw StoreError(shard.string() + ": expected a shard holding experiments, found none");
+  return MergeAttached(*c_, shard, ids);
 }
 
 }  // namespace tracer

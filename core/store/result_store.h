@@ -178,6 +178,12 @@ class ResultStore {
   /// merging a shard twice adds nothing. One transaction per shard.
   /// Returns (spec hash, episodes added). Throws StoreError naming the file.
   std::pair<std::string, int> MergeShard(const std::filesystem::path& shard, const std::string& expected_hash);
+  /// Merges a shard holding several experiments (written by `tracer diagnose
+  /// --task-index`: one counterfactual experiment per context), each as
+  /// MergeShard does: experiments absent here are added in the shard's id
+  /// order, present ones must have the same inputs; episodes already present
+  /// are skipped. Returns the episodes added.
+  int MergeShardExperiments(const std::filesystem::path& shard);
 
   /// Runs a query (analysis). `params` bind named parameters such as
   /// ":experiment"; names the statement does not use are ignored. Throws

@@ -61,6 +61,9 @@ namespace t = templates;
 std::map<std::string, std::string> Vars(const ScriptPlan& p) {
   std::string sets;
   for (const std::string& s : p.sets) sets += " --set " + ShellQuote(s);
+  const bool diagnosis = !p.study_db.empty();
+  std::string diagnose_args;
+  for (const std::string& s : p.diagnose_args) diagnose_args += " " + ShellQuote(s);
   std::string sbatch_common;
   if (!p.partition.empty()) sbatch_common += "#SBATCH --partition=" + p.partition + "\n";
   if (!p.time.empty()) sbatch_common += "#SBATCH --time=" + p.time + "\n";
@@ -68,6 +71,17 @@ std::map<std::string, std::string> Vars(const ScriptPlan& p) {
   std::map<std::string, std::string> v = {
       {"TRACER", ShellQuote(p.tracer.string())},
       {"SPEC", ShellQuote(p.spec.string())},
+      {"INPUT_VARS", diagnosis ? "STUDY_DB=" + ShellQuote(p.study_db.string()) + "\nDIAGNOSE_ARGS=(" + diagnose_args +
+                                     " )\n"
+                               : "SPEC=" + ShellQuote(p.spec.string()) + "\nSETS=(" + sets + " )\n"},
+      {"SHARD_FUNCTION", std::string(diagnosis ? t::k_shard_diagnose_sh : t::k_shard_sweep_sh)},
+      {"SUBJECT", diagnosis ? "the diagnosis of experiment " + CommentText(p.name) + " in " +
+                                  CommentText(p.study_db.string())
+                            : "experiment " + CommentText(p.name) + " (spec " + p.hash.substr(0, 12) + ")"},
+      {"UNITS", diagnosis ? "counterfactual episodes" : "trials"},
+      {"MERGE_FLAGS", diagnosis ? "--several-experiments " : ""},
+      {"AFTER_MERGE", diagnosis ? "  diagnose_merged\n" : ""},
+      {"AFTER_MERGE_COMMENT", diagnosis ? ", then attributes every case over it into report/" : ""},
       {"OUT", ShellQuote(p.out.string())},
       {"OUT_RAW", p.out.string()},  // #SBATCH lines only; the caller refuses spaces, '%' and control bytes
       {"TASKS", std::to_string(p.tasks)},
@@ -85,7 +99,7 @@ std::map<std::string, std::string> Vars(const ScriptPlan& p) {
                                        : "PARALLEL=${TRACER_PARALLEL:-$(nproc)}"},
   };
   v["HEADER"] = Render(t::k_header_sh, v);
-  v["MERGE_FUNCTION"] = std::string(t::k_merge_function_sh);
+  v["MERGE_FUNCTION"] = Render(t::k_merge_function_sh, v);
   v["TRAIN_FUNCTIONS"] = Render(t::k_train_functions_sh, v);
   return v;
 }

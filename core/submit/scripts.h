@@ -14,6 +14,10 @@ namespace tracer::submit {
 /// Everything the generated scripts need, resolved to absolute paths.
 struct ScriptPlan {
   std::filesystem::path tracer, spec, out;
+  /// A diagnosis (SweepScripts with these set): the study's database and the
+  /// options every `tracer diagnose` of the scripts gets; `spec` is unused.
+  std::filesystem::path study_db;
+  std::vector<std::string> diagnose_args;
   std::string name, hash;
   std::vector<std::string> sets;
   int tasks = 0;
@@ -38,7 +42,9 @@ std::string Slug(const std::string& s);
 std::string Render(std::string_view text, const std::map<std::string, std::string>& vars);
 
 /// File name -> text of the scripts of a sweep (array.sbatch, merge.sbatch,
-/// submit.sh) or with `local` run_local.sh; of a training spec
+/// submit.sh) or with `local` run_local.sh — of a diagnosis when
+/// `p.study_db` is set (its shards run `tracer diagnose --task-index`, the
+/// merge is followed by the attribution); of a training spec
 /// (evaluate.sbatch, train_driver.sbatch) or with `local` run_local.sh.
 std::map<std::string, std::string> SweepScripts(const ScriptPlan& p, bool local);
 std::map<std::string, std::string> TrainingScripts(const ScriptPlan& p, bool local);

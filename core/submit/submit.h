@@ -39,4 +39,20 @@ struct SubmitResult {
 /// holding another submission's shards, too many tasks, or sbatch failures.
 SubmitResult Submit(const SubmitOptions& options, PluginRegistry& registry);
 
+/// The counterfactual episodes of `tracer diagnose` over a study's database,
+/// as planned by the caller (its dry run), so that a database the diagnosis
+/// refuses never reaches the queue.
+struct DiagnosisSubmission {
+  std::filesystem::path db;            ///< the study's database
+  std::vector<std::string> arguments;  ///< options every `tracer diagnose` of the scripts gets (the selection)
+  std::string experiment, spec_hash;   ///< the diagnosed experiment
+  int episodes = 0;                    ///< counterfactual episodes planned
+};
+
+/// As Submit, for a diagnosis (`tracer submit slurm --diagnose DB`): the
+/// array's task I runs `tracer diagnose --task-index I` into shard_I.sqlite;
+/// the merge job merges the shards (`tracer merge --several-experiments`)
+/// and attributes every case over merged.sqlite into report/.
+SubmitResult SubmitDiagnosis(const SubmitOptions& options, const DiagnosisSubmission& diagnosis);
+
 }  // namespace tracer::submit

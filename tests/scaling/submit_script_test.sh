@@ -62,8 +62,9 @@ expect_line "$A" "SETS=( --set 'repeats=2' )"
 grep -qE '^TASK_COUNT=4( |$)' "$A" || fail "array.sbatch: TASK_COUNT is not 4"
 grep -qF 'TASK_INDEX=${SLURM_ARRAY_TASK_ID:?' "$A" || fail "array.sbatch: task index not from SLURM_ARRAY_TASK_ID"
 grep -qF 'SLURM_ARRAY_TASK_COUNT' "$A" || fail "array.sbatch: SLURM_ARRAY_TASK_COUNT not checked"
-grep -qF -- '--task-index "$TASK_INDEX" --task-count "$TASK_COUNT"' "$A" || fail "array.sbatch: no shard flags"
-grep -qF -- '--db "$OUT/shard_$TASK_INDEX.sqlite" --resume' "$A" || fail "array.sbatch: no resumable shard database"
+grep -qF -- 'shard_run "$TASK_INDEX"' "$A" || fail "array.sbatch: the task does not run its shard"
+grep -qF -- '--task-index "$1" --task-count "$TASK_COUNT"' "$A" || fail "array.sbatch: no shard flags"
+grep -qF -- '--db "$OUT/shard_$1.sqlite" --resume' "$A" || fail "array.sbatch: no resumable shard database"
 # The directives must come before the first command, or sbatch ignores them.
 first_cmd=$(grep -nvE '^(#|$)' "$A" | head -1 | cut -d: -f1)
 last_directive=$(grep -n '^#SBATCH' "$A" | tail -1 | cut -d: -f1)

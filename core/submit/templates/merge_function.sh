@@ -8,8 +8,8 @@ merge_shards() {
     shards+=("$OUT/shard_$i.sqlite")
   done
   rm -f "$OUT/merged.sqlite.partial" "$OUT/merged.sqlite.partial-wal" "$OUT/merged.sqlite.partial-shm"
-  "$TRACER" merge "$OUT/merged.sqlite.partial" "${shards[@]}"
+  "$TRACER" merge {{MERGE_FLAGS}}"$OUT/merged.sqlite.partial" "${shards[@]}"
   rm -f "$OUT/merged.sqlite-wal" "$OUT/merged.sqlite-shm"
   mv -f "$OUT/merged.sqlite.partial" "$OUT/merged.sqlite"
   echo "merged database: $OUT/merged.sqlite"
-}
+{{AFTER_MERGE}}}
