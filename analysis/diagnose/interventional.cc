@@ -283,8 +283,8 @@ InterventionalDiagnosis RunInterventionalDiagnosis(const InterventionOptions& op
       c.eta = *eta;
       c.reached_goal = cell->second.AllReachedGoal();
       c.omega = calibration::Omega(*eta, calibration::Normalise(PhysicalOutcomeOf(cell->second), ref));
-      kept[{condition, context}] = c.reached_goal && c.omega < 1.0;
-      if (c.reached_goal && c.omega < 1.0) {
+      kept[{condition, context}] = BeatsBalanced(c.reached_goal, c.omega);
+      if (kept[{condition, context}]) {
         ++out.preserved;
         continue;
       }
@@ -395,7 +395,7 @@ InterventionalDiagnosis RunInterventionalDiagnosis(const InterventionOptions& op
                 k.n_goal = cell->second.n_goal;
                 if (cell->second.AllReachedGoal() && ref)
                   k.omega = calibration::Omega(c.eta, calibration::Normalise(PhysicalOutcomeOf(cell->second), *ref));
-                k.recovered = cell->second.AllReachedGoal() && ref && k.omega < 1.0;
+                k.recovered = ref && BeatsBalanced(cell->second.AllReachedGoal(), k.omega);
               }
             }
             s.swap.recovered = s.swap.recovered || k.recovered;
@@ -543,8 +543,11 @@ std::string RenderInterventionMarkdown(const InterventionalDiagnosis& d) {
     o += "\nNot examined:\n\n";
     for (const std::string& s : d.skipped) o += "- " + s + "\n";
   }
-  o += "\nRule: the highest layer whose swap alone recovers the preference (every episode reaches the goal and "
-       "Ω_η(J / J_Balanced) < 1); docs/analysis.md, \"Interventional diagnosis\".\n";
+  o += fmt::format(
+      "\nRule: the highest layer whose swap alone recovers the preference (every episode reaches the goal and "
+      "Ω_η(J / J_Balanced) < 1 − {:g}, a numerical tie with Balanced counting as neither); docs/analysis.md, "
+      "\"Interventional diagnosis\".\n",
+      kOmegaTie);
   return o;
 }
 

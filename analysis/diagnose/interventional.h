@@ -9,7 +9,7 @@
 //   strategy     the best steered constant command of a stated grid (`steered`)
 //   execution    the `nmpc` with a longer horizon and a higher re-solve rate
 // A swap recovers the preference when every episode reaches the goal and
-// Ω_η(J / J_Balanced) < 1: against the stored Balanced cell, and for the
+// Ω_η(J / J_Balanced) < 1 (beyond a numerical tie, kOmegaTie): against the stored Balanced cell, and for the
 // execution swap against Balanced run under the reference Execution too
 // (a reference stronger than the study's own would otherwise recover
 // losses it did not cause). The failing
@@ -57,6 +57,21 @@ struct InterventionOptions {
   int reference_horizon_stages = 16;
   double reference_mpc_rate_hz = 100.0;
 };
+
+/// Ω within this of 1 is a tie with Balanced: the preference is neither
+/// kept nor recovered by it. The layers are deterministic given the seeds,
+/// and the perturbation of a repeat depends on the context and repeat only,
+/// so a counterfactual that rebuilds Balanced's configuration (β = β_bal
+/// under Balanced's Strategy, Interaction and Execution) reproduces
+/// Balanced except for the last digit of β (the anchors' 1/3 against a
+/// spec's 0.3333333333333334): Ω 1 ± 1e-9 to 1e-12 (measured on the
+/// heterogeneous test study), while the differences between two commands
+/// are ≥ 1e-3 there. A numerical tolerance, not a statistical margin.
+inline constexpr double kOmegaTie = 1e-6;
+
+/// Whether an outcome keeps η against Balanced: every episode reached the
+/// goal and Ω_η(J / J_Balanced) < 1 − kOmegaTie.
+inline bool BeatsBalanced(bool reached_goal, double omega) { return reached_goal && omega < 1.0 - kOmegaTie; }
 
 /// One counterfactual condition of a swap: its episodes and outcome.
 struct SwapCandidate {

@@ -108,6 +108,16 @@ TEST_F(InterventionalDiagnosisTest, EachInjectedFaultIsAttributedToItsLayer) {
   };
   EXPECT_EQ(energy_of(dir_ / "cf.sqlite", "episode_id = " + std::to_string(beta_eta.episode_ids.at(0))),
             energy_of(dir_ / "study.sqlite", "condition = 'motion'"));
+  // Its β = β_bal candidate rebuilds Balanced (the Strategy, Interaction
+  // and Execution are healthy): Ω is 1 to the last digits of β, a tie,
+  // which recovers nothing.
+  const SwapCandidate& beta_bal = objective_fault.swaps[0].candidates[1];
+  ASSERT_EQ(beta_bal.description, "β = (0.33, 0.33, 0.33)");
+  EXPECT_NEAR(beta_bal.omega, 1.0, kOmegaTie);
+  EXPECT_FALSE(beta_bal.recovered);
+  EXPECT_FALSE(BeatsBalanced(true, 1.0 - 1e-12));
+  EXPECT_TRUE(BeatsBalanced(true, 0.999));
+  EXPECT_FALSE(BeatsBalanced(false, 0.5));
 
   const nlohmann::json j = nlohmann::json::parse(RenderInterventionJson(d));
   ASSERT_EQ(j.size(), 4u);
