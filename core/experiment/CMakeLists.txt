@@ -1,4 +1,4 @@
-add_library(tracer_experiment STATIC spec.cc runner.cc fixed_baseline.cc steered_baseline.cc)
+add_library(tracer_experiment STATIC spec.cc context_generator.cc runner.cc fixed_baseline.cc steered_baseline.cc)
 add_library(tracer::experiment ALIAS tracer_experiment)
 target_link_libraries(tracer_experiment
   PUBLIC tracer_trial tracer_store nlohmann_json::nlohmann_json PRIVATE fmt::fmt)

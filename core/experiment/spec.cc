@@ -1,5 +1,7 @@
 #include "core/experiment/spec.h"
 
+#include "core/experiment/context_generator.h"
+
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -536,6 +538,9 @@ ExperimentSpec LoadSpecText(const std::string& text, const fs::path& file, const
   spec.overrides = overrides;
   std::vector<ValidationIssue> issues;
   ApplyOverrides(doc, overrides, spec.file, &issues);
+  // Generated contexts become written ones before the hash: the stored spec
+  // holds them, and a spec writing them out is the same experiment.
+  spec.generated = ExpandContextGenerators(doc, spec.file, &issues);
   spec.effective = doc;
   spec.canonical_json = doc.dump();
   spec.hash = Sha256Hex(spec.canonical_json);

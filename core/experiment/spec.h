@@ -13,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/experiment/context_generator.h"
 #include "core/common/error.h"
 #include "core/common/param.h"
 #include "core/layers/layer.h"
@@ -89,6 +90,9 @@ struct ExperimentSpec {
   PluginChoice execution;           ///< the top-level Execution: every condition's unless it names its own
   std::vector<ConditionSpec> conditions;
   std::vector<ContextSpec> contexts;
+  /// The contexts `context_generators` made (already in `contexts` and in
+  /// `effective`), with their drawn values: what `tracer validate` lists.
+  std::vector<GeneratedContext> generated;
   ConditionSpec training_layers;    ///< training specs only: the layers `tracer train` runs
 
   /// What the experiment's results depend on besides the spec text: every

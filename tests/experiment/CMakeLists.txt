@@ -1,4 +1,4 @@
-tracer_add_test(spec_test SOURCES spec_test.cc json_params_test.cc LIBS tracer_experiment)
+tracer_add_test(spec_test SOURCES spec_test.cc json_params_test.cc context_generator_test.cc LIBS tracer_experiment)
 tracer_add_test(runner_test SOURCES runner_test.cc LIBS tracer_experiment)
 add_dependencies(runner_test tracer_plugin_anchor tracer_plugin_none tracer_plugin_constant tracer_plugin_joint_pd)
 add_dependencies(spec_test tracer tracer_plugin_policy tracer_plugin_identity tracer_plugin_anchor tracer_plugin_none tracer_plugin_constant tracer_plugin_joint_pd)
