@@ -8,6 +8,7 @@
 #include "analysis/capability/capability.h"
 #include "analysis/compare/join.h"
 #include "analysis/diagnose/diagnose.h"
+#include "analysis/diagnose/rule_thresholds.h"
 #include "analysis/common/html_kit.h"
 #include "analysis/interaction/interaction.h"
 #include "analysis/pca/pca.h"
@@ -86,6 +87,27 @@ ReportText StrategyReportText(ResultStore& store, const ExperimentSelector& sele
   const StrategyAuthority s = ComputeStrategyAuthority(store, LoadStudy(store, SelectExperiment(store, selector)));
   if (format == "json") return {"strategy.json", RenderStrategyJson(s) + "\n"};
   return {"strategy.md", RenderStrategyMarkdown(s)};
+}
+
+ReportText RuleThresholdsReportText(ResultStore& store, const ExperimentSelector& selector,
+                                    const std::string& labels, bool choose) {
+  const std::vector<LabelledCase> cases = ReadLabelledCases(labels);
+  const Diagnosis evidence = ComputeDiagnosis(store, LoadStudy(store, SelectExperiment(store, selector)));
+  std::string o = "# The rule list on cases of a known layer: " + evidence.experiment.name + "\n\n";
+  o += fmt::format("{} cases from {} (injected faults that lost a preference their healthy counterpart kept).\n\n",
+                   cases.size(), labels);
+  o += RenderRuleListScore(ScoreRuleList(evidence, cases, {}), "Shipped thresholds") + "\n";
+  if (choose) {
+    const std::vector<RuleListScore> all = ChooseRuleThresholds(evidence, cases);
+    o += fmt::format("Grid of {} threshold sets (analysis/diagnose/rule_thresholds.h), best first:\n\n", all.size());
+    o += RenderRuleListScore(all.front(), "Best") + "\n";
+    int ties = 0;
+    for (const RuleListScore& s : all) ties += s.correct == all.front().correct;
+    o += fmt::format("{} of the {} sets reach {} correct; the best also has the highest lowest per-layer share, "
+                     "then the fewest thresholds changed from the shipped ones.\n",
+                     ties, all.size(), all.front().correct);
+  }
+  return {"diagnose_thresholds.md", o};
 }
 
 ReportText DiagnoseReportText(ResultStore& store, const ExperimentSelector& selector, const std::string& format,

@@ -56,6 +56,11 @@ ReportText StrategyReportText(ResultStore& store, const ExperimentSelector& sele
 
 /// `tracer report diagnose`: where each lost preference belongs; format md |
 /// json | html.
+/// The rule list's labels on the injected-fault cases of an interventional
+/// diagnosis's JSON (`labels`), under the shipped thresholds and, with
+/// `choose`, the best of a grid (docs/analysis.md, "Where a preference is lost").
+ReportText RuleThresholdsReportText(ResultStore& store, const ExperimentSelector& selector,
+                                    const std::string& labels, bool choose);
 ReportText DiagnoseReportText(ResultStore& store, const ExperimentSelector& selector, const std::string& format,
                               const std::string& database_label);
 

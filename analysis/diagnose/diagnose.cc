@@ -192,6 +192,10 @@ Diagnosis ComputeDiagnosis(ResultStore& store, const Study& study, const Diagnos
   return out;
 }
 
+std::pair<std::string, std::string> AttributeRuleList(const DiagnosisEvidence& e, const DiagnosisThresholds& t) {
+  return Attribute(e, t);
+}
+
 std::string RenderDiagnosisMarkdown(const Diagnosis& d) {
   std::string o = "# Where a preference is lost: " + d.experiment.name + "\n\n";
   o += fmt::format(

@@ -86,6 +86,10 @@ struct Diagnosis {
   std::vector<DiagnosisEntry> entries;  ///< the lost ones, by condition then context
 };
 
+/// The rule list's (interface, reason) for one entry's evidence: the first
+/// rule of docs/analysis.md's table that holds under `t`.
+std::pair<std::string, std::string> AttributeRuleList(const DiagnosisEvidence& e, const DiagnosisThresholds& t);
+
 /// Throws InputError when the experiment has no `balanced` condition or no
 /// condition with a target preference.
 Diagnosis ComputeDiagnosis(ResultStore& store, const Study& study, const DiagnosisThresholds& thresholds = {});

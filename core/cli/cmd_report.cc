@@ -113,6 +113,16 @@ void AddReportCommand(CLI::App& app, Action& action) {
             {"md", "json", "html"}, args(), [](ResultStore& s, const ReportArgs& a) {
               return analysis::DiagnoseReportText(s, a.selector, a.format, a.db);
             });
+  auto labels = std::make_shared<std::string>();
+  auto choose = std::make_shared<bool>(false);
+  auto* thresholds = AddReport(
+      report, action, "diagnose-thresholds",
+      "The rule list's labels on injected-fault cases of a known layer; --choose: the best thresholds of a grid",
+      {"md"}, args(), [labels, choose](ResultStore& s, const ReportArgs& a) {
+        return analysis::RuleThresholdsReportText(s, a.selector, *labels, *choose);
+      });
+  thresholds->add_option("--labels", *labels, "`tracer diagnose --format json` of the same fault study")->required();
+  thresholds->add_flag("--choose", *choose, "Search the grid (on a validation study only)");
   auto oracle = std::make_shared<std::string>();
   AddReport(report, action, "calibration",
             "Outcomes against Balanced and regret against a calibration sweep's per-context oracle", {"md", "json"},

@@ -4,11 +4,14 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <map>
 
 #include <nlohmann/json.hpp>
 
 #include "analysis/diagnose/diagnose.h"
+#include "analysis/diagnose/rule_thresholds.h"
 #include "core/calibration/outcome.h"
 #include "core/common/error.h"
 #include "synthetic_db.h"
@@ -190,6 +193,60 @@ TEST(DiagnoseTest, AStudyWithoutBalancedIsRefused) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("'balanced'"), std::string::npos) << e.what();
   }
+}
+
+// The rule list's thresholds judged on labelled cases: two entries whose
+// layer is known, one an Objective fault whose Θ moved a little (shift 0.02)
+// with a response error of 0.7, one a β-ignoring Strategy (shift 0.001).
+// The shipped Θ-shift threshold (0.05) calls both "strategy"; the grid's
+// best must separate them: a shift threshold in (0.001, 0.02] and a
+// response threshold above 0.7.
+TEST(RuleThresholdsTest, TheGridsBestSeparatesCasesTheShippedThresholdsConfuse) {
+  Diagnosis d;
+  DiagnosisEvidence objective_fault, strategy_fault;
+  objective_fault.theta_shift = 0.02;
+  objective_fault.response_error = 0.7;
+  strategy_fault.theta_shift = 0.001;
+  strategy_fault.response_error = 0.7;
+  d.entries = {{"c1", "motion.fault_objective", "", "", objective_fault},
+               {"c1", "motion.fault_strategy", "", "", strategy_fault}};
+  const std::vector<LabelledCase> cases = {{"motion.fault_objective", "c1", "objective"},
+                                           {"motion.fault_strategy", "c1", "strategy"},
+                                           {"motion.fault_execution", "c1", "execution"}};
+  const RuleListScore shipped = ScoreRuleList(d, cases, {});
+  EXPECT_EQ(shipped.correct, 1);
+  EXPECT_EQ(shipped.confusion.at("objective").at("strategy"), 1);
+  EXPECT_EQ(shipped.confusion.at("execution").at("not listed"), 1) << "a case the rule list keeps is not listed";
+  const std::vector<RuleListScore> all = ChooseRuleThresholds(d, cases);
+  ASSERT_FALSE(all.empty());
+  const RuleListScore& best = all.front();
+  EXPECT_EQ(best.correct, 2);
+  EXPECT_GT(best.thresholds.theta_shift, 0.001);
+  EXPECT_LE(best.thresholds.theta_shift, 0.02);
+  EXPECT_GT(best.thresholds.response_error, 0.7);
+  // Ties are broken towards the shipped thresholds: only the two that must
+  // change do.
+  const DiagnosisThresholds shipped_t;
+  EXPECT_EQ(best.thresholds.solver_failure_share, shipped_t.solver_failure_share);
+  EXPECT_EQ(best.thresholds.at_bound_share, shipped_t.at_bound_share);
+  EXPECT_EQ(best.thresholds.tracking_error_mps, shipped_t.tracking_error_mps);
+}
+
+TEST(RuleThresholdsTest, ALabelFileThatIsNoFaultDiagnosisIsRefusedNamingIt) {
+  const std::filesystem::path f = std::filesystem::temp_directory_path() / ("labels_" + std::to_string(::getpid()));
+  std::ofstream(f) << R"({"entries": []})";
+  EXPECT_THROW(ReadLabelledCases(f), InputError);
+  std::ofstream(f) << R"([{"condition": "motion", "context": "c1", "interface": "objective"}])";
+  try {
+    ReadLabelledCases(f);
+    ADD_FAILURE() << "a diagnosis without injected faults was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(f.string()), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("injected_status"), std::string::npos) << e.what();
+  }
+  std::ofstream(f) << R"([{"condition": "m", "context": "c", "injected": "wheels", "injected_status": "lost"}])";
+  EXPECT_THROW(ReadLabelledCases(f), InputError);
+  std::filesystem::remove(f);
 }
 
 }  // namespace

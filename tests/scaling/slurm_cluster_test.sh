@@ -4,7 +4,9 @@
 # database must equal a single-process run of the same spec row for row.
 # Then `submit.sh --array=1` (resubmitting one task) must resume that shard
 # and rebuild the same merged database, and a failing task must get the
-# dependent merge cancelled rather than left pending.
+# dependent merge cancelled rather than left pending. Then the training
+# driver job, and a diagnosis (`tracer submit slurm --diagnose`) whose merge
+# job attributes as one process does.
 #
 # Installs slurm-wlm and munge (apt-get, idempotent), runs munged,
 # slurmctld and slurmd as root with a generated slurm.conf and munge key in a
@@ -214,4 +216,19 @@ wait_job "$DRIVER"
 diff <(weights "$T/train_one.json") <(weights "$T/train_slurm.json") >/dev/null || fail "Slurm-trained policy differs"
 [ "$(sqlite3 "$T/train/curve.sqlite" "SELECT count(*) FROM training_iteration")" = 2 ] || fail "expected 2 iterations"
 echo "[$(elapsed) s] training driver $DRIVER: 2 iterations of 3-task arrays equal one tracer train process"
-echo "slurm cluster: 4-task array + dependent merge equal a single run; training driver equals one process; total $(elapsed) s"
+# 8. Diagnosis: the counterfactual episodes of the fault fixture's study as a
+# 3-task array; the merge job merges and attributes; equal to one process.
+"$TRACER" run "$SRC/tests/fixtures/specs/diagnose_faults.json" --db "$T/study.sqlite" -j 2 -q >/dev/null
+"$TRACER" diagnose --db "$T/study.sqlite" --counterfactual-db "$T/diag_one.sqlite" -j 2 --format json \
+  >"$T/diag_one.json"
+"$TRACER" submit slurm --diagnose "$T/study.sqlite" --tasks 3 --out "$T/diag" --now | tee "$T/diag_submit.log"
+DMERGE=$(sed -n 's/^merge_job_id=//p' "$T/diag_submit.log")
+[ -n "$DMERGE" ] || fail "no diagnosis merge job id printed"
+wait_job "$DMERGE"
+same_rows "$T/diag/merged.sqlite" "$T/diag_one.sqlite"
+diff <(grep -v '"counterfactual_db"' "$T/diag_one.json") \
+  <(grep -v '"counterfactual_db"' "$T/diag/report/diagnose_interventional.json") ||
+  fail "the Slurm diagnosis differs from the one-process diagnosis"
+echo "[$(elapsed) s] diagnosis: 3-task array and merge job attribute as one process"
+echo "slurm cluster: 4-task array + dependent merge equal a single run; training driver equals one process;" \
+  "diagnosis array equals one process; total $(elapsed) s"
