@@ -20,6 +20,10 @@
 #                         and run on the Perlin validation split (≈ 1 h on two cores)
 #   ./run.sh table1-retrain the shipped Table I policy and its Fixed command
 #                         retrained from experiments/train_hl.json as committed
+#   ./run.sh diagnose     the interventional diagnosis: injected-fault studies on
+#                         validation and test, the rule list's thresholds, and
+#                         the shipped heterogeneous and calibration studies
+#                         diagnosed (≈ 50 min on two cores)
 set -euo pipefail
 cd "$(dirname "$0")"
 
@@ -355,6 +359,40 @@ case "${1:-main}" in
     "$TRACER" train experiments/train_hl.json -j "$JOBS" -q
     "$TRACER" baseline fixed --spec experiments/train_hl.json --policy experiments/policies/go2_hl.json \
       --out experiments/policies/fixed_command.json -j "$JOBS" ;;
+  diagnose)
+    # The interventional diagnosis (docs/analysis.md "Interventional
+    # diagnosis"): the injected-fault studies on the widened validation and
+    # test contexts and their diagnoses, the rule list's thresholds chosen
+    # on validation and scored on test, then the diagnosis of the shipped
+    # heterogeneous test and calibration studies (the latter as four local
+    # shards). ≈ 50 min on two cores.
+    TRACER=${TRACER_STUDY_BIN:-$BUILD_DIR/bin/tracer}
+    mkdir -p results/diagnose
+    for SPLIT in validation test; do
+      DB=results/diagnose/faults_$SPLIT.sqlite
+      rm -f "$DB"* "${DB%.sqlite}.diagnose.sqlite"*
+      mkdir -p "results/diagnose/faults_$SPLIT"
+      "$TRACER" run "experiments/diagnose/faults_$SPLIT.json" --db "$DB" -q -j "$JOBS" || [ $? -le 1 ]
+      "$TRACER" diagnose --db "$DB" -j "$JOBS" --format json >"results/diagnose/faults_$SPLIT/diagnose.json"
+      "$TRACER" diagnose --db "$DB" -j "$JOBS" | tee "results/diagnose/faults_$SPLIT/diagnose.md"
+    done
+    "$TRACER" report diagnose-thresholds --db results/diagnose/faults_validation.sqlite \
+      --labels results/diagnose/faults_validation/diagnose.json --choose
+    "$TRACER" report diagnose-thresholds --db results/diagnose/faults_test.sqlite \
+      --labels results/diagnose/faults_test/diagnose.json
+    for NAME in hetero_test calibration_test; do
+      SPEC=experiments/hetero/test.json
+      [ "$NAME" = calibration_test ] && SPEC=experiments/calibration.json
+      DB=results/$NAME.sqlite
+      rm -f "$DB"* "${DB%.sqlite}.diagnose.sqlite"*
+      "$TRACER" run "$SPEC" --db "$DB" -q -j "$JOBS" || [ $? -le 1 ]
+    done
+    mkdir -p results/diagnose/hetero_test
+    "$TRACER" diagnose --db results/hetero_test.sqlite -j "$JOBS" | tee results/diagnose/hetero_test/diagnose.md
+    rm -rf results/diagnose/calibration_test/shards
+    "$TRACER" submit slurm --diagnose results/calibration_test.sqlite --tasks 4 --local --parallel "$JOBS" \
+      --out results/diagnose/calibration_test/shards --now
+    cat results/diagnose/calibration_test/shards/report/diagnose_interventional.md ;;
   *)
-    echo "usage: ./run.sh [main|test|build|hetero|interaction|calibration|strategy|seeds|wide|wide-test|table1-choice|table1-retrain]" >&2; exit 2 ;;
+    echo "usage: ./run.sh [main|test|build|hetero|interaction|calibration|strategy|seeds|wide|wide-test|table1-choice|table1-retrain|diagnose]" >&2; exit 2 ;;
 esac

@@ -46,12 +46,17 @@ class ResultStore;
 
 namespace tracer::analysis {
 
+/// Chosen on the injected faults of the widened validation contexts
+/// (`tracer report diagnose-thresholds --choose`, docs/analysis.md "Where a
+/// preference is lost"): 42 of their 50 cases labelled correctly, against
+/// 20 under the values first set from test-split figures (0.05, 0.05, 0.5,
+/// 0.10, 0.5).
 struct DiagnosisThresholds {
   double solver_failure_share = 0.05;
-  double theta_shift = 0.05;
-  double at_bound_share = 0.5;
-  double tracking_error_mps = 0.10;
-  double response_error = 0.5;
+  double theta_shift = 0.002;
+  double at_bound_share = 0.7;
+  double tracking_error_mps = 0.05;
+  double response_error = 3.0;
 };
 
 /// What the rules read for one (context, condition), beside Balanced's.

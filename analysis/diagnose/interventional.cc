@@ -327,6 +327,7 @@ InterventionalDiagnosis RunInterventionalDiagnosis(const InterventionOptions& op
     ro.task_count = options.task_count;
     const RunSummary summary = RunSweep(cf, registry, ro);
     out.episodes_run += summary.ran + summary.rerun;
+    out.episodes_rerun += summary.rerun;
     if (sharded) return Ran{cf.name, summary.experiment_id, std::nullopt, {}};  // attributed after the merge
     auto cf_store = ResultStore::Open(options.out_db, ResultStore::Access::kReadOnly);
     Ran r{cf.name, summary.experiment_id, std::nullopt, EpisodesOf(*cf_store, summary.experiment_id)};
@@ -519,8 +520,12 @@ std::string RenderInterventionMarkdown(const InterventionalDiagnosis& d) {
         d.task_index, d.task_count, d.episodes_run, d.episodes_planned, d.out_db);
     return o;
   }
-  o += fmt::format("{} counterfactual episodes planned, {} run now (the rest were stored), in {}.\n\n",
-                   d.episodes_planned, d.episodes_run, d.out_db);
+  o += fmt::format("{} counterfactual episodes planned, {} run now (the rest were stored{}), in {}.\n\n",
+                   d.episodes_planned, d.episodes_run,
+                   d.episodes_rerun > 0 ? fmt::format("; {} of those run had been stored failed and ran again",
+                                                      d.episodes_rerun)
+                                        : "",
+                   d.out_db);
   if (!d.cases.empty()) {
     std::map<std::string, int> by;
     for (const InterventionCase& c : d.cases) ++by[c.interface];

@@ -135,6 +135,7 @@ struct InterventionalDiagnosis {
   std::vector<std::string> skipped;  ///< not examined, and why
   std::vector<InterventionCase> cases;  ///< the lost ones, by condition then context
   int episodes_planned = 0, episodes_run = 0;
+  int episodes_rerun = 0;  ///< of episodes_run: stored failed before, run again on resume
   bool dry_run = false;
   int task_index = 0, task_count = 1;  ///< a shard when task_count > 1: nothing attributed
   /// Every (context, condition) with an injected fault; empty when the

@@ -43,10 +43,10 @@ RuleListScore ScoreRuleList(const Diagnosis& evidence, const std::vector<Labelle
 /// The grid ChooseRuleThresholds searches, per threshold.
 struct ThresholdGrid {
   std::vector<double> solver_failure_share = {0.01, 0.02, 0.05, 0.10, 0.20};
-  std::vector<double> theta_shift = {0.0, 0.005, 0.01, 0.02, 0.03, 0.05, 0.08};
+  std::vector<double> theta_shift = {0.0, 0.002, 0.005, 0.01, 0.02, 0.03, 0.05, 0.08};
   std::vector<double> at_bound_share = {0.3, 0.5, 0.7, 0.9, 1.0};
-  std::vector<double> tracking_error_mps = {0.05, 0.10, 0.15, 0.20, 0.30};
-  std::vector<double> response_error = {0.5, 0.75, 1.0, 1.25, 1.5, 2.0, 3.0};
+  std::vector<double> tracking_error_mps = {0.03, 0.05, 0.10, 0.15, 0.20, 0.30};
+  std::vector<double> response_error = {0.5, 0.75, 1.0, 1.25, 1.5, 2.0, 3.0, 4.0, 6.0};
 };
 
 /// Every point of the grid scored; the best first: most cases correct, then

@@ -102,7 +102,7 @@ std::map<std::string, Cell> MotionCells() {
   m["tracking"] = moved();
   m["tracking"].realised_v_x = 0.2;  // 0.2 m/s short of the command
   m["interaction"] = moved();
-  m["interaction"].response_error = 0.9;
+  m["interaction"].response_error = 3.5;  // above the 3.0 threshold
   m["objective"] = moved();  // every layer did its part
   m["objective_no_predictor"] = moved();
   m["objective_no_predictor"].response_error.reset();
@@ -158,7 +158,7 @@ TEST(DiagnoseTest, EvidenceCarriesTheFiguresTheRulesRead) {
   EXPECT_NEAR(e["solver"].solver_failure_share, 0.2, 1e-12);
   EXPECT_NEAR(e["bound"].at_bound_share, 1.0, 1e-12);
   EXPECT_NEAR(e["still"].theta_shift, 0.0, 1e-12);
-  EXPECT_NEAR(*e["interaction"].response_error, 0.9, 1e-12);
+  EXPECT_NEAR(*e["interaction"].response_error, 3.5, 1e-12);
   EXPECT_FALSE(e["objective_no_predictor"].response_error.has_value());
   EXPECT_FALSE(e["fell"].normalised.has_value());
   EXPECT_NEAR(e["fell"].omega, calibration::kFailedComponent, 1e-12);
@@ -198,9 +198,9 @@ TEST(DiagnoseTest, AStudyWithoutBalancedIsRefused) {
 // The rule list's thresholds judged on labelled cases: two entries whose
 // layer is known, one an Objective fault whose Θ moved a little (shift 0.02)
 // with a response error of 0.7, one a β-ignoring Strategy (shift 0.001).
-// The shipped Θ-shift threshold (0.05) calls both "strategy"; the grid's
-// best must separate them: a shift threshold in (0.001, 0.02] and a
-// response threshold above 0.7.
+// The first thresholds (Θ shift 0.05, set from test-split figures) call
+// both "strategy"; the grid's best must separate them: a shift threshold
+// in (0.001, 0.02] and a response threshold above 0.7.
 TEST(RuleThresholdsTest, TheGridsBestSeparatesCasesTheShippedThresholdsConfuse) {
   Diagnosis d;
   DiagnosisEvidence objective_fault, strategy_fault;
@@ -213,10 +213,11 @@ TEST(RuleThresholdsTest, TheGridsBestSeparatesCasesTheShippedThresholdsConfuse) 
   const std::vector<LabelledCase> cases = {{"motion.fault_objective", "c1", "objective"},
                                            {"motion.fault_strategy", "c1", "strategy"},
                                            {"motion.fault_execution", "c1", "execution"}};
-  const RuleListScore shipped = ScoreRuleList(d, cases, {});
-  EXPECT_EQ(shipped.correct, 1);
-  EXPECT_EQ(shipped.confusion.at("objective").at("strategy"), 1);
-  EXPECT_EQ(shipped.confusion.at("execution").at("not listed"), 1) << "a case the rule list keeps is not listed";
+  const DiagnosisThresholds first{0.05, 0.05, 0.5, 0.10, 0.5};
+  const RuleListScore before = ScoreRuleList(d, cases, first);
+  EXPECT_EQ(before.correct, 1);
+  EXPECT_EQ(before.confusion.at("objective").at("strategy"), 1);
+  EXPECT_EQ(before.confusion.at("execution").at("not listed"), 1) << "a case the rule list keeps is not listed";
   const std::vector<RuleListScore> all = ChooseRuleThresholds(d, cases);
   ASSERT_FALSE(all.empty());
   const RuleListScore& best = all.front();
@@ -224,12 +225,14 @@ TEST(RuleThresholdsTest, TheGridsBestSeparatesCasesTheShippedThresholdsConfuse) 
   EXPECT_GT(best.thresholds.theta_shift, 0.001);
   EXPECT_LE(best.thresholds.theta_shift, 0.02);
   EXPECT_GT(best.thresholds.response_error, 0.7);
-  // Ties are broken towards the shipped thresholds: only the two that must
-  // change do.
+  // Ties are broken towards the shipped thresholds (which separate these
+  // two): none changes.
   const DiagnosisThresholds shipped_t;
   EXPECT_EQ(best.thresholds.solver_failure_share, shipped_t.solver_failure_share);
   EXPECT_EQ(best.thresholds.at_bound_share, shipped_t.at_bound_share);
   EXPECT_EQ(best.thresholds.tracking_error_mps, shipped_t.tracking_error_mps);
+  EXPECT_EQ(best.thresholds.theta_shift, shipped_t.theta_shift);
+  EXPECT_EQ(best.thresholds.response_error, shipped_t.response_error);
 }
 
 TEST(RuleThresholdsTest, ALabelFileThatIsNoFaultDiagnosisIsRefusedNamingIt) {
