@@ -92,7 +92,16 @@ ReportText StrategyReportText(ResultStore& store, const ExperimentSelector& sele
 ReportText RuleThresholdsReportText(ResultStore& store, const ExperimentSelector& selector,
                                     const std::string& labels, bool choose) {
   const std::vector<LabelledCase> cases = ReadLabelledCases(labels);
-  const Diagnosis evidence = ComputeDiagnosis(store, LoadStudy(store, SelectExperiment(store, selector)));
+  const Study study = LoadStudy(store, SelectExperiment(store, selector));
+  const auto has = [](const std::vector<std::string>& names, const std::string& n) {
+    return std::find(names.begin(), names.end(), n) != names.end();
+  };
+  for (const LabelledCase& c : cases)
+    if (!has(study.conditions, c.condition) || !has(study.contexts, c.context))
+      throw InputError(fmt::format("{}: labels case ({}, {}), which experiment '{}' does not have: the labels "
+                                   "must be `tracer diagnose --format json` of this fault study",
+                                   labels, c.condition, c.context, study.experiment.name));
+  const Diagnosis evidence = ComputeDiagnosis(store, study);
   std::string o = "# The rule list on cases of a known layer: " + evidence.experiment.name + "\n\n";
   o += fmt::format("{} cases from {} (injected faults that lost a preference their healthy counterpart kept).\n\n",
                    cases.size(), labels);

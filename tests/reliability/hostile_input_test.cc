@@ -177,6 +177,20 @@ TEST_F(HostileInputTest, ADiagnosisIntoTheStudysOwnDatabaseIsRefused) {
   EXPECT_EQ(ReadFile(dir_ / "train.sqlite"), before);
 }
 
+// The rule list's thresholds are scored on labels of the same fault study:
+// labels of another study (cases it does not have) are refused, naming the
+// file and the case, rather than scored as "not listed"; labels that are no
+// diagnosis JSON are refused naming the file.
+TEST_F(HostileInputTest, RuleListLabelsOfAnotherStudyAreRefused) {
+  WriteFile(dir_ / "labels.json", R"([{"condition": "motion.fault_strategy", "context": "c1", "injected": "strategy",
+                                       "injected_status": "lost"}])");
+  EXPECT_REFUSED(Tracer("report diagnose-thresholds --db train.sqlite --labels labels.json", dir_), 1,
+                 "labels.json: labels case (motion.fault_strategy, c1), which experiment");
+  WriteFile(dir_ / "labels_md.json", "# Interventional diagnosis\n");
+  EXPECT_REFUSED(Tracer("report diagnose-thresholds --db train.sqlite --labels labels_md.json --choose", dir_), 1,
+                 "labels_md.json: expected the JSON list of `tracer diagnose --format json`, found no valid JSON");
+}
+
 TEST_F(HostileInputTest, AFitWhoseOutputIsItsTrainingDatabaseIsRefusedAndTheDatabaseKept) {
   const std::string before = Sha256FileHex(dir_ / "train.sqlite");
   WriteFile(dir_ / "fit_self.json", ObjectiveFit("train.sqlite").dump());
