@@ -148,15 +148,27 @@ InteractionReport ComputeInteraction(ResultStore& store, const Study& study) {
     for (const auto& [c, v] : by_context[name]) row.mean_error[c] = Mean(v);
     r.contexts.push_back(row);
   }
-  if (r.conditions.size() >= 2) {
+  for (std::size_t k = 1; k < r.conditions.size(); ++k) {
+    BaselineComparison c;
+    c.baseline = r.conditions[k];
     for (const InteractionContextRow& row : r.contexts) {
-      if (!row.mean_error.count(r.conditions[0]) || !row.mean_error.count(r.conditions[1])) continue;
-      const double a = row.mean_error.at(r.conditions[0]), b = row.mean_error.at(r.conditions[1]);
-      (a < b ? r.lower : a > b ? r.higher : r.ties)++;
-      r.differences.push_back(a - b);
+      if (!row.mean_error.count(r.conditions[0]) || !row.mean_error.count(c.baseline)) continue;
+      const double a = row.mean_error.at(r.conditions[0]), b = row.mean_error.at(c.baseline);
+      (a < b ? c.lower : a > b ? c.higher : c.ties)++;
+      c.differences.push_back(a - b);
     }
-    r.sign_p = SignTestTwoSided(r.lower, r.lower + r.higher);
-    r.first_minus_second = ComparePaired(r.differences, 0.0);
+    c.sign_p = SignTestTwoSided(c.lower, c.lower + c.higher);
+    c.first_minus_baseline = ComparePaired(c.differences, 0.0);
+    r.against.push_back(std::move(c));
+  }
+  if (!r.against.empty()) {
+    const BaselineComparison& second = r.against.front();
+    r.lower = second.lower;
+    r.higher = second.higher;
+    r.ties = second.ties;
+    r.sign_p = second.sign_p;
+    r.differences = second.differences;
+    r.first_minus_second = second.first_minus_baseline;
   }
   // The ground each episode walked on: its context with the repeat's draw
   // applied (a patch given as a range sits where that repeat put it).
@@ -246,13 +258,14 @@ std::string RenderInteractionMarkdown(const InteractionReport& r) {
   o << "| **all decisions** |";
   for (const std::string& c : r.conditions) o << " **" << FixedOrDash(r.mean_error.at(c), 4) << "** |";
   o << ratio(r.mean_error) << "\n\n";
-  if (r.conditions.size() >= 2)
-    o << r.conditions[0] << " lower than " << r.conditions[1] << " in " << r.lower << "/"
-      << (r.lower + r.higher + r.ties) << " contexts (ties " << r.ties << "; sign test p " << FixedOrDash(r.sign_p, 4)
-      << "). Mean difference of the context means (" << r.conditions[0] << " − " << r.conditions[1] << ") "
-      << FormatInterval(r.first_minus_second) << " (95 % cluster-bootstrap CI over contexts), Wilcoxon p "
-      << FormatP(r.first_minus_second.wilcoxon_p) << ", effect size " << FixedOrDash(r.first_minus_second.effect_size, 2)
-      << ".\n\n";
+  for (const BaselineComparison& c : r.against)
+    o << r.conditions[0] << " lower than " << c.baseline << " in " << c.lower << "/" << (c.lower + c.higher + c.ties)
+      << " contexts (ties " << c.ties << "; sign test p " << FixedOrDash(c.sign_p, 4)
+      << "). Mean difference of the context means (" << r.conditions[0] << " − " << c.baseline << ") "
+      << FormatInterval(c.first_minus_baseline) << " (95 % cluster-bootstrap CI over contexts), Wilcoxon p "
+      << FormatP(c.first_minus_baseline.wilcoxon_p) << ", effect size "
+      << FixedOrDash(c.first_minus_baseline.effect_size, 2) << "; ratio of the means over all decisions "
+      << FixedOrDash(r.mean_error.at(r.conditions[0]) / r.mean_error.at(c.baseline), 3) << ".\n\n";
   o << "## Around patch boundaries\n\n";
   if (r.boundaries == 0) {
     o << "No patch boundary was crossed.\n\n";
@@ -298,6 +311,16 @@ std::string RenderInteractionJson(const InteractionReport& r) {
     j["first_minus_second"] = PairedComparisonJson(r.first_minus_second);
     j["first_minus_second"]["differences"] = r.differences;
   }
+  nlohmann::json against = nlohmann::json::array();
+  for (const BaselineComparison& c : r.against) {
+    nlohmann::json e = {{"baseline", c.baseline}, {"lower", c.lower}, {"higher", c.higher}, {"ties", c.ties},
+                        {"sign_p", c.sign_p},
+                        {"ratio_of_means", r.mean_error.at(r.conditions[0]) / r.mean_error.at(c.baseline)}};
+    e["first_minus_baseline"] = PairedComparisonJson(c.first_minus_baseline);
+    e["first_minus_baseline"]["differences"] = c.differences;
+    against.push_back(e);
+  }
+  j["against"] = against;
   nlohmann::json b = nlohmann::json::array();
   for (const BoundaryCurve& c : r.boundary) {
     nlohmann::json e = nlohmann::json::array();

@@ -46,6 +46,16 @@ struct ProbeResult {
   int contexts_varying = 0;  ///< contexts where the property differs from the most common value
 };
 
+/// The first condition against one other (a baseline), over the contexts
+/// where both predict.
+struct BaselineComparison {
+  std::string baseline;
+  int lower = 0, higher = 0, ties = 0;  ///< contexts where the first's mean error is lower / higher / equal
+  double sign_p = 1.0;
+  std::vector<double> differences;      ///< per context, first − baseline
+  PairedComparison first_minus_baseline;
+};
+
 struct InteractionReport {
   ExperimentSummary experiment;
   std::vector<std::string> conditions;  ///< that predict, in spec order
@@ -61,6 +71,9 @@ struct InteractionReport {
   /// family of one test, so holm_p = wilcoxon_p).
   std::vector<double> differences;
   PairedComparison first_minus_second;
+  /// The first condition against every other, in spec order (the first
+  /// entry is the comparison above).
+  std::vector<BaselineComparison> against;
   int boundaries = 0;  ///< patch boundaries crossed, summed over episodes of the first condition
   std::vector<BoundaryCurve> boundary;
   std::string probe_condition;  ///< the condition whose z is probed (the first with a non-empty z)

@@ -58,19 +58,20 @@ TEST(StoredSignalsTest, StoredZPredictionAndErrorAreTheModelsOwn) {
   const ExperimentSpec spec =
       LoadSpec(fs::path(TRACER_SOURCE_DIR) / "tests/fixtures/specs/interaction_signals.json",
                {"conditions.0.interaction.params.file=\"" + model_file.string() + "\"",
-                "conditions.1.interaction.params.file=\"" + model_file.string() + "\""},
+                "conditions.1.interaction.params.file=\"" + model_file.string() + "\"",
+                "conditions.3.interaction.params.file=\"" + model_file.string() + "\""},
                registry);
   RunOptions o;
   o.db = dir / "run.sqlite";
   o.jobs = 2;
-  ASSERT_EQ(RunSweep(spec, registry, o).ran, 6);
+  ASSERT_EQ(RunSweep(spec, registry, o).ran, 8);
 
   auto store = ResultStore::Open(o.db, ResultStore::Access::kReadOnly);
   const QueryResult rows = store->Query(
       "SELECT v.condition, v.episode_id, v.step, v.rhat_v_forward_mps, v.rhat_power_W, v.rhat_sinkage_m, "
       "v.response_error FROM v_decision v ORDER BY v.episode_id, v.step");
   const ResponseDataset data = LoadResponseDataset(o.db);
-  std::size_t checked = 0, with_history = 0;
+  std::size_t checked = 0, with_history = 0, checked_persistence = 0;
   std::size_t r = 0;
   for (const ResponseEpisode& ep : data.episodes)
     for (std::size_t i = 0; i < ep.rows.size(); ++i, ++r) {
@@ -81,6 +82,18 @@ TEST(StoredSignalsTest, StoredZPredictionAndErrorAreTheModelsOwn) {
       if (condition == "none") {
         EXPECT_TRUE(std::holds_alternative<std::monostate>(row[6])) << "no prediction, no error";
         EXPECT_TRUE(ep.rows[i].stored_z.empty());
+        continue;
+      }
+      if (condition == "persistence") {
+        // r̂_t = r_{t−1} as realised (the model's μ_r at the first decision), on the model's σ.
+        ResponsePrediction p;
+        p.sigma = model.model.response_sigma;
+        p.r_hat = i > 0 ? ep.rows[i - 1].response.values : model.model.response_mean;
+        EXPECT_NEAR(std::get<double>(row[3]), p.r_hat[0], 1e-12);
+        EXPECT_NEAR(std::get<double>(row[4]), p.r_hat[4], 1e-12 * (1 + std::abs(p.r_hat[4])));
+        EXPECT_NEAR(std::get<double>(row[6]), ResponseError(p, ep.rows[i].response), 1e-9);
+        EXPECT_TRUE(ep.rows[i].stored_z.empty());
+        ++checked_persistence;
         continue;
       }
       const bool history = condition == "history";
@@ -99,17 +112,24 @@ TEST(StoredSignalsTest, StoredZPredictionAndErrorAreTheModelsOwn) {
   EXPECT_EQ(r, rows.rows.size());
   EXPECT_GE(checked, 20u);
   EXPECT_GE(with_history, 8u);  // rows whose z came from a non-empty history
+  EXPECT_GE(checked_persistence, 10u);
 
   // The report's means are the stored errors' means; `none` is not a row.
   const analysis::InteractionReport report =
       analysis::ComputeInteraction(*store, analysis::LoadStudy(*store, analysis::SelectExperiment(*store, {})));
-  EXPECT_EQ(report.conditions, (std::vector<std::string>{"history", "no_history"}));
-  for (const std::string c : {"history", "no_history"}) {
+  EXPECT_EQ(report.conditions, (std::vector<std::string>{"history", "no_history", "persistence"}));
+  for (const std::string c : {"history", "no_history", "persistence"}) {
     const QueryResult mean = store->Query(
         "SELECT avg(response_error) FROM v_decision WHERE condition = :c", {{":c", SqlValue(c)}});
     EXPECT_NEAR(report.mean_error.at(c), std::get<double>(mean.rows[0][0]), 1e-12) << c;
   }
   EXPECT_EQ(report.lower + report.higher + report.ties, 2);
+  // history against each baseline, over the two contexts.
+  ASSERT_EQ(report.against.size(), 2u);
+  EXPECT_EQ(report.against[0].baseline, "no_history");
+  EXPECT_EQ(report.against[1].baseline, "persistence");
+  EXPECT_EQ(report.against[1].lower + report.against[1].higher + report.against[1].ties, 2);
+  EXPECT_EQ(report.against[0].lower, report.lower);
   EXPECT_EQ(report.probe_condition, "history");
   EXPECT_EQ(report.boundaries, 0);  // no patches in these contexts
   fs::remove_all(dir);

@@ -1,6 +1,7 @@
 // The injected-fault plugins (plugins/*/fault_*), which validate the
 // interventional diagnosis: each does what its README says, checked against
-// the healthy plugin it corrupts.
+// the healthy plugin it corrupts. And the Interaction baseline
+// `persistence`, checked against the model file whose σ it borrows.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -12,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/common/json_params.h"
+#include "core/interaction/response_model.h"
 #include "core/model/robot_model.h"
 #include "core/model/terrain.h"
 #include "core/plugin/registry.h"
@@ -166,6 +168,41 @@ TEST_F(FaultPluginsTest, ExecutionFaultDeliversAFractionOfTheNmpcTorques) {
     EXPECT_TRUE(weak->Control(x, theta).tau_Nm.isApprox(0.25 * full, 1e-12));
   }
   EXPECT_EQ(weak->TakeSolveRecords().size(), healthy->TakeSolveRecords().size());
+}
+
+// Persistence predicts the response of the interval just run, r_{t−1},
+// with the model file's σ; with no interval run yet, the model's μ_r.
+class BaselinePluginsTest : public FaultPluginsTest {};
+
+TEST_F(BaselinePluginsTest, PersistencePredictsTheLastResponseWithTheModelsSigma) {
+  const std::string model = "experiments/interaction/models/go2_interaction.json";
+  const ResponseModelFile file = LoadResponseModel(kSource / model);
+  auto persistence = Make<InteractionLayer>("persistence", {{"file", model}});
+  EXPECT_EQ(persistence->HistoryLength(), 1);
+  InteractionHistory none;
+  none.observations.push_back(At(3.0, 0.0, 0.0));
+  const InteractionLatent z0 = persistence->Infer(none);
+  EXPECT_TRUE(z0.z.empty());
+  const std::optional<ResponsePrediction> first = persistence->Predict(z0, At(3.0, 0.0, 0.0), Command(0.3));
+  ASSERT_TRUE(first.has_value());
+  EXPECT_EQ(first->r_hat, file.model.response_mean);
+  EXPECT_EQ(first->sigma, file.model.response_sigma);
+  InteractionHistory h;
+  h.observations = {At(3.0, 0.0, 0.0), At(2.95, 0.0, 0.25)};
+  h.actions.push_back(Command(0.3));
+  Response last;
+  last.values = {0.27, 0.01, 0.29, 0.02, 61.0, 0.004};
+  h.responses.push_back(last);
+  const std::optional<ResponsePrediction> p = persistence->Predict(persistence->Infer(h), h.observations.back(),
+                                                                   Command(0.3));
+  ASSERT_TRUE(p.has_value());
+  EXPECT_EQ(p->r_hat, last.values);
+  EXPECT_EQ(p->sigma, file.model.response_sigma);
+  // Its error is ResponseError's over the model's σ: zero when nothing changed.
+  EXPECT_EQ(ResponseError(*p, last), 0.0);
+  Response next = last;
+  next.values[4] += file.model.response_sigma[4];  // one σ more power, the rest unchanged
+  EXPECT_NEAR(ResponseError(*p, next), std::sqrt(1.0 / Response::kSize), 1e-12);
 }
 
 }  // namespace
