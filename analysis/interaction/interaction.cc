@@ -1,6 +1,7 @@
 #include "analysis/interaction/interaction.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <set>
@@ -37,6 +38,7 @@ struct Decision {
   double t_s = 0, x_m = 0, y_m = 0, error = 0;
   std::vector<double> z;
   std::int64_t perturbation_seed = 0;
+  std::array<double, Response::kSize> abs_error{};  ///< |r̂ − r| per component
 };
 
 double Mean(const std::vector<double>& v) {
@@ -125,6 +127,10 @@ InteractionReport ComputeInteraction(ResultStore& store, const Study& study) {
     for (const auto& v : nlohmann::json::parse(row.Text("z_json"), nullptr, false))
       if (v.is_number()) d.z.push_back(v.get<double>());
     d.perturbation_seed = row.OptInt("perturbation_seed").value_or(0);
+    for (int k = 0; k < Response::kSize; ++k) {
+      const std::string name = Response::kNames[k];
+      d.abs_error[k] = std::abs(row.Double("rhat_" + name) - row.Double("r_" + name));
+    }
     if (std::find(r.conditions.begin(), r.conditions.end(), d.condition) == r.conditions.end())
       r.conditions.push_back(d.condition);
     decisions.push_back(std::move(d));
@@ -147,6 +153,41 @@ InteractionReport ComputeInteraction(ResultStore& store, const Study& study) {
     InteractionContextRow row{name, {}};
     for (const auto& [c, v] : by_context[name]) row.mean_error[c] = Mean(v);
     r.contexts.push_back(row);
+  }
+  // Where the error comes from: each component's mean |r̂ − r|, and the
+  // families' means of the context means.
+  for (const char* name : Response::kNames) r.component_errors.components.push_back(name);
+  {
+    std::map<std::string, std::pair<std::array<double, Response::kSize>, int>> sums;
+    for (const Decision& d : decisions) {
+      auto& [sum, n] = sums[d.condition];
+      for (int k = 0; k < Response::kSize; ++k) sum[k] += d.abs_error[k];
+      ++n;
+    }
+    for (const auto& [c, sn] : sums) {
+      std::vector<double> v;
+      for (double x : sn.first) v.push_back(x / sn.second);
+      r.component_errors.by_condition[c] = v;
+    }
+  }
+  {
+    std::map<std::string, std::map<std::string, std::vector<double>>> by_family;
+    std::vector<std::string> order;
+    for (const InteractionContextRow& row : r.contexts) {
+      const auto spec = study.context_json.find(row.context);
+      const std::string family =
+          spec == study.context_json.end() ? "unknown" : DeriveDifficultyFromJson(row.context, spec->second).family;
+      if (!by_family.count(family)) order.push_back(family);
+      for (const auto& [c, v] : row.mean_error) by_family[family][c].push_back(v);
+    }
+    for (const std::string& f : order) {
+      FamilyRow fr{f, 0, {}};
+      for (const auto& [c, v] : by_family[f]) {
+        fr.mean_error[c] = Mean(v);
+        fr.contexts = static_cast<int>(v.size());
+      }
+      r.families.push_back(fr);
+    }
   }
   for (std::size_t k = 1; k < r.conditions.size(); ++k) {
     BaselineComparison c;
@@ -266,7 +307,32 @@ std::string RenderInteractionMarkdown(const InteractionReport& r) {
       << FormatP(c.first_minus_baseline.wilcoxon_p) << ", effect size "
       << FixedOrDash(c.first_minus_baseline.effect_size, 2) << "; ratio of the means over all decisions "
       << FixedOrDash(r.mean_error.at(r.conditions[0]) / r.mean_error.at(c.baseline), 3) << ".\n\n";
-  o << "## Around patch boundaries\n\n";
+  o << "## Where the error comes from\n\nMean |r̂ − r| per response component, in its unit, over all decisions:\n\n"
+    << "| component |";
+  for (const std::string& c : r.conditions) o << " " << c << " |";
+  o << "\n|---|";
+  for (std::size_t i = 0; i < r.conditions.size(); ++i) o << "---|";
+  o << "\n";
+  for (std::size_t k = 0; k < r.component_errors.components.size(); ++k) {
+    o << "| " << r.component_errors.components[k] << " |";
+    for (const std::string& c : r.conditions) {
+      const auto it = r.component_errors.by_condition.find(c);
+      o << " " << FixedOrDash(it == r.component_errors.by_condition.end() ? kNaN : it->second[k], 4) << " |";
+    }
+    o << "\n";
+  }
+  o << "\nMean normalised error per family (the mean of its contexts' means):\n\n| family | contexts |";
+  for (const std::string& c : r.conditions) o << " " << c << " |";
+  o << "\n|---|---|";
+  for (std::size_t i = 0; i < r.conditions.size(); ++i) o << "---|";
+  o << "\n";
+  for (const FamilyRow& f : r.families) {
+    o << "| " << f.family << " | " << f.contexts << " |";
+    for (const std::string& c : r.conditions)
+      o << " " << FixedOrDash(f.mean_error.count(c) ? f.mean_error.at(c) : kNaN, 4) << " |";
+    o << "\n";
+  }
+  o << "\n## Around patch boundaries\n\n";
   if (r.boundaries == 0) {
     o << "No patch boundary was crossed.\n\n";
   } else {
@@ -321,6 +387,12 @@ std::string RenderInteractionJson(const InteractionReport& r) {
     against.push_back(e);
   }
   j["against"] = against;
+  j["component_errors"] = {{"components", r.component_errors.components},
+                           {"mean_abs_error", r.component_errors.by_condition}};
+  nlohmann::json families = nlohmann::json::array();
+  for (const FamilyRow& f : r.families)
+    families.push_back({{"family", f.family}, {"contexts", f.contexts}, {"mean_error", f.mean_error}});
+  j["families"] = families;
   nlohmann::json b = nlohmann::json::array();
   for (const BoundaryCurve& c : r.boundary) {
     nlohmann::json e = nlohmann::json::array();

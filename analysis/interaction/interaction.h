@@ -56,6 +56,21 @@ struct BaselineComparison {
   PairedComparison first_minus_baseline;
 };
 
+/// Mean |r̂ − r| per response component (in its unit), per condition: where
+/// a model's error comes from.
+struct ComponentErrors {
+  std::vector<std::string> components;  ///< Response::kNames
+  std::map<std::string, std::vector<double>> by_condition;
+};
+
+/// The mean over a family's contexts of each condition's context mean
+/// error (families as DeriveDifficulty names them).
+struct FamilyRow {
+  std::string family;
+  int contexts = 0;
+  std::map<std::string, double> mean_error;
+};
+
 struct InteractionReport {
   ExperimentSummary experiment;
   std::vector<std::string> conditions;  ///< that predict, in spec order
@@ -74,6 +89,8 @@ struct InteractionReport {
   /// The first condition against every other, in spec order (the first
   /// entry is the comparison above).
   std::vector<BaselineComparison> against;
+  ComponentErrors component_errors;
+  std::vector<FamilyRow> families;
   int boundaries = 0;  ///< patch boundaries crossed, summed over episodes of the first condition
   std::vector<BoundaryCurve> boundary;
   std::string probe_condition;  ///< the condition whose z is probed (the first with a non-empty z)

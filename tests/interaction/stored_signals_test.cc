@@ -124,6 +124,21 @@ TEST(StoredSignalsTest, StoredZPredictionAndErrorAreTheModelsOwn) {
     EXPECT_NEAR(report.mean_error.at(c), std::get<double>(mean.rows[0][0]), 1e-12) << c;
   }
   EXPECT_EQ(report.lower + report.higher + report.ties, 2);
+  // Each component's mean |r̂ − r| is the stored rows' (one query per
+  // condition, independent of the report's code path); families by context.
+  for (const std::string c : {"history", "persistence"}) {
+    const QueryResult q = store->Query(
+        "SELECT avg(abs(rhat_power_W - r_power_W)), avg(abs(rhat_sinkage_m - r_sinkage_m)) FROM v_decision "
+        "WHERE condition = :c AND response_error IS NOT NULL",
+        {{":c", SqlValue(c)}});
+    const std::vector<double>& e = report.component_errors.by_condition.at(c);
+    ASSERT_EQ(e.size(), 6u);
+    EXPECT_NEAR(e[4], std::get<double>(q.rows[0][0]), 1e-9) << c;
+    EXPECT_NEAR(e[5], std::get<double>(q.rows[0][1]), 1e-12) << c;
+  }
+  ASSERT_EQ(report.families.size(), 2u);  // flat ground, and compliant ground
+  EXPECT_EQ(report.families[1].family, "compliance");
+  EXPECT_EQ(report.families[1].contexts, 1);
   // history against each baseline, over the two contexts.
   ASSERT_EQ(report.against.size(), 2u);
   EXPECT_EQ(report.against[0].baseline, "no_history");

@@ -1,5 +1,6 @@
 -- The Interaction layer's signals per decision (docs/interaction.md): the
--- normalised prediction error, z and where the base was at the end of the
+-- normalised prediction error, the realised and predicted response per
+-- component, z and where the base was at the end of the
 -- interval, for every condition whose Interaction layer predicts, with the
 -- episode's perturbation seed (where a repeat moved its patches).
 -- Parameter :experiment_id = experiment id (experiments.sql lists them).
@@ -11,6 +12,9 @@ SELECT d.condition,
        d.base_x_m,
        d.base_y_m,
        d.response_error,
+       d.r_v_forward_mps, d.r_yaw_rate_radps, d.r_height_m, d.r_slip_mps, d.r_power_W, d.r_sinkage_m,
+       d.rhat_v_forward_mps, d.rhat_yaw_rate_radps, d.rhat_height_m, d.rhat_slip_mps, d.rhat_power_W,
+       d.rhat_sinkage_m,
        d.z_json,
        e.perturbation_seed
 FROM v_decision d
