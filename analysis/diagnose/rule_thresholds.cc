@@ -3,6 +3,7 @@
 #include <fmt/core.h>
 
 #include <algorithm>
+#include <map>
 
 #include <nlohmann/json.hpp>
 
@@ -27,6 +28,33 @@ double LowestShare(const RuleListScore& s) {
   for (const std::string& l : kLayers)
     if (s.TotalOf(l) > 0) lowest = std::min(lowest, static_cast<double>(s.CorrectOf(l)) / s.TotalOf(l));
   return lowest;
+}
+
+// Each labelled case with the rule list's evidence for it (null when the
+// rule list keeps the case), found once for every threshold set scored.
+using ResolvedCase = std::pair<const LabelledCase*, const DiagnosisEvidence*>;
+
+std::vector<ResolvedCase> Resolve(const Diagnosis& evidence, const std::vector<LabelledCase>& cases) {
+  std::map<std::pair<std::string, std::string>, const DiagnosisEvidence*> by_case;
+  for (const DiagnosisEntry& e : evidence.entries) by_case[{e.objective, e.context}] = &e.evidence;
+  std::vector<ResolvedCase> out;
+  for (const LabelledCase& c : cases) {
+    const auto it = by_case.find({c.condition, c.context});
+    out.emplace_back(&c, it == by_case.end() ? nullptr : it->second);
+  }
+  return out;
+}
+
+RuleListScore Score(const std::vector<ResolvedCase>& cases, const DiagnosisThresholds& t) {
+  RuleListScore s;
+  s.thresholds = t;
+  for (const auto& [c, e] : cases) {
+    const std::string label = e ? AttributeRuleList(*e, t).first : "not listed";
+    ++s.confusion[c->injected][label];
+    ++s.total;
+    s.correct += label == c->injected;
+  }
+  return s;
 }
 
 }  // namespace
@@ -73,27 +101,18 @@ std::vector<LabelledCase> ReadLabelledCases(const std::filesystem::path& file) {
 
 RuleListScore ScoreRuleList(const Diagnosis& evidence, const std::vector<LabelledCase>& cases,
                             const DiagnosisThresholds& t) {
-  RuleListScore s;
-  s.thresholds = t;
-  for (const LabelledCase& c : cases) {
-    std::string label = "not listed";
-    for (const DiagnosisEntry& e : evidence.entries)
-      if (e.objective == c.condition && e.context == c.context) label = AttributeRuleList(e.evidence, t).first;
-    ++s.confusion[c.injected][label];
-    ++s.total;
-    s.correct += label == c.injected;
-  }
-  return s;
+  return Score(Resolve(evidence, cases), t);
 }
 
 std::vector<RuleListScore> ChooseRuleThresholds(const Diagnosis& evidence, const std::vector<LabelledCase>& cases,
                                                 const ThresholdGrid& g) {
+  const std::vector<ResolvedCase> resolved = Resolve(evidence, cases);
   std::vector<RuleListScore> all;
   for (double a : g.solver_failure_share)
     for (double b : g.theta_shift)
       for (double c : g.at_bound_share)
         for (double d : g.tracking_error_mps)
-          for (double e : g.response_error) all.push_back(ScoreRuleList(evidence, cases, {a, b, c, d, e}));
+          for (double e : g.response_error) all.push_back(Score(resolved, {a, b, c, d, e}));
   std::stable_sort(all.begin(), all.end(), [](const RuleListScore& x, const RuleListScore& y) {
     if (x.correct != y.correct) return x.correct > y.correct;
     if (LowestShare(x) != LowestShare(y)) return LowestShare(x) > LowestShare(y);

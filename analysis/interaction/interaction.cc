@@ -119,6 +119,11 @@ InteractionReport ComputeInteraction(ResultStore& store, const Study& study) {
     TerrainContext c;
     if (ParseStoredContext(name, spec_json, c).empty()) contexts[name] = c;
   }
+  std::array<std::string, Response::kSize> realised_columns, predicted_columns;
+  for (int k = 0; k < Response::kSize; ++k) {
+    realised_columns[k] = std::string("r_") + Response::kNames[k];
+    predicted_columns[k] = std::string("rhat_") + Response::kNames[k];
+  }
   std::vector<Decision> decisions;
   for (const QueryRows::Row row :
        RunQuery(store, sql::k_interaction_decisions_sql, {{":experiment_id", experiment.id}})) {
@@ -127,10 +132,8 @@ InteractionReport ComputeInteraction(ResultStore& store, const Study& study) {
     for (const auto& v : nlohmann::json::parse(row.Text("z_json"), nullptr, false))
       if (v.is_number()) d.z.push_back(v.get<double>());
     d.perturbation_seed = row.OptInt("perturbation_seed").value_or(0);
-    for (int k = 0; k < Response::kSize; ++k) {
-      const std::string name = Response::kNames[k];
-      d.abs_error[k] = std::abs(row.Double("rhat_" + name) - row.Double("r_" + name));
-    }
+    for (int k = 0; k < Response::kSize; ++k)
+      d.abs_error[k] = std::abs(row.Double(predicted_columns[k]) - row.Double(realised_columns[k]));
     if (std::find(r.conditions.begin(), r.conditions.end(), d.condition) == r.conditions.end())
       r.conditions.push_back(d.condition);
     decisions.push_back(std::move(d));
@@ -201,15 +204,6 @@ InteractionReport ComputeInteraction(ResultStore& store, const Study& study) {
     c.sign_p = SignTestTwoSided(c.lower, c.lower + c.higher);
     c.first_minus_baseline = ComparePaired(c.differences, 0.0);
     r.against.push_back(std::move(c));
-  }
-  if (!r.against.empty()) {
-    const BaselineComparison& second = r.against.front();
-    r.lower = second.lower;
-    r.higher = second.higher;
-    r.ties = second.ties;
-    r.sign_p = second.sign_p;
-    r.differences = second.differences;
-    r.first_minus_second = second.first_minus_baseline;
   }
   // The ground each episode walked on: its context with the repeat's draw
   // applied (a patch given as a range sits where that repeat put it).
@@ -307,12 +301,17 @@ std::string RenderInteractionMarkdown(const InteractionReport& r) {
       << FormatP(c.first_minus_baseline.wilcoxon_p) << ", effect size "
       << FixedOrDash(c.first_minus_baseline.effect_size, 2) << "; ratio of the means over all decisions "
       << FixedOrDash(r.mean_error.at(r.conditions[0]) / r.mean_error.at(c.baseline), 3) << ".\n\n";
-  o << "## Where the error comes from\n\nMean |r̂ − r| per response component, in its unit, over all decisions:\n\n"
-    << "| component |";
-  for (const std::string& c : r.conditions) o << " " << c << " |";
-  o << "\n|---|";
-  for (std::size_t i = 0; i < r.conditions.size(); ++i) o << "---|";
-  o << "\n";
+  // A table's header: the leading columns, then one per condition.
+  const auto header = [&](const std::vector<std::string>& leading) {
+    o << "|";
+    for (const std::string& l : leading) o << " " << l << " |";
+    for (const std::string& c : r.conditions) o << " " << c << " |";
+    o << "\n|";
+    for (std::size_t i = 0; i < leading.size() + r.conditions.size(); ++i) o << "---|";
+    o << "\n";
+  };
+  o << "## Where the error comes from\n\nMean |r̂ − r| per response component, in its unit, over all decisions:\n\n";
+  header({"component"});
   for (std::size_t k = 0; k < r.component_errors.components.size(); ++k) {
     o << "| " << r.component_errors.components[k] << " |";
     for (const std::string& c : r.conditions) {
@@ -321,11 +320,8 @@ std::string RenderInteractionMarkdown(const InteractionReport& r) {
     }
     o << "\n";
   }
-  o << "\nMean normalised error per family (the mean of its contexts' means):\n\n| family | contexts |";
-  for (const std::string& c : r.conditions) o << " " << c << " |";
-  o << "\n|---|---|";
-  for (std::size_t i = 0; i < r.conditions.size(); ++i) o << "---|";
-  o << "\n";
+  o << "\nMean normalised error per family (the mean of its contexts' means):\n\n";
+  header({"family", "contexts"});
   for (const FamilyRow& f : r.families) {
     o << "| " << f.family << " | " << f.contexts << " |";
     for (const std::string& c : r.conditions)
@@ -372,10 +368,15 @@ std::string RenderInteractionJson(const InteractionReport& r) {
   nlohmann::json ctx = nlohmann::json::array();
   for (const InteractionContextRow& row : r.contexts) ctx.push_back({{"context", row.context}, {"mean_error", row.mean_error}});
   j["contexts"] = ctx;
-  j["first_lower"] = {{"lower", r.lower}, {"higher", r.higher}, {"ties", r.ties}, {"sign_p", r.sign_p}};
-  if (r.conditions.size() >= 2) {
-    j["first_minus_second"] = PairedComparisonJson(r.first_minus_second);
-    j["first_minus_second"]["differences"] = r.differences;
+  // The first comparison under its earlier keys, as before `against` existed.
+  if (r.against.empty()) {
+    j["first_lower"] = {{"lower", 0}, {"higher", 0}, {"ties", 0}, {"sign_p", 1.0}};
+  } else {
+    const BaselineComparison& second = r.against.front();
+    j["first_lower"] = {
+        {"lower", second.lower}, {"higher", second.higher}, {"ties", second.ties}, {"sign_p", second.sign_p}};
+    j["first_minus_second"] = PairedComparisonJson(second.first_minus_baseline);
+    j["first_minus_second"]["differences"] = second.differences;
   }
   nlohmann::json against = nlohmann::json::array();
   for (const BaselineComparison& c : r.against) {

@@ -2,9 +2,10 @@
 // `tracer report interaction`: how well an Interaction layer predicts the
 // robot's response (docs/interaction.md). From the stored signals:
 //  - the mean normalised prediction error per condition and per context,
-//    and for two conditions the count of contexts where the first is lower
-//    (exact sign test) with the mean difference, its cluster-bootstrap
-//    interval and the Wilcoxon test;
+//    and for the first condition against each other the count of contexts
+//    where it is lower (exact sign test) with the mean difference, its
+//    cluster-bootstrap interval and the Wilcoxon test;
+//  - the mean |r̂ − r| per response component, and the error per family;
 //  - around patch boundaries (a strip's x_from_m or x_to_m crossed by the
 //    base), the mean error against the time since the crossing, per
 //    condition: the spike and its decay;
@@ -77,17 +78,11 @@ struct InteractionReport {
   ConditionPalette palette;             ///< how each condition is drawn
   std::map<std::string, double> mean_error;
   std::vector<InteractionContextRow> contexts;
-  // First condition against the second (when there are two or more).
-  int lower = 0, higher = 0, ties = 0;
-  double sign_p = 1.0;
-  /// The per-context differences first − second of the mean error (negative:
-  /// the first predicts better) and their statistics: mean difference, 95 %
-  /// cluster-bootstrap interval over contexts, Wilcoxon p, effect size (a
-  /// family of one test, so holm_p = wilcoxon_p).
-  std::vector<double> differences;
-  PairedComparison first_minus_second;
-  /// The first condition against every other, in spec order (the first
-  /// entry is the comparison above).
+  /// The first condition against every other, in spec order: per-context
+  /// differences of the mean error (negative: the first predicts better)
+  /// and their statistics — mean difference, 95 % cluster-bootstrap
+  /// interval over contexts, Wilcoxon p, effect size (each a family of one
+  /// test, so holm_p = wilcoxon_p).
   std::vector<BaselineComparison> against;
   ComponentErrors component_errors;
   std::vector<FamilyRow> families;

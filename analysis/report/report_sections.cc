@@ -266,12 +266,14 @@ void InteractionSection(std::string& o, const InteractionReport& r) {
   o += "<tr><th>all decisions</th>";
   for (const std::string& c : r.conditions) o += "<th>" + num(r.mean_error.at(c), 4) + "</th>";
   o += "</tr></table>\n";
-  if (r.conditions.size() >= 2)
+  if (!r.against.empty()) {
+    const BaselineComparison& c = r.against.front();
     o += fmt::format("<p>{} lower than {} in {}/{} contexts (sign test p {}); mean difference of the context means "
                      "{} (95 % cluster-bootstrap CI over contexts), Wilcoxon p {}.</p>\n",
-                     Escape(r.conditions[0]), Escape(r.conditions[1]), r.lower, r.lower + r.higher + r.ties,
-                     num(r.sign_p, 4), Escape(FormatInterval(r.first_minus_second)),
-                     FormatP(r.first_minus_second.wilcoxon_p));
+                     Escape(r.conditions[0]), Escape(c.baseline), c.lower, c.lower + c.higher + c.ties,
+                     num(c.sign_p, 4), Escape(FormatInterval(c.first_minus_baseline)),
+                     FormatP(c.first_minus_baseline.wilcoxon_p));
+  }
   if (r.boundaries > 0) {
     std::string svg = RenderBoundaryFigure(r);
     svg.erase(0, svg.find("<svg"));  // inline: no XML declaration

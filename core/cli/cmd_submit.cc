@@ -15,11 +15,18 @@ namespace tracer::cli {
 
 namespace {
 
+// What `--diagnose` selects: the study's database, and within it.
+struct DiagnoseArgs {
+  std::string db;
+  std::int64_t experiment_id = 0;
+  std::vector<std::string> conditions, contexts;
+};
+
 // The diagnosis is planned (its dry run) before anything is written, so a
 // database it refuses never reaches the queue; every shard and the merge
 // then select the same experiment by id.
-template <typename Args>
-submit::SubmitResult SubmitDiagnosis(const submit::SubmitOptions& o, const Args& d, PluginRegistry& registry) {
+submit::SubmitResult SubmitDiagnosis(const submit::SubmitOptions& o, const DiagnoseArgs& d,
+                                     PluginRegistry& registry) {
   if (!std::filesystem::exists(d.db)) throw InputError("--diagnose " + d.db + ": no such database");
   analysis::InterventionOptions plan;
   plan.db = d.db;
@@ -48,11 +55,6 @@ void AddSubmitCommand(CLI::App& app, Action& action) {
       "slurm", "Write (and with --now submit) a Slurm job array of N shards plus a dependent merge job; "
                "--local: a script running the shards with xargs -P instead");
   auto a = std::make_shared<submit::SubmitOptions>();
-  struct DiagnoseArgs {
-    std::string db;
-    std::int64_t experiment_id = 0;
-    std::vector<std::string> conditions, contexts;
-  };
   auto d = std::make_shared<DiagnoseArgs>();
   auto* spec = slurm->add_option("SPEC", a->spec, "Experiment spec, or a training spec (sharded ARS populations)");
   auto* diagnose = slurm->add_option(

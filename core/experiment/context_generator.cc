@@ -142,11 +142,10 @@ class Expander {
       Issue("/context_generators", "a non-empty array of context generators", DescribeJson(gens));
       return;
     }
-    const std::uint64_t seed = doc.contains("seed") && doc["seed"].is_number_unsigned()
-                                   ? doc["seed"].get<std::uint64_t>()
-                                   : doc.contains("seed") && doc["seed"].is_number_integer()
-                                         ? static_cast<std::uint64_t>(doc["seed"].get<std::int64_t>())
-                                         : 1;  // ExperimentSpec's default
+    // ExperimentSpec's default seed when absent; the parser reports a bad one.
+    const json& seed_json = doc.contains("seed") ? doc["seed"] : json(1);
+    const std::uint64_t seed =
+        seed_json.is_number_integer() ? static_cast<std::uint64_t>(seed_json.get<std::int64_t>()) : 1;
     json generated = json::array();
     std::vector<std::string> names;
     for (std::size_t g = 0; g < gens.size(); ++g) {

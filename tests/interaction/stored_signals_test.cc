@@ -123,7 +123,6 @@ TEST(StoredSignalsTest, StoredZPredictionAndErrorAreTheModelsOwn) {
         "SELECT avg(response_error) FROM v_decision WHERE condition = :c", {{":c", SqlValue(c)}});
     EXPECT_NEAR(report.mean_error.at(c), std::get<double>(mean.rows[0][0]), 1e-12) << c;
   }
-  EXPECT_EQ(report.lower + report.higher + report.ties, 2);
   // Each component's mean |r̂ − r| is the stored rows' (one query per
   // condition, independent of the report's code path); families by context.
   for (const std::string c : {"history", "persistence"}) {
@@ -143,8 +142,8 @@ TEST(StoredSignalsTest, StoredZPredictionAndErrorAreTheModelsOwn) {
   ASSERT_EQ(report.against.size(), 2u);
   EXPECT_EQ(report.against[0].baseline, "no_history");
   EXPECT_EQ(report.against[1].baseline, "persistence");
+  EXPECT_EQ(report.against[0].lower + report.against[0].higher + report.against[0].ties, 2);
   EXPECT_EQ(report.against[1].lower + report.against[1].higher + report.against[1].ties, 2);
-  EXPECT_EQ(report.against[0].lower, report.lower);
   EXPECT_EQ(report.probe_condition, "history");
   EXPECT_EQ(report.boundaries, 0);  // no patches in these contexts
   fs::remove_all(dir);
