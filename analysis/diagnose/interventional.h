@@ -63,10 +63,12 @@ struct InterventionOptions {
 /// and the perturbation of a repeat depends on the context and repeat only,
 /// so a counterfactual that rebuilds Balanced's configuration (β = β_bal
 /// under Balanced's Strategy, Interaction and Execution) reproduces
-/// Balanced except for the last digit of β (the anchors' 1/3 against a
-/// spec's 0.3333333333333334): Ω 1 ± 1e-9 to 1e-12 (measured on the
-/// heterogeneous test study), while the differences between two commands
-/// are ≥ 1e-3 there. A numerical tolerance, not a statistical margin.
+/// Balanced exactly, or but for the last digit of β (the anchors' 1/3
+/// against a spec's 0.3333333333333334): |Ω − 1| is 0 for the 220 such
+/// outcomes of the validation fault study and 1e-12 to 1e-9 on the
+/// heterogeneous test study, while the smallest other |Ω − 1| of the
+/// validation fault study is 1.1e-6. A numerical tolerance between the
+/// two, not a statistical margin.
 inline constexpr double kOmegaTie = 1e-6;
 
 /// Whether an outcome keeps η against Balanced: every episode reached the
