@@ -6,6 +6,7 @@
 #   ./run.sh hetero the heterogeneous benchmark (docs/heterogeneous.md)
 #   ./run.sh interaction  data, fit and held-out evaluation of the Interaction layer
 #   ./run.sh calibration  sweeps, regret model and held-out study of the calibrated Objective
+#   ./run.sh calibration-sampled  sampled sweeps (local shards), the (context, β) model, test against baselines
 #   ./run.sh strategy     train the heterogeneous policy's candidates and its
 #                         ablations from scratch, evaluate every stage on
 #                         validation (≈ 1.5 h on two cores)
@@ -145,6 +146,24 @@ case "${1:-main}" in
       "$BUILD_DIR/bin/tracer" report diagnose --db "$DB"
       "$BUILD_DIR/bin/tracer" report all --db "$DB" --out "results/report_calibration_$NAME"
     done ;;
+  calibration-sampled)
+    # The sampled calibration (docs/calibration.md, "Sampled contexts"):
+    # the training (96 contexts), validation (32) and test (32) sweeps drawn
+    # by context generators, 26 candidate β × 3 repeats, each as local
+    # shards (docs/scaling.md); the (context, β) model chosen leave one
+    # context out over training + validation (rewrites
+    # experiments/calibration/models/go2_wide_regret.json), then the test
+    # sweep scored once against every baseline. ≈ 75 min on two cores.
+    for NAME in train validation test; do
+      TASKS=4
+      [ "$NAME" = train ] && TASKS=8
+      rm -rf "results/calibration/sampled/$NAME"
+      "$BUILD_DIR/bin/tracer" submit slurm "experiments/calibration/sampled/sweep_$NAME.json" --tasks "$TASKS" \
+        --local --parallel "$JOBS" --out "results/calibration/sampled/$NAME" --now
+    done
+    "$BUILD_DIR/bin/tracer" fit objective experiments/calibration/sampled/fit.json
+    "$BUILD_DIR/bin/tracer" report calibration-sweep --db results/calibration/sampled/test/merged.sqlite \
+      --fit-spec experiments/calibration/sampled/fit.json ;;
   interaction)
     # The Interaction layer (docs/interaction.md): collect the training and
     # validation data, fit and choose the model, evaluate it on the test
@@ -394,5 +413,5 @@ case "${1:-main}" in
       --out results/diagnose/calibration_test/shards --now
     cat results/diagnose/calibration_test/shards/report/diagnose_interventional.md ;;
   *)
-    echo "usage: ./run.sh [main|test|build|hetero|interaction|calibration|strategy|seeds|wide|wide-test|table1-choice|table1-retrain|diagnose]" >&2; exit 2 ;;
+    echo "usage: ./run.sh [main|test|build|hetero|interaction|calibration|calibration-sampled|strategy|seeds|wide|wide-test|table1-choice|table1-retrain|diagnose]" >&2; exit 2 ;;
 esac

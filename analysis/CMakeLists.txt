@@ -22,7 +22,7 @@ add_library(tracer_analysis STATIC
   common/context_spec.cc common/palette.cc common/figure_kit.cc common/html_kit.cc
   table1/table1.cc table1/fig_table1.cc compare/compare.cc compare/join.cc pca/pca.cc pca/fig_pca.cc
   capability/capability.cc capability/fig_capability.cc interaction/interaction.cc strategy/strategy.cc strategy/seed_spread.cc strategy/training_curves.cc
-  diagnose/diagnose.cc diagnose/rule_thresholds.cc diagnose/interventional.cc calibration/calibration.cc
+  diagnose/diagnose.cc diagnose/rule_thresholds.cc diagnose/interventional.cc calibration/calibration.cc calibration/sweep_evaluation.cc
   report/figures.cc report/fig_costs.cc report/fig_trajectory.cc report/report_data.cc report/report_html.cc
   report/report_sections.cc report/report.cc
   commands.cc)

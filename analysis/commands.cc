@@ -5,6 +5,7 @@
 #include <fmt/core.h>
 
 #include "analysis/calibration/calibration.h"
+#include "analysis/calibration/sweep_evaluation.h"
 #include "analysis/capability/capability.h"
 #include "analysis/compare/join.h"
 #include "analysis/diagnose/diagnose.h"
@@ -137,6 +138,13 @@ ReportText CalibrationReportText(ResultStore& store, const ExperimentSelector& s
       ComputeCalibrationReport(store, LoadStudy(store, SelectExperiment(store, selector)), oracle_db);
   if (format == "json") return {"calibration.json", RenderCalibrationJson(r) + "\n"};
   return {"calibration.md", RenderCalibrationMarkdown(r)};
+}
+
+ReportText CalibrationSweepReportText(const std::filesystem::path& test_db, const std::filesystem::path& fit_spec,
+                                      const std::string& format) {
+  const SweepEvaluation e = EvaluateOnSweep(test_db, fit_spec);
+  if (format == "json") return {"calibration_sweep.json", RenderSweepEvaluationJson(e) + "\n"};
+  return {"calibration_sweep.md", RenderSweepEvaluationMarkdown(e)};
 }
 
 WrittenReport WriteFullReport(ResultStore& store, const ExperimentSelector& selector,

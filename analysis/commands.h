@@ -69,6 +69,11 @@ ReportText DiagnoseReportText(ResultStore& store, const ExperimentSelector& sele
 ReportText CalibrationReportText(ResultStore& store, const ExperimentSelector& selector,
                                  const std::filesystem::path& oracle_db, const std::string& format);
 
+/// `tracer report calibration-sweep`: the calibrated Objective and every
+/// baseline on a fresh calibration sweep (analysis/calibration/sweep_evaluation.h).
+ReportText CalibrationSweepReportText(const std::filesystem::path& test_db, const std::filesystem::path& fit_spec,
+                                      const std::string& format);
+
 /// `tracer report all`: writes the page and every file behind it into
 /// `out_dir` (empty: DefaultReportDir of the experiment's name).
 struct WrittenReport {

@@ -4,6 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <memory>
+#include <numeric>
 #include <limits>
 #include <map>
 #include <optional>
@@ -81,6 +84,24 @@ void SameCandidates(const CalibrationTable& a, const CalibrationTable& b, const 
                      "the training sweep's");
 }
 
+// The componentwise mean of the goal-reaching outcomes; nothing when none is.
+std::optional<PhysicalOutcome> MeanOfGoals(const std::vector<PhysicalOutcome>& cell) {
+  PhysicalOutcome mean{true, 0, 0, 0};
+  int goals = 0;
+  for (const PhysicalOutcome& j : cell) {
+    if (!j.reached_goal) continue;
+    ++goals;
+    mean.completion_time_s += j.completion_time_s;
+    mean.attitude_rms_rad += j.attitude_rms_rad;
+    mean.energy_J += j.energy_J;
+  }
+  if (goals == 0) return std::nullopt;
+  mean.completion_time_s /= goals;
+  mean.attitude_rms_rad /= goals;
+  mean.energy_J /= goals;
+  return mean;
+}
+
 json RegretJson(const MethodRegret& r) { return {{"method", r.method}, {"mean", r.mean}, {"per_preference", r.per_preference}}; }
 
 }  // namespace
@@ -122,13 +143,17 @@ CalibrationTable LoadCalibrationTable(const std::filesystem::path& db) {
                        "fixed (the anchor Objective)");
     if (SqlText(row[1]) == RoleName(Role::kBalanced)) balanced = t.candidates.size();
     cand_index[name] = t.candidates.size();
-    t.candidates.push_back({name, {SqlReal(row[2]), SqlReal(row[3]), SqlReal(row[4])}});
+    t.candidates.push_back({name, {SqlReal(row[2]), SqlReal(row[3]), SqlReal(row[4])}, SqlText(row[1])});
   }
   if (t.candidates.empty()) throw InputError(label + ": the experiment has no conditions");
 
-  // Outcomes [context][candidate]; an episode that is missing or did not
-  // complete counts as not reaching the goal.
-  std::map<std::string, std::vector<PhysicalOutcome>> outcomes;
+  // Outcomes [context][candidate][repeat]; an episode that is missing or
+  // did not complete counts as not reaching the goal.
+  const json spec = json::parse(SqlText(x[3]), nullptr, false);
+  t.repeats = spec.is_object() && spec.value("repeats", json(1)).is_number_integer() ? spec.value("repeats", 1) : 1;
+  if (t.repeats < 1) t.repeats = 1;
+  const auto repeats = static_cast<std::size_t>(t.repeats);
+  std::map<std::string, std::vector<std::vector<PhysicalOutcome>>> outcomes;
   std::map<std::string, std::vector<double>> features;
   std::vector<std::string> order;
   for (const auto& row : store->Query("SELECT name, spec_json FROM context WHERE experiment_id = :x ORDER BY context_id", id).rows) {
@@ -137,14 +162,16 @@ CalibrationTable LoadCalibrationTable(const std::filesystem::path& db) {
     if (const std::string why = ParseStoredContext(name, SqlText(row[1]), ctx); !why.empty())
       throw InputError(label + ": context '" + name + "': " + why);
     features[name] = ContextDescriptor(TerrainMap::FromContext(ctx), ctx.Features(), Eigen::Vector2d::Zero(), goal);
-    outcomes[name].assign(t.candidates.size(), PhysicalOutcome{});
+    outcomes[name].assign(t.candidates.size(), std::vector<PhysicalOutcome>(repeats));
     order.push_back(name);
   }
   const QueryResult episodes = store->Query(
-      "SELECT context, condition, status, outcome, completion_time_s, attitude_rms_rad, energy_J, episode_id "
-      "FROM v_episode WHERE experiment_id = :x AND repeat_index = 0", id);
+      "SELECT context, condition, status, outcome, completion_time_s, attitude_rms_rad, energy_J, episode_id, repeat_index "
+      "FROM v_episode WHERE experiment_id = :x", id);
   for (const auto& row : episodes.rows) {
-    PhysicalOutcome& j = outcomes.at(SqlText(row[0])).at(cand_index.at(SqlText(row[1])));
+    const auto r = static_cast<std::size_t>(SqlInt(row[8]));
+    if (r >= repeats) continue;  // only the spec's repeats
+    PhysicalOutcome& j = outcomes.at(SqlText(row[0])).at(cand_index.at(SqlText(row[1]))).at(r);
     j.reached_goal = SqlText(row[2]) == "done" && SqlText(row[3]) == "goal";
     j.completion_time_s = SqlReal(row[4]);
     j.attitude_rms_rad = SqlReal(row[5]);
@@ -158,15 +185,37 @@ CalibrationTable LoadCalibrationTable(const std::filesystem::path& db) {
                          DescribeStored(row[k]));
   }
   for (const std::string& name : order) {
-    const std::vector<PhysicalOutcome>& js = outcomes[name];
-    const std::optional<PhysicalOutcome> ref =
-        ContextReference(balanced ? std::optional<PhysicalOutcome>(js[*balanced]) : std::nullopt, js);
+    const std::vector<std::vector<PhysicalOutcome>>& cells = outcomes[name];
+    // The reference: Balanced's goal-reaching repeats averaged (with one
+    // repeat: that episode), else the median of every goal-reaching episode.
+    std::vector<PhysicalOutcome> all;
+    for (const auto& cell : cells) all.insert(all.end(), cell.begin(), cell.end());
+    std::optional<PhysicalOutcome> balanced_mean;
+    if (balanced) balanced_mean = MeanOfGoals(cells[*balanced]);
+    const std::optional<PhysicalOutcome> ref = ContextReference(balanced_mean, all);
     if (!ref) continue;
-    std::vector<NormalisedOutcome> row;
-    for (const PhysicalOutcome& j : js) row.push_back(Normalise(j, *ref));
+    std::vector<NormalisedOutcome> mean_row, goal_row;
+    std::vector<double> share_row;
+    for (const auto& cell : cells) {
+      NormalisedOutcome mean{0, 0, 0}, goal_mean{0, 0, 0};
+      int goals = 0;
+      for (const PhysicalOutcome& j : cell) {
+        const NormalisedOutcome n = Normalise(j, *ref);
+        for (int k = 0; k < 3; ++k) mean[k] += n[k] / static_cast<double>(cell.size());
+        if (!j.reached_goal) continue;
+        ++goals;
+        for (int k = 0; k < 3; ++k) goal_mean[k] += n[k];
+      }
+      for (double& v : goal_mean) v = goals > 0 ? v / goals : std::numeric_limits<double>::quiet_NaN();
+      mean_row.push_back(mean);
+      goal_row.push_back(goal_mean);
+      share_row.push_back(static_cast<double>(goals) / static_cast<double>(cell.size()));
+    }
     t.contexts.push_back(name);
     t.features.push_back(features[name]);
-    t.outcome.push_back(row);
+    t.outcome.push_back(mean_row);
+    t.goal_outcome.push_back(goal_row);
+    t.goal_share.push_back(share_row);
     t.reference.push_back(*ref);
   }
   if (t.contexts.empty()) throw InputError(label + ": no context has an episode that reached the goal");
@@ -176,7 +225,7 @@ CalibrationTable LoadCalibrationTable(const std::filesystem::path& db) {
 ObjectiveFitSpec LoadObjectiveFitSpec(const std::filesystem::path& path) {
   const std::string file = path.string();
   const FitSpecHeader h =
-      ReadFitSpecHeader(path, "an objective fit spec", {"preferences", "candidates"}, kRegretModelFormat);
+      ReadFitSpecHeader(path, "an objective fit spec", {"preferences", "candidates", "selection"}, kRegretModelFormat);
   const json& j = h.json;
   ObjectiveFitSpec s;
   static_cast<FitSpecPaths&>(s) = h.paths;
@@ -193,11 +242,18 @@ ObjectiveFitSpec LoadObjectiveFitSpec(const std::filesystem::path& path) {
     s.preferences.push_back({e[0].get<double>(), e[1].get<double>(), e[2].get<double>()});
   }
 
+  const json selection = j.value("selection", json(kSelectValidation));
+  if (selection != kSelectValidation && selection != kSelectLeaveOneContextOut)
+    Bad(file, "/selection", fmt::format("\"{}\" or \"{}\"", kSelectValidation, kSelectLeaveOneContextOut), selection);
+  s.selection = selection.get<std::string>();
+
   const json c = j.value("candidates", json::object());
   if (!c.is_object()) Bad(file, "/candidates", "an object", c);
   for (const auto& [key, value] : c.items())
-    if (key != "model_class" && key != "ridge_lambda" && key != "neighbours" && key != "min_success")
-      Bad(file, "/candidates/" + key, "one of model_class, ridge_lambda, neighbours, min_success",
+    if (key != "model_class" && key != "ridge_lambda" && key != "neighbours" && key != "min_success" &&
+        key != "beta_degree" && key != "feasibility_lambda")
+      Bad(file, "/candidates/" + key,
+          "one of model_class, ridge_lambda, neighbours, min_success, beta_degree, feasibility_lambda",
           json("unknown key '" + key + "'"));
   auto list = [&](const char* key, const json& fallback) {
     const json v = c.value(key, fallback);
@@ -214,6 +270,16 @@ ObjectiveFitSpec LoadObjectiveFitSpec(const std::filesystem::path& path) {
   for (std::size_t i = 0; i < lambdas.size(); ++i)
     if (!lambdas[i].is_number() || !(lambdas[i].get<double>() > 0.0) || !std::isfinite(lambdas[i].get<double>()))
       Bad(file, "/candidates/ridge_lambda/" + std::to_string(i), "a finite positive number", lambdas[i]);
+  const json degrees = list("beta_degree", json::array({2}));
+  const json goal_lambdas = list("feasibility_lambda", json::array({1.0}));
+  for (std::size_t i = 0; i < goal_lambdas.size(); ++i)
+    if (!goal_lambdas[i].is_number() || !(goal_lambdas[i].get<double>() >= 0.0) || !std::isfinite(goal_lambdas[i].get<double>()))
+      Bad(file, "/candidates/feasibility_lambda/" + std::to_string(i), "a finite number >= 0 (0: no goal model)",
+          goal_lambdas[i]);
+  std::vector<int> beta_degrees;
+  for (std::size_t i = 0; i < degrees.size(); ++i)
+    beta_degrees.push_back(static_cast<int>(
+        json_io::Integer(degrees[i], file, "/candidates/beta_degree/" + std::to_string(i), 1, kMaxBetaDegree)));
   std::vector<int> neighbours;
   for (std::size_t i = 0; i < ks.size(); ++i)
     neighbours.push_back(static_cast<int>(
@@ -228,8 +294,12 @@ ObjectiveFitSpec LoadObjectiveFitSpec(const std::filesystem::path& path) {
         for (const json& l : lambdas) s.candidates.push_back({"ridge", l.get<double>(), 1, m});
       } else if (cls == "knn") {
         for (const int k : neighbours) s.candidates.push_back({"knn", 0.0, k, m});
+      } else if (cls == "joint") {
+        for (const int degree : beta_degrees)
+          for (const json& goal : goal_lambdas)
+            for (const json& l : lambdas) s.candidates.push_back({"joint", l.get<double>(), 1, m, degree, goal.get<double>()});
       } else {
-        Bad(file, "/candidates/model_class/" + std::to_string(a), "\"mean\", \"ridge\" or \"knn\"", cls);
+        Bad(file, "/candidates/model_class/" + std::to_string(a), "\"mean\", \"ridge\", \"knn\" or \"joint\"", cls);
       }
     }
   return s;
@@ -270,6 +340,80 @@ std::size_t DirectBetaRegression::Pick(const std::vector<double>& features, std:
   return Nearest(candidates_, beta);
 }
 
+namespace {
+
+// A fitted picking rule: the candidate it picks for context features and
+// preference index p, and its own predicted Ω_η of that pick (NaN for a rule
+// without an outcome model).
+using Picker = std::function<std::pair<std::size_t, double>(const std::vector<double>&, std::size_t)>;
+using Fitter = std::function<Picker(const CalibrationTable&)>;
+
+double Pearson(const std::vector<double>& a, const std::vector<double>& b) {
+  const auto n = static_cast<double>(a.size());
+  double ma = 0, mb = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) ma += a[i] / n, mb += b[i] / n;
+  double sab = 0, saa = 0, sbb = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    sab += (a[i] - ma) * (b[i] - mb);
+    saa += (a[i] - ma) * (a[i] - ma);
+    sbb += (b[i] - mb) * (b[i] - mb);
+  }
+  return saa > 0 && sbb > 0 ? sab / std::sqrt(saa * sbb) : std::numeric_limits<double>::quiet_NaN();
+}
+
+// The mean regret of a rule on `evaluated`, out of sample: fitted once on
+// `train`, or (leave_one_out) for every context of `evaluated` on the others.
+OutOfSampleScore ScoreOutOfSample(const std::string& method, const Fitter& fit, const CalibrationTable& train,
+                        const CalibrationTable& evaluated, bool leave_one_out,
+                        const std::vector<std::array<double, 3>>& prefs) {
+  OutOfSampleScore out;
+  out.regret.method = method;
+  out.regret.per_preference.assign(prefs.size(), 0.0);
+  std::vector<double> predicted, realised;
+  const Picker once = leave_one_out ? Picker() : fit(train);
+  const auto n = static_cast<double>(evaluated.contexts.size());
+  for (std::size_t c = 0; c < evaluated.contexts.size(); ++c) {
+    const Picker pick = leave_one_out ? fit(evaluated.Without(c)) : once;
+    for (std::size_t p = 0; p < prefs.size(); ++p) {
+      const auto [b, omega] = pick(evaluated.features[c], p);
+      out.regret.per_preference[p] += evaluated.Regret(c, b, prefs[p]) / n;
+      if (std::isnan(omega)) continue;
+      predicted.push_back(omega);
+      realised.push_back(Omega(prefs[p], evaluated.outcome[c][b]));
+    }
+  }
+  for (double x : out.regret.per_preference) out.regret.mean += x / static_cast<double>(prefs.size());
+  out.curse.n = static_cast<int>(predicted.size());
+  if (!predicted.empty()) {
+    out.curse.mean_predicted = std::accumulate(predicted.begin(), predicted.end(), 0.0) / predicted.size();
+    out.curse.mean_realised = std::accumulate(realised.begin(), realised.end(), 0.0) / realised.size();
+    out.curse.pearson_r = Pearson(predicted, realised);
+  }
+  return out;
+}
+
+Fitter RegretModelFitter(const RegretModelChoice& choice, const std::vector<std::array<double, 3>>& prefs) {
+  return [choice, prefs](const CalibrationTable& t) -> Picker {
+    auto m = std::make_shared<RegretModel>(FitRegretModel(t, choice));
+    return [m, prefs](const std::vector<double>& x, std::size_t p) {
+      const std::size_t b = m->Select(x, prefs[p]);
+      return std::make_pair(b, Omega(prefs[p], m->Predict(x, b)));
+    };
+  };
+}
+
+json CurseJson(const PickCalibration& c) {
+  return {{"pairs", c.n}, {"mean_predicted_omega", c.mean_predicted}, {"mean_realised_omega", c.mean_realised},
+          {"pearson_r", c.pearson_r}};
+}
+
+}  // namespace
+
+OutOfSampleScore LeaveOneContextOut(const RegretModelChoice& choice, const CalibrationTable& pool,
+                                    const std::vector<std::array<double, 3>>& preferences) {
+  return ScoreOutOfSample(choice.Label(), RegretModelFitter(choice, preferences), pool, pool, true, preferences);
+}
+
 ObjectiveFitSummary FitObjective(const ObjectiveFitSpec& spec) {
   const CalibrationTable train = LoadCalibrationTable(spec.train_db);
   const CalibrationTable validation = LoadCalibrationTable(spec.validation_db);
@@ -278,33 +422,46 @@ ObjectiveFitSummary FitObjective(const ObjectiveFitSpec& spec) {
                      train.experiment + ")");
   SameCandidates(train, validation, spec.validation_db);
   const auto& prefs = spec.preferences;
+  const bool loco = spec.selection == kSelectLeaveOneContextOut;
+  // Leave-one-context-out scores every context of both sweeps; the
+  // validation selection scores the validation sweep with train's fit.
+  const CalibrationTable pool = loco ? CalibrationTable::Pool(train, "train", validation, "validation") : validation;
 
   ObjectiveFitSummary summary;
+  summary.selection = spec.selection;
   summary.train_contexts = train.contexts.size();
   summary.validation_contexts = validation.contexts.size();
   summary.n_candidates = train.candidates.size();
-  std::vector<RegretModel> models;
   for (const RegretModelChoice& choice : spec.candidates) {
-    models.push_back(FitRegretModel(train, choice));
-    const RegretModel& m = models.back();
-    summary.validation.emplace_back(choice, Score(choice.Label(), validation, prefs, [&](std::size_t c, std::size_t p) {
-                                      return m.Select(validation.features[c], prefs[p]);
-                                    }));
+    const OutOfSampleScore r = ScoreOutOfSample(choice.Label(), RegretModelFitter(choice, prefs), train, pool, loco, prefs);
+    summary.validation.emplace_back(choice, r.regret);
+    summary.curse.push_back(r.curse);
   }
   for (std::size_t i = 1; i < summary.validation.size(); ++i)
     if (summary.validation[i].second.mean < summary.validation[summary.chosen].second.mean - 1e-12) summary.chosen = i;
+  for (std::size_t i = 0; i < summary.validation.size(); ++i)
+    if (summary.validation[i].first.model_class == "mean" &&
+        (!summary.context_free || summary.validation[i].second.mean <
+                                      summary.validation[*summary.context_free].second.mean - 1e-12))
+      summary.context_free = i;
 
-  summary.anchor = Score("anchor (β = η)", validation, prefs,
-                         [&](std::size_t, std::size_t p) { return AnchorPick(validation, prefs[p]); });
-  summary.oracle = Score("oracle", validation, prefs,
-                         [&](std::size_t c, std::size_t p) { return validation.Oracle(c, prefs[p]); });
+  summary.anchor = Score("anchor (β = η)", pool, prefs,
+                         [&](std::size_t, std::size_t p) { return AnchorPick(pool, prefs[p]); });
+  summary.oracle = Score("oracle", pool, prefs,
+                         [&](std::size_t c, std::size_t p) { return pool.Oracle(c, prefs[p]); });
   bool first = true;
   for (const RegretModelChoice& choice : spec.candidates) {
     if (choice.model_class != "ridge") continue;
-    const DirectBetaRegression direct(train, prefs, choice.ridge_lambda);
-    MethodRegret r = Score(fmt::format("direct context→β, ridge λ={:g}", choice.ridge_lambda), validation, prefs,
-                           [&](std::size_t c, std::size_t p) { return direct.Pick(validation.features[c], p); });
-    if (first || r.mean < summary.direct.mean - 1e-12) summary.direct = r, summary.direct_lambda = choice.ridge_lambda;
+    const double lambda = choice.ridge_lambda;
+    const Fitter direct = [&prefs, lambda](const CalibrationTable& t) -> Picker {
+      auto d = std::make_shared<DirectBetaRegression>(t, prefs, lambda);
+      return [d](const std::vector<double>& x, std::size_t p) {
+        return std::make_pair(d->Pick(x, p), std::numeric_limits<double>::quiet_NaN());
+      };
+    };
+    const MethodRegret r =
+        ScoreOutOfSample(fmt::format("direct context→β, ridge λ={:g}", lambda), direct, train, pool, loco, prefs).regret;
+    if (first || r.mean < summary.direct.mean - 1e-12) summary.direct = r, summary.direct_lambda = lambda;
     first = false;
   }
 
@@ -312,7 +469,8 @@ ObjectiveFitSummary FitObjective(const ObjectiveFitSpec& spec) {
   for (const auto& [choice, r] : summary.validation)
     candidates.push_back({{"model", choice.Label()}, {"validation_regret", r.mean}});
   RegretModelFile out;
-  out.model = models[summary.chosen];
+  const RegretModelChoice& chosen = summary.validation[summary.chosen].first;
+  out.model = FitRegretModel(loco ? pool : train, chosen);
   out.provenance = {{"fit_spec", spec.file.filename().string()},
                     {"fit_spec_sha256", spec.sha256},
                     {"train", {{"experiment", train.experiment}, {"identity_hash", train.identity_hash},
@@ -324,14 +482,31 @@ ObjectiveFitSummary FitObjective(const ObjectiveFitSpec& spec) {
                     {"baselines", json::array({RegretJson(summary.anchor), RegretJson(summary.direct)})},
                     {"candidates", candidates},
                     {"chosen", summary.chosen}};
+  if (loco) {
+    // What a report on fresh contexts needs to rebuild the baselines as the
+    // choice saw them, and the chosen model's optimism.
+    out.provenance["selection"] = spec.selection;
+    out.provenance["fitted_on"] = "train + validation";
+    out.provenance["winners_curse"] = CurseJson(summary.curse[summary.chosen]);
+    out.provenance["direct_lambda"] = summary.direct_lambda;
+    if (summary.context_free) {
+      const RegretModelChoice& cf = summary.validation[*summary.context_free].first;
+      out.provenance["context_free"] = {{"model", cf.Label()}, {"min_success", cf.min_success}};
+    }
+  }
   SaveRegretModel(out, spec.output);
   summary.output = spec.output;
   return summary;
 }
 
 std::string FormatObjectiveFit(const ObjectiveFitSummary& s) {
-  std::string o = fmt::format("mean regret on validation ({} contexts x {} candidates of beta):\n", s.validation_contexts,
-                              s.n_candidates);
+  const bool loco = s.selection == kSelectLeaveOneContextOut;
+  std::string o =
+      loco ? fmt::format("mean regret, leave one context out over train + validation ({} + {} contexts x {} candidates "
+                         "of beta):\n",
+                         s.train_contexts, s.validation_contexts, s.n_candidates)
+           : fmt::format("mean regret on validation ({} contexts x {} candidates of beta):\n", s.validation_contexts,
+                         s.n_candidates);
   auto row = [&o](const MethodRegret& r, const char* mark) {
     o += fmt::format("  {:<32} {:>8.4f}  [", r.method, r.mean);
     for (double x : r.per_preference) o += fmt::format(" {:.4f}", x);
@@ -341,7 +516,12 @@ std::string FormatObjectiveFit(const ObjectiveFitSummary& s) {
   row(s.anchor, "");
   row(s.direct, "");
   row(s.oracle, "");
-  return o + fmt::format("{} training contexts; wrote {}\n", s.train_contexts, s.output.string());
+  const PickCalibration& c = s.curse.at(s.chosen);
+  o += fmt::format("winner's curse of the chosen model ({} out-of-sample picks): predicted omega {:.4f}, realised {:.4f}, "
+                   "Pearson r {:.3f}\n",
+                   c.n, c.mean_predicted, c.mean_realised, c.pearson_r);
+  return o + fmt::format("{} training contexts; wrote {}{}\n", s.train_contexts, s.output.string(),
+                         loco ? " (fitted on train + validation)" : "");
 }
 
 }  // namespace tracer::calibration

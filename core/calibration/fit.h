@@ -8,6 +8,8 @@
 
 #include <array>
 #include <filesystem>
+#include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,9 +33,18 @@ CalibrationTable LoadCalibrationTable(const std::filesystem::path& db);
 ///    "preferences": [[η_M, η_S, η_E], ...]   the η the choice is scored on
 ///    "candidates": {"model_class": [...], "ridge_lambda": [...], "neighbours": [...]}}
 /// Paths are relative to the spec's folder.
+///    "selection": "validation"   (default) fit on train_db, choose by the
+///                 mean regret on validation_db;
+///                 "leave_one_context_out": pool both sweeps, choose by the
+///                 mean regret over the pool with each context predicted by
+///                 the model fitted without it, fit the choice on the pool.
+inline constexpr const char* kSelectValidation = "validation";
+inline constexpr const char* kSelectLeaveOneContextOut = "leave_one_context_out";
+
 struct ObjectiveFitSpec : FitSpecPaths {
   std::vector<std::array<double, 3>> preferences;
   std::vector<RegretModelChoice> candidates;
+  std::string selection = kSelectValidation;
 };
 ObjectiveFitSpec LoadObjectiveFitSpec(const std::filesystem::path& file);
 
@@ -63,17 +74,46 @@ class DirectBetaRegression {
   std::vector<Eigen::MatrixXd> weights_;  // per preference: (1 + features) × 3
 };
 
+/// The winner's curse of a model's picks: its own Ω_η of the β it picked
+/// against the realised Ω_η of that β, over out-of-sample (context, η)
+/// pairs. An argmin over noisy predictions is optimistic: mean_predicted <
+/// mean_realised.
+struct PickCalibration {
+  int n = 0;
+  double mean_predicted = std::numeric_limits<double>::quiet_NaN();
+  double mean_realised = std::numeric_limits<double>::quiet_NaN();
+  double pearson_r = std::numeric_limits<double>::quiet_NaN();
+};
+
+/// A rule's mean regret out of sample with the winner's curse of its picks.
+struct OutOfSampleScore {
+  MethodRegret regret;
+  PickCalibration curse;
+};
+
+/// Every context of `pool` predicted by the model `choice` fitted on the
+/// others (leave one context out): the mean regret over contexts and
+/// preferences, and the model's predicted Ω_η of each pick against the
+/// realised one.
+OutOfSampleScore LeaveOneContextOut(const RegretModelChoice& choice, const CalibrationTable& pool,
+                                    const std::vector<std::array<double, 3>>& preferences);
+
 struct ObjectiveFitSummary {
-  std::vector<std::pair<RegretModelChoice, MethodRegret>> validation;  ///< per candidate model
+  std::string selection = kSelectValidation;
+  /// Per candidate model, its mean regret by the selection criterion.
+  std::vector<std::pair<RegretModelChoice, MethodRegret>> validation;
+  std::vector<PickCalibration> curse;  ///< per candidate model, the same picks
   std::size_t chosen = 0;
-  MethodRegret anchor, direct, oracle;  ///< on validation (direct: its λ chosen there too)
+  /// The best candidate of class "mean" (the context-free calibration), if any.
+  std::optional<std::size_t> context_free;
+  MethodRegret anchor, direct, oracle;  ///< by the same criterion (direct: its λ chosen there too)
   double direct_lambda = 0.0;
   std::size_t train_contexts = 0, validation_contexts = 0, n_candidates = 0;
   std::filesystem::path output;
 };
 
-/// Loads both sweeps, fits every candidate model, keeps the best on
-/// validation and writes it to the spec's output with provenance.
+/// Loads both sweeps, scores every candidate model by the spec's selection,
+/// keeps the best and writes it to the spec's output with provenance.
 ObjectiveFitSummary FitObjective(const ObjectiveFitSpec& spec);
 
 /// What `tracer fit objective` prints: every candidate's and baseline's

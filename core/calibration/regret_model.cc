@@ -81,10 +81,106 @@ std::size_t CalibrationTable::Oracle(std::size_t c, const std::array<double, 3>&
   return ArgMin(omega);
 }
 
+double CalibrationTable::GoalShare(std::size_t c, std::size_t b) const {
+  if (!goal_share.empty()) return goal_share.at(c).at(b);
+  const NormalisedOutcome& j = outcome.at(c).at(b);
+  return j[0] == kFailedComponent && j[1] == kFailedComponent && j[2] == kFailedComponent ? 0.0 : 1.0;
+}
+
+NormalisedOutcome CalibrationTable::GoalOutcome(std::size_t c, std::size_t b) const {
+  if (!goal_outcome.empty()) return goal_outcome.at(c).at(b);
+  if (GoalShare(c, b) > 0.0) return outcome.at(c).at(b);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  return {nan, nan, nan};
+}
+
+CalibrationTable CalibrationTable::Pool(const CalibrationTable& a, const std::string& a_prefix,
+                                        const CalibrationTable& b, const std::string& b_prefix) {
+  bool same = a.candidates.size() == b.candidates.size();
+  for (std::size_t i = 0; same && i < a.candidates.size(); ++i)
+    for (int k = 0; k < 3; ++k) same = same && std::abs(a.candidates[i].beta[k] - b.candidates[i].beta[k]) < 1e-9;
+  if (!same)
+    throw InputError("the " + b_prefix + " sweep's candidate β (its conditions, in order) differ from the " + a_prefix +
+                     " sweep's");
+  CalibrationTable t;
+  t.experiment = a.experiment + " + " + b.experiment;
+  t.identity_hash = a.identity_hash + "+" + b.identity_hash;
+  t.candidates = a.candidates;
+  t.repeats = std::max(a.repeats, b.repeats);
+  for (const auto* part : {&a, &b}) {
+    const std::string& prefix = part == &a ? a_prefix : b_prefix;
+    for (std::size_t c = 0; c < part->contexts.size(); ++c) {
+      t.contexts.push_back(prefix + "/" + part->contexts[c]);
+      t.features.push_back(part->features[c]);
+      t.outcome.push_back(part->outcome[c]);
+      t.reference.push_back(part->reference.empty() ? PhysicalOutcome{} : part->reference[c]);
+      std::vector<double> share;
+      std::vector<NormalisedOutcome> goal;
+      for (std::size_t k = 0; k < t.candidates.size(); ++k) {
+        share.push_back(part->GoalShare(c, k));
+        goal.push_back(part->GoalOutcome(c, k));
+      }
+      t.goal_share.push_back(share);
+      t.goal_outcome.push_back(goal);
+    }
+  }
+  return t;
+}
+
+namespace {
+template <class Keep>
+CalibrationTable Select(const CalibrationTable& t, Keep keep) {
+  CalibrationTable out;
+  out.experiment = t.experiment;
+  out.identity_hash = t.identity_hash;
+  out.candidates = t.candidates;
+  out.repeats = t.repeats;
+  for (std::size_t c = 0; c < t.contexts.size(); ++c) {
+    if (!keep(c)) continue;
+    out.contexts.push_back(t.contexts[c]);
+    out.features.push_back(t.features[c]);
+    out.outcome.push_back(t.outcome[c]);
+    if (!t.reference.empty()) out.reference.push_back(t.reference[c]);
+    if (!t.goal_share.empty()) out.goal_share.push_back(t.goal_share[c]);
+    if (!t.goal_outcome.empty()) out.goal_outcome.push_back(t.goal_outcome[c]);
+  }
+  return out;
+}
+}  // namespace
+
+CalibrationTable CalibrationTable::Without(std::size_t c) const {
+  return Select(*this, [c](std::size_t i) { return i != c; });
+}
+
+CalibrationTable CalibrationTable::Only(std::size_t c) const {
+  return Select(*this, [c](std::size_t i) { return i == c; });
+}
+
+Eigen::VectorXd JointFeatures(const Eigen::VectorXd& phi, const std::array<double, 3>& beta, int beta_degree) {
+  // Monomials of (β_M, β_S) up to the degree; β_E = 1 − β_M − β_S carries
+  // nothing more on the simplex.
+  std::vector<double> b;
+  for (int total = 1; total <= beta_degree; ++total)
+    for (int i = total; i >= 0; --i) b.push_back(std::pow(beta[0], i) * std::pow(beta[1], total - i));
+  const auto nb = static_cast<Eigen::Index>(b.size());
+  const Eigen::Index nf = phi.size();
+  Eigen::VectorXd psi(1 + nf + nb + nf * nb);
+  psi(0) = 1.0;
+  psi.segment(1, nf) = phi;
+  for (Eigen::Index i = 0; i < nb; ++i) psi(1 + nf + i) = b[static_cast<std::size_t>(i)];
+  for (Eigen::Index k = 0; k < nf; ++k)
+    for (Eigen::Index i = 0; i < nb; ++i) psi(1 + nf + nb + k * nb + i) = phi(k) * b[static_cast<std::size_t>(i)];
+  return psi;
+}
+
 std::string RegretModelChoice::Label() const {
   const std::string feasible = min_success > 0 ? fmt::format(", B ≥ {:g} %", 100 * min_success) : "";
   if (model_class == "ridge") return fmt::format("ridge λ={:g}", ridge_lambda) + feasible;
   if (model_class == "knn") return fmt::format("knn k={}", neighbours) + feasible;
+  if (model_class == "joint") {
+    const std::string goal = feasibility_lambda > 0 ? fmt::format(", goal model λ={:g}", feasibility_lambda) : "";
+    return fmt::format("joint deg {} λ={:g}", beta_degree, ridge_lambda) + goal + feasible;
+  }
   return model_class + feasible;
 }
 
@@ -94,13 +190,19 @@ namespace {
 // φ] (ridge), or the training contexts averaged (mean: all; knn: the k
 // nearest) — computed once per context, not once per candidate.
 struct Prepared {
-  Eigen::VectorXd row;
+  Eigen::VectorXd row;  // ridge: [1, standardised φ]; joint: standardised φ
   std::vector<std::size_t> contexts;
 };
+
+double Logistic(double logit) { return 1.0 / (1.0 + std::exp(-logit)); }
 
 Prepared Prepare(const RegretModel& m, const std::vector<double>& features) {
   const Eigen::VectorXd x = Standardised(m, features);
   Prepared p;
+  if (m.choice.model_class == "joint") {
+    p.row = x;
+    return p;
+  }
   if (m.choice.model_class == "ridge") {
     p.row.resize(x.size() + 1);
     p.row(0) = 1.0;
@@ -119,8 +221,24 @@ Prepared Prepare(const RegretModel& m, const std::vector<double>& features) {
   return p;
 }
 
+double GoalProbabilityPrepared(const RegretModel& m, const Prepared& p, std::size_t b) {
+  if (m.choice.model_class != "joint" || m.joint_feasibility.size() == 0) return std::numeric_limits<double>::quiet_NaN();
+  return Logistic(m.joint_feasibility.dot(JointFeatures(p.row, m.candidates[b].beta, m.choice.beta_degree)));
+}
+
 NormalisedOutcome PredictPrepared(const RegretModel& m, const Prepared& p, std::size_t b) {
   TRACER_CHECK_MSG(b < m.candidates.size(), "candidate " << b << " of " << m.candidates.size());
+  if (m.choice.model_class == "joint") {
+    const Eigen::VectorXd y =
+        m.joint_outcome.transpose() * JointFeatures(p.row, m.candidates[b].beta, m.choice.beta_degree);
+    NormalisedOutcome j{};
+    // A goal-reaching Ĵ lies in [0, kFailedComponent]; so does the expectation.
+    for (int k = 0; k < 3; ++k) j[k] = std::clamp(y(k), 0.0, kFailedComponent);
+    if (m.joint_feasibility.size() == 0) return j;
+    const double goal = GoalProbabilityPrepared(m, p, b);
+    for (double& x : j) x = goal * x + (1.0 - goal) * kFailedComponent;
+    return j;
+  }
   if (m.choice.model_class != "ridge") return MeanOver(m.train_outcome, p.contexts, b);
   const Eigen::VectorXd y = m.weights[b].transpose() * p.row;
   return {y(0), y(1), y(2)};
@@ -130,6 +248,10 @@ NormalisedOutcome PredictPrepared(const RegretModel& m, const Prepared& p, std::
 
 NormalisedOutcome RegretModel::Predict(const std::vector<double>& features, std::size_t b) const {
   return PredictPrepared(*this, Prepare(*this, features), b);
+}
+
+double RegretModel::GoalProbability(const std::vector<double>& features, std::size_t b) const {
+  return GoalProbabilityPrepared(*this, Prepare(*this, features), b);
 }
 
 std::vector<double> RegretModel::Regrets(const std::vector<double>& features, const std::array<double, 3>& eta) const {
@@ -146,11 +268,80 @@ std::size_t RegretModel::Select(const std::vector<double>& features, const std::
   return ArgMin(Regrets(features, eta));
 }
 
+namespace {
+
+// Weighted ridge regression: argmin Σ w_i |y_i − θᵀψ_i|² + λ |θ without the intercept|².
+Eigen::MatrixXd WeightedRidge(const Eigen::MatrixXd& psi, const Eigen::VectorXd& w, const Eigen::MatrixXd& y,
+                              double lambda) {
+  Eigen::MatrixXd a = psi.transpose() * w.asDiagonal() * psi;
+  for (Eigen::Index k = 1; k < a.rows(); ++k) a(k, k) += lambda;
+  a.diagonal().array() += 1e-12;  // an intercept without any weighted row
+  return Eigen::LDLT<Eigen::MatrixXd>(a).solve(psi.transpose() * w.asDiagonal() * y);
+}
+
+// Ridge-penalised logistic regression of the goal share y_i ∈ [0, 1] over
+// w_i episodes (a binomial likelihood), by Newton's method from θ = 0. The
+// penalty keeps the optimum finite when goals separate perfectly.
+Eigen::VectorXd RidgeLogistic(const Eigen::MatrixXd& psi, const Eigen::VectorXd& w, const Eigen::VectorXd& y,
+                              double lambda) {
+  Eigen::VectorXd theta = Eigen::VectorXd::Zero(psi.cols());
+  Eigen::VectorXd penalty = Eigen::VectorXd::Constant(psi.cols(), lambda);
+  penalty(0) = 0.0;
+  for (int iteration = 0; iteration < 100; ++iteration) {
+    const Eigen::VectorXd p = (psi * theta).unaryExpr([](double z) { return Logistic(z); });
+    const Eigen::VectorXd gradient = psi.transpose() * (w.array() * (p - y).array()).matrix() +
+                                     (penalty.array() * theta.array()).matrix();
+    const Eigen::VectorXd curvature = w.array() * p.array() * (1.0 - p.array());
+    Eigen::MatrixXd hessian = psi.transpose() * curvature.asDiagonal() * psi;
+    hessian.diagonal() += penalty;
+    hessian.diagonal().array() += 1e-12;  // an unpenalised intercept with every p at 0 or 1
+    const Eigen::VectorXd step = Eigen::LDLT<Eigen::MatrixXd>(hessian).solve(gradient);
+    theta -= step;
+    if (step.lpNorm<Eigen::Infinity>() < 1e-10) break;
+  }
+  return theta;
+}
+
+// The joint class: every (context, candidate) cell is one row of ψ.
+void FitJoint(const CalibrationTable& train, const Eigen::MatrixXd& xs, RegretModel& m) {
+  const std::size_t nc = train.contexts.size(), nb = train.candidates.size();
+  const Eigen::Index d = JointFeatures(xs.row(0).transpose(), train.candidates[0].beta, m.choice.beta_degree).size();
+  Eigen::MatrixXd psi(static_cast<Eigen::Index>(nc * nb), d);
+  Eigen::VectorXd share(psi.rows());
+  Eigen::MatrixXd mean(psi.rows(), 3), goal(psi.rows(), 3);
+  for (std::size_t c = 0; c < nc; ++c)
+    for (std::size_t b = 0; b < nb; ++b) {
+      const auto i = static_cast<Eigen::Index>(c * nb + b);
+      psi.row(i) = JointFeatures(xs.row(static_cast<Eigen::Index>(c)).transpose(), train.candidates[b].beta,
+                                 m.choice.beta_degree).transpose();
+      share(i) = train.GoalShare(c, b);
+      const NormalisedOutcome g = train.GoalOutcome(c, b);
+      for (int k = 0; k < 3; ++k) {
+        mean(i, k) = train.outcome[c][b][k];
+        goal(i, k) = share(i) > 0 ? g[k] : 0.0;  // weight 0 below
+      }
+    }
+  const double episodes = static_cast<double>(std::max(1, train.repeats));
+  if (m.choice.feasibility_lambda <= 0) {
+    m.joint_outcome = WeightedRidge(psi, Eigen::VectorXd::Ones(psi.rows()), mean, m.choice.ridge_lambda);
+    return;
+  }
+  // Ĵ of goal-reaching episodes, each cell weighted by how many reached it.
+  m.joint_outcome = WeightedRidge(psi, share * episodes, goal, m.choice.ridge_lambda);
+  m.joint_feasibility =
+      RidgeLogistic(psi, Eigen::VectorXd::Constant(psi.rows(), episodes), share, m.choice.feasibility_lambda);
+}
+
+}  // namespace
+
 RegretModel FitRegretModel(const CalibrationTable& train, const RegretModelChoice& choice) {
   if (train.contexts.empty() || train.candidates.empty())
     throw InputError("the calibration table has no contexts or no candidates");
-  if (choice.model_class != "mean" && choice.model_class != "ridge" && choice.model_class != "knn")
-    throw InputError("regret model class '" + choice.model_class + "': expected mean, ridge or knn");
+  if (choice.model_class != "mean" && choice.model_class != "ridge" && choice.model_class != "knn" &&
+      choice.model_class != "joint")
+    throw InputError("regret model class '" + choice.model_class + "': expected mean, ridge, knn or joint");
+  if (choice.model_class == "joint" && (choice.beta_degree < 1 || choice.beta_degree > kMaxBetaDegree))
+    throw InputError(fmt::format("joint regret model: beta_degree {} outside 1 … {}", choice.beta_degree, kMaxBetaDegree));
   const auto n = static_cast<Eigen::Index>(train.contexts.size());
   const auto f = static_cast<Eigen::Index>(train.features.front().size());
   Eigen::MatrixXd x(n, f);
@@ -195,6 +386,8 @@ RegretModel FitRegretModel(const CalibrationTable& train, const RegretModelChoic
         for (int k = 0; k < 3; ++k) y(c, k) = train.outcome[static_cast<std::size_t>(c)][b][k];
       m.weights.push_back(solver.solve(design.transpose() * y));
     }
+  } else if (choice.model_class == "joint") {
+    FitJoint(train, xs, m);
   } else {
     m.train_features = xs;
     m.train_outcome = train.outcome;
@@ -221,6 +414,13 @@ void SaveRegretModel(const RegretModelFile& file_model, const std::filesystem::p
     json w = json::array();
     for (const Eigen::MatrixXd& wb : m.weights) w.push_back(json_io::MatrixJson(wb));
     j["weights"] = w;
+  } else if (m.choice.model_class == "joint") {
+    j["beta_degree"] = m.choice.beta_degree;
+    j["feasibility_lambda"] = m.choice.feasibility_lambda;
+    j["joint_outcome"] = json_io::MatrixJson(m.joint_outcome);
+    if (m.joint_feasibility.size() > 0)
+      j["joint_feasibility"] =
+          std::vector<double>(m.joint_feasibility.data(), m.joint_feasibility.data() + m.joint_feasibility.size());
   } else {
     j["train_features"] = json_io::MatrixJson(m.train_features);
     json out = json::array();
@@ -238,8 +438,10 @@ RegretModelFile LoadRegretModel(const std::filesystem::path& path) {
     Bad(r.file, "/format", std::string("\"") + kRegretModelFormat + "\"", j.is_object() ? j.value("format", json()) : j);
   RegretModelFile out;
   RegretModel& m = out.model;
-  const json& cls = r.At(j, "", "model_class", "mean, ridge or knn");
-  if (!cls.is_string() || (cls != "mean" && cls != "ridge" && cls != "knn")) Bad(r.file, "/model_class", "mean, ridge or knn", cls);
+  const char* classes = "mean, ridge, knn or joint";
+  const json& cls = r.At(j, "", "model_class", classes);
+  if (!cls.is_string() || (cls != "mean" && cls != "ridge" && cls != "knn" && cls != "joint"))
+    Bad(r.file, "/model_class", classes, cls);
   m.choice.model_class = cls.get<std::string>();
   m.choice.ridge_lambda = r.Number(r.At(j, "", "ridge_lambda", "a number"), "/ridge_lambda");
   if (!(m.choice.ridge_lambda >= 0.0)) Bad(r.file, "/ridge_lambda", "a finite number >= 0", j["ridge_lambda"]);
@@ -255,7 +457,7 @@ RegretModelFile LoadRegretModel(const std::filesystem::path& path) {
     const std::vector<double> beta = r.Numbers(r.At(cands[i], p, "beta", "3 numbers on the simplex"), p + "/beta", 3);
     if (!SimplexViolation({beta[0], beta[1], beta[2]}).empty())  // the rule every β of a spec obeys
       Bad(r.file, p + "/beta", "3 non-negative numbers summing to 1", cands[i]["beta"]);
-    m.candidates.push_back({name.get<std::string>(), {beta[0], beta[1], beta[2]}});
+    m.candidates.push_back({name.get<std::string>(), {beta[0], beta[1], beta[2]}, ""});
   }
   m.choice.min_success = r.Number(r.At(j, "", "min_success", "a share in [0, 1]"), "/min_success");
   if (!(m.choice.min_success >= 0.0 && m.choice.min_success <= 1.0))
@@ -288,6 +490,19 @@ RegretModelFile LoadRegretModel(const std::filesystem::path& path) {
     if (!w.is_array() || w.size() != m.candidates.size())
       Bad(r.file, "/weights", fmt::format("{} matrices (one per candidate)", m.candidates.size()), w);
     for (std::size_t b = 0; b < w.size(); ++b) m.weights.push_back(r.Matrix(w[b], "/weights/" + std::to_string(b), f + 1, 3));
+  } else if (m.choice.model_class == "joint") {
+    m.choice.beta_degree = static_cast<int>(json_io::Integer(r.At(j, "", "beta_degree", "an integer from 1 to 4"),
+                                                             r.file, "/beta_degree", 1, kMaxBetaDegree));
+    m.choice.feasibility_lambda = r.Number(r.At(j, "", "feasibility_lambda", "a number >= 0"), "/feasibility_lambda");
+    if (!(m.choice.feasibility_lambda >= 0.0)) Bad(r.file, "/feasibility_lambda", "a finite number >= 0", j["feasibility_lambda"]);
+    const auto d = static_cast<std::size_t>(
+        JointFeatures(Eigen::VectorXd::Zero(static_cast<Eigen::Index>(f)), {1, 0, 0}, m.choice.beta_degree).size());
+    m.joint_outcome = r.Matrix(r.At(j, "", "joint_outcome", "a matrix"), "/joint_outcome", d, 3);
+    if (m.choice.feasibility_lambda > 0) {
+      const std::vector<double> theta =
+          r.Numbers(r.At(j, "", "joint_feasibility", "the goal model's weights"), "/joint_feasibility", d);
+      m.joint_feasibility = Eigen::Map<const Eigen::VectorXd>(theta.data(), static_cast<Eigen::Index>(d));
+    }
   } else {
     const json& tf = r.At(j, "", "train_features", "one row per training context");
     if (!tf.is_array() || tf.empty()) Bad(r.file, "/train_features", "a non-empty array of rows", tf);

@@ -11,6 +11,16 @@
 //            per η whatever the context: the context-free calibration)
 //   "ridge"  per candidate, Ĵ̂ = W_β^T [1, standardised φ(c)], ridge λ
 //   "knn"    the mean over the k training contexts nearest in standardised φ
+//   "joint"  one model over (context, β): β is an input, so the candidates
+//            inform each other and predictions vary smoothly over the
+//            simplex. Features ψ(c, β) = [1, φ, b(β), φ ⊗ b(β)] with b the
+//            monomials of (β_M, β_S) up to `beta_degree`. With
+//            feasibility_lambda > 0 it is two models: a logistic regression
+//            of the probability p(c, β) of reaching the goal (ridge
+//            feasibility_lambda) and a ridge regression of Ĵ over the
+//            goal-reaching episodes (ridge_lambda), combined into the
+//            expected Ĵ = p Ĵ_goal + (1 − p) kFailedComponent; with 0, one
+//            ridge regression of the mean Ĵ, failures included.
 //
 // The feasible set B(c) of Eq. (2): with `min_success` > 0 only candidates
 // that reached the goal in at least that share of the training contexts
@@ -33,16 +43,36 @@ namespace tracer::calibration {
 struct Candidate {
   std::string name;
   std::array<double, 3> beta{};
+  std::string role;  ///< the sweep condition's role ("balanced", "anchor:motion", …), when read from a database
 };
 
-/// One split's calibration sweep: every context under every candidate.
+/// One split's calibration sweep: every context under every candidate,
+/// each cell the mean over its repeats.
 struct CalibrationTable {
   std::string experiment, identity_hash;  ///< provenance, when read from a database
   std::vector<std::string> contexts;
   std::vector<std::vector<double>> features;          ///< [context] φ(c)
   std::vector<Candidate> candidates;
-  std::vector<std::vector<NormalisedOutcome>> outcome;  ///< [context][candidate] Ĵ
+  /// [context][candidate] Ĵ, the mean over the cell's repeats (a failed
+  /// repeat counts kFailedComponent): the expected outcome Ω_η is linear in.
+  std::vector<std::vector<NormalisedOutcome>> outcome;
   std::vector<PhysicalOutcome> reference;             ///< [context] J_ref that Ĵ divides by
+  int repeats = 1;                                    ///< episodes per cell
+  /// [context][candidate] the share of the cell's repeats that reached the
+  /// goal, and the mean Ĵ over those (NaN when none did). Empty: read off
+  /// `outcome` (one repeat per cell).
+  std::vector<std::vector<double>> goal_share;
+  std::vector<std::vector<NormalisedOutcome>> goal_outcome;
+
+  double GoalShare(std::size_t c, std::size_t b) const;
+  NormalisedOutcome GoalOutcome(std::size_t c, std::size_t b) const;
+  /// The two tables' contexts after one another (names prefixed "<prefix>/");
+  /// the candidates must be the same (InputError otherwise).
+  static CalibrationTable Pool(const CalibrationTable& a, const std::string& a_prefix, const CalibrationTable& b,
+                               const std::string& b_prefix);
+  /// The table without context `c` (leave-one-context-out), or only context `c`.
+  CalibrationTable Without(std::size_t c) const;
+  CalibrationTable Only(std::size_t c) const;
 
   /// Ω_η of candidate b in context c minus the best candidate's there.
   double Regret(std::size_t c, std::size_t b, const std::array<double, 3>& eta) const;
@@ -50,17 +80,25 @@ struct CalibrationTable {
   std::size_t Oracle(std::size_t c, const std::array<double, 3>& eta) const;
 };
 
+/// ψ(c, β) of the joint class from standardised φ: [1, φ, b(β), φ ⊗ b(β)].
+Eigen::VectorXd JointFeatures(const Eigen::VectorXd& standardised_phi, const std::array<double, 3>& beta, int beta_degree);
+
 /// The "format" of a regret model file.
 inline constexpr const char* kRegretModelFormat = "tracer-regret-model-1";
 /// Largest k of a knn regret model (a fit spec's candidates, a model file).
 inline constexpr int kMaxNeighbours = 100000;
+/// Largest degree of the joint class's β monomials.
+inline constexpr int kMaxBetaDegree = 4;
 
 struct RegretModelChoice {
   std::string model_class = "ridge";
   double ridge_lambda = 1.0;  ///< ridge
   int neighbours = 3;         ///< knn
   double min_success = 0.0;   ///< share of training contexts a candidate must reach the goal in
-  /// "ridge λ=1", "knn k=3", "mean", with ", B ≥ 85 %" when min_success > 0.
+  int beta_degree = 2;              ///< joint: degree of b(β)
+  double feasibility_lambda = 0.0;  ///< joint: ridge of the goal model; 0 = no separate goal model
+  /// "ridge λ=1", "knn k=3", "mean", "joint b²  λ=1 p-λ=1", with ", B ≥ 85 %"
+  /// when min_success > 0.
   std::string Label() const;
 };
 
@@ -74,9 +112,14 @@ class RegretModel {
   Eigen::MatrixXd train_features;        ///< mean, knn: standardised φ, one row per training context
   std::vector<std::vector<NormalisedOutcome>> train_outcome;  ///< mean, knn: [context][candidate]
   std::vector<bool> feasible;  ///< per candidate: in B (see min_success)
+  Eigen::MatrixXd joint_outcome;      ///< joint: ψ → Ĵ (goal-reaching Ĵ when joint_feasibility is set), dim ψ × 3
+  Eigen::VectorXd joint_feasibility;  ///< joint: ψ → logit p(goal); empty without a goal model
 
-  /// Ĵ̂(c, β_b).
+  /// Ĵ̂(c, β_b): the expected normalised outcome.
   NormalisedOutcome Predict(const std::vector<double>& features, std::size_t b) const;
+  /// The predicted probability that β_b reaches the goal in c: the goal
+  /// model of the joint class; NaN for a class without one.
+  double GoalProbability(const std::vector<double>& features, std::size_t b) const;
   /// R̂(c, β_b; η) for every candidate b (+∞ outside the feasible set).
   std::vector<double> Regrets(const std::vector<double>& features, const std::array<double, 3>& eta) const;
   /// β* = argmin_b R̂ (ties: the first candidate).

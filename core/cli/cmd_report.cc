@@ -131,6 +131,16 @@ void AddReportCommand(CLI::App& app, Action& action) {
             })
       ->add_option("--oracle", *oracle, "The calibration sweep over the same contexts (tracer run of its spec)")
       ->required();
+  auto fit_spec = std::make_shared<std::string>();
+  AddReport(report, action, "calibration-sweep",
+            "The calibrated Objective against every baseline on a fresh calibration sweep (--db), with intervals",
+            {"md", "json"}, args(),
+            [fit_spec](ResultStore&, const ReportArgs& a) {
+              return analysis::CalibrationSweepReportText(a.db, *fit_spec, a.format);
+            })
+      ->add_option("--fit-spec", *fit_spec,
+                   "The objective fit spec whose model (its output) and sweeps (train_db, validation_db) are evaluated")
+      ->required();
   AddReport(report, action, "capability", "Success rate and C̄ against each terrain family's difficulty, per condition",
             {"md", "json", "html", "svg"}, args(), [](ResultStore& s, const ReportArgs& a) {
               return analysis::CapabilityReportText(s, a.selector, a.format, a.db);

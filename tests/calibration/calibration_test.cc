@@ -136,7 +136,7 @@ TEST(ContextDescriptorTest, StairsShowTheirStepHeight) {
 // is fastest, for x < 0 candidate 4; stability and energy are flat.
 CalibrationTable Planted(const std::vector<double>& xs) {
   CalibrationTable t;
-  for (int b = 0; b < 5; ++b) t.candidates.push_back({"c" + std::to_string(b), {b / 4.0, 1 - b / 4.0, 0.0}});
+  for (int b = 0; b < 5; ++b) t.candidates.push_back({"c" + std::to_string(b), {b / 4.0, 1 - b / 4.0, 0.0}, ""});
   for (std::size_t c = 0; c < xs.size(); ++c) {
     t.contexts.push_back("x" + std::to_string(c));
     t.features.push_back({xs[c], 0.01, 0.0, 1.0, 0.0, 0.0});
@@ -223,12 +223,13 @@ TEST(RegretModelTest, TheFeasibleSetLeavesOutCandidatesThatRarelyReachedTheGoal)
 
 TEST(RegretModelTest, FileRoundTripKeepsEveryPrediction) {
   for (const RegretModelChoice& choice :
-       {RegretModelChoice{"ridge", 0.1, 1}, RegretModelChoice{"knn", 0, 3}, RegretModelChoice{"mean", 0, 1}}) {
+       {RegretModelChoice{"ridge", 0.1, 1}, RegretModelChoice{"knn", 0, 3}, RegretModelChoice{"mean", 0, 1},
+        RegretModelChoice{"joint", 0.1, 1, 0.0, 2, 0.5}, RegretModelChoice{"joint", 0.1, 1, 0.0, 1, 0.0}}) {
     SCOPED_TRACE(choice.Label());
     RegretModelFile f;
     f.model = FitRegretModel(Planted(kTrainX), choice);
     f.provenance = {{"test", true}};
-    const fs::path p = Scratch("model_" + choice.model_class + ".json");
+    const fs::path p = Scratch("model_" + choice.model_class + std::to_string(choice.beta_degree) + ".json");
     SaveRegretModel(f, p);
     const RegretModelFile back = LoadRegretModel(p);
     EXPECT_EQ(back.model.choice.Label(), choice.Label());
@@ -240,6 +241,122 @@ TEST(RegretModelTest, FileRoundTripKeepsEveryPrediction) {
         EXPECT_EQ(back.model.Predict(feat, b), f.model.Predict(feat, b));
       }
   }
+}
+
+TEST(JointRegretModelTest, FeaturesAreTheInterceptPhiTheBetaMonomialsAndTheirProducts) {
+  const Eigen::VectorXd phi = (Eigen::VectorXd(2) << 2.0, -1.0).finished();
+  // Degree 2: b = [β_M, β_S, β_M², β_M β_S, β_S²].
+  const Eigen::VectorXd psi = JointFeatures(phi, {0.5, 0.2, 0.3}, 2);
+  const std::vector<double> b = {0.5, 0.2, 0.25, 0.1, 0.04};
+  ASSERT_EQ(psi.size(), 1 + 2 + 5 + 2 * 5);
+  EXPECT_EQ(psi(0), 1.0);
+  EXPECT_EQ(psi(1), 2.0);
+  EXPECT_EQ(psi(2), -1.0);
+  for (int i = 0; i < 5; ++i) {
+    EXPECT_DOUBLE_EQ(psi(3 + i), b[i]);
+    EXPECT_DOUBLE_EQ(psi(8 + i), 2.0 * b[i]);
+    EXPECT_DOUBLE_EQ(psi(13 + i), -1.0 * b[i]);
+  }
+  EXPECT_EQ(JointFeatures(phi, {0.5, 0.2, 0.3}, 1).size(), 1 + 2 + 2 + 2 * 2);
+}
+
+TEST(JointRegretModelTest, ACandidateLeftOutOfTrainingIsPredictedFromItsNeighboursInBeta) {
+  // Planted: Ĵ_time = 1 + 0.1 (4 β_M − 2) x, linear in β_M x — in the span
+  // of the joint features. Without the middle candidate in training, the
+  // joint model still predicts it; a per-candidate ridge cannot.
+  CalibrationTable train = Planted(kTrainX);
+  CalibrationTable without_middle = train;
+  without_middle.candidates.erase(without_middle.candidates.begin() + 2);
+  for (auto& row : without_middle.outcome) row.erase(row.begin() + 2);
+  RegretModel m = FitRegretModel(without_middle, {"joint", 1e-9, 1, 0.0, 1, 0.0});
+  m.candidates = train.candidates;  // predict over the full set
+  m.feasible.assign(5, true);
+  for (double x : {-0.25, 0.15}) {
+    const std::vector<double> f = {x, 0.01, 0, 1, 0, 0};
+    EXPECT_NEAR(m.Predict(f, 2)[0], 1.0, 1e-6) << x;
+    EXPECT_NEAR(m.Predict(f, 3)[0], 1 + 0.1 * x, 1e-6) << x;
+    EXPECT_EQ(m.Select(f, {1, 0, 0}), x > 0 ? 0u : 4u);
+  }
+  EXPECT_TRUE(std::isnan(m.GoalProbability({0.1, 0.01, 0, 1, 0, 0}, 0)));
+}
+
+TEST(JointRegretModelTest, TheGoalModelOfAConstantShareIsThatShare) {
+  // The logistic maximum-likelihood fit with only an intercept left (every
+  // other weight penalised away) is logit(mean share): the closed form.
+  CalibrationTable t = Planted(kTrainX);
+  t.repeats = 4;
+  t.goal_share.assign(t.contexts.size(), std::vector<double>(5, 0.75));
+  t.goal_outcome = t.outcome;
+  const RegretModel m = FitRegretModel(t, {"joint", 1e-9, 1, 0.0, 1, 1e9});
+  for (std::size_t b = 0; b < 5; ++b) EXPECT_NEAR(m.GoalProbability({0.2, 0.01, 0, 1, 0, 0}, b), 0.75, 1e-6);
+  // The expectation mixes the goal-reaching outcome with the failure score.
+  const double goal_time = FitRegretModel(t, {"joint", 1e-9, 1, 0.0, 1, 0.0}).Predict({0.2, 0.01, 0, 1, 0, 0}, 1)[0];
+  EXPECT_NEAR(m.Predict({0.2, 0.01, 0, 1, 0, 0}, 1)[0], 0.75 * goal_time + 0.25 * kFailedComponent, 1e-6);
+}
+
+TEST(JointRegretModelTest, TheGoalModelSteersAwayFromACandidateThatFailsOnSteepGround) {
+  // Candidate 0 is the fastest everywhere it walks, but fails where x > 0.15.
+  // The goal model learns where; the expected outcome then prefers another
+  // candidate there and keeps candidate 0 elsewhere.
+  CalibrationTable t;
+  for (int b = 0; b < 5; ++b) t.candidates.push_back({"c" + std::to_string(b), {b / 4.0, 1 - b / 4.0, 0.0}, ""});
+  for (int c = 0; c < 21; ++c) {
+    const double x = -0.3 + 0.03 * c;
+    t.contexts.push_back("x" + std::to_string(c));
+    t.features.push_back({x, 0.01, 0.0, 1.0, 0.0, 0.0});
+    std::vector<NormalisedOutcome> mean, goal;
+    std::vector<double> share;
+    for (int b = 0; b < 5; ++b) {
+      const NormalisedOutcome j = {0.8 + 0.05 * b, 1.0, 1.0};
+      const bool fails = b == 0 && x > 0.15;
+      goal.push_back(j);
+      share.push_back(fails ? 0.0 : 1.0);
+      mean.push_back(fails ? NormalisedOutcome{kFailedComponent, kFailedComponent, kFailedComponent} : j);
+    }
+    t.outcome.push_back(mean);
+    t.goal_outcome.push_back(goal);
+    t.goal_share.push_back(share);
+  }
+  t.repeats = 1;
+  const RegretModel m = FitRegretModel(t, {"joint", 0.01, 1, 0.0, 2, 0.01});
+  EXPECT_LT(m.GoalProbability({0.27, 0.01, 0, 1, 0, 0}, 0), 0.1);
+  EXPECT_GT(m.GoalProbability({-0.2, 0.01, 0, 1, 0, 0}, 0), 0.9);
+  EXPECT_EQ(m.Select({-0.2, 0.01, 0, 1, 0, 0}, {1, 0, 0}), 0u);
+  EXPECT_NE(m.Select({0.27, 0.01, 0, 1, 0, 0}, {1, 0, 0}), 0u);
+}
+
+TEST(LeaveOneContextOutTest, EachContextIsPredictedWithoutItself) {
+  // knn k = 1: a context's own row would give regret 0; left out, its
+  // nearest other context decides. x = -0.3 and +0.3 at the ends of a
+  // symmetric set pick from -0.2 and 0.2: the right side, regret 0 for
+  // every context; with the middle pair ±0.05 replaced by one context at
+  // 0 … the pairing below gives a hand-computable regret.
+  const CalibrationTable pool = Planted({-0.3, 0.1, 0.3});
+  // Left out: -0.3 → nearest 0.1 → picks candidate 0, best is 4:
+  //   regret 0.1·4·0.3 = 0.12. 0.1 → nearest 0.3 → candidate 0: 0.
+  //   0.3 → nearest 0.1 → candidate 0: 0. Mean over three contexts: 0.04.
+  const OutOfSampleScore s = LeaveOneContextOut({"knn", 0, 1}, pool, {{1, 0, 0}});
+  EXPECT_NEAR(s.regret.mean, 0.04, 1e-12);
+  ASSERT_EQ(s.curse.n, 3);
+  // The neighbour's Ĵ is the prediction: at -0.3 it predicts 1 − 0.2·0.1 =
+  // 0.98 and realises 1 − 0.2·(−0.3) = 1.06 (the curse); at 0.1 it predicts
+  // 0.94 and realises 0.98, at 0.3 predicts 0.98 and realises 0.94.
+  EXPECT_NEAR(s.curse.mean_predicted, (0.98 + 0.94 + 0.98) / 3, 1e-12);
+  EXPECT_NEAR(s.curse.mean_realised, (1.06 + 0.98 + 0.94) / 3, 1e-12);
+  // Ridge on the planted linear outcome needs no neighbour: regret 0.
+  EXPECT_NEAR(LeaveOneContextOut({"ridge", 1e-6, 1}, Planted(kTrainX), {{1, 0, 0}}).regret.mean, 0.0, 1e-12);
+}
+
+TEST(CalibrationTableTest, PoolPrefixesNamesAndRefusesOtherCandidates) {
+  const CalibrationTable a = Planted({0.1, 0.2}), b = Planted({-0.1});
+  const CalibrationTable pool = CalibrationTable::Pool(a, "train", b, "validation");
+  EXPECT_EQ(pool.contexts, (std::vector<std::string>{"train/x0", "train/x1", "validation/x0"}));
+  EXPECT_EQ(pool.GoalShare(2, 3), 1.0);
+  EXPECT_EQ(pool.Without(1).contexts, (std::vector<std::string>{"train/x0", "validation/x0"}));
+  EXPECT_EQ(pool.Only(1).features.front(), a.features[1]);
+  CalibrationTable other = b;
+  other.candidates[1].beta = {0.3, 0.7, 0.0};
+  EXPECT_THROW(CalibrationTable::Pool(a, "train", other, "validation"), InputError);
 }
 
 void ExpectBadFile(const std::string& edit_key, const nlohmann::json& value, const std::string& pointer) {

@@ -5,8 +5,9 @@
 # Then `submit.sh --array=1` (resubmitting one task) must resume that shard
 # and rebuild the same merged database, and a failing task must get the
 # dependent merge cancelled rather than left pending. Then the training
-# driver job, and a diagnosis (`tracer submit slurm --diagnose`) whose merge
-# job attributes as one process does.
+# driver job, a diagnosis (`tracer submit slurm --diagnose`) whose merge
+# job attributes as one process does, and a small sampled calibration sweep
+# (contexts drawn by generators) as an array equal to one process.
 #
 # Installs slurm-wlm and munge (apt-get, idempotent), runs munged,
 # slurmctld and slurmd as root with a generated slurm.conf and munge key in a
@@ -230,5 +231,15 @@ diff <(grep -v '"counterfactual_db"' "$T/diag_one.json") \
   <(grep -v '"counterfactual_db"' "$T/diag/report/diagnose_interventional.json") ||
   fail "the Slurm diagnosis differs from the one-process diagnosis"
 echo "[$(elapsed) s] diagnosis: 3-task array and merge job attribute as one process"
+# 9. The sampled calibration sweep, CI-sized: contexts drawn by generators,
+# a 3-task array and its merge equal one process.
+CSPEC=$SRC/tests/fixtures/calibration/sweep_train.json
+single_run "$TRACER" "$CSPEC" "$T/cal_one.sqlite"
+"$TRACER" submit slurm "$CSPEC" --tasks 3 --out "$T/cal" --now | tee "$T/cal_submit.log"
+CMERGE=$(sed -n 's/^merge_job_id=//p' "$T/cal_submit.log")
+[ -n "$CMERGE" ] || fail "no calibration merge job id printed"
+wait_job "$CMERGE"
+same_rows "$T/cal/merged.sqlite" "$T/cal_one.sqlite"
+echo "[$(elapsed) s] sampled calibration sweep: 3-task array and merge equal one process"
 echo "slurm cluster: 4-task array + dependent merge equal a single run; training driver equals one process;" \
-  "diagnosis array equals one process; total $(elapsed) s"
+  "diagnosis array equals one process; sampled calibration sweep equals one process; total $(elapsed) s"

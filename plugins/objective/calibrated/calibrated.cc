@@ -5,6 +5,7 @@
 // uses, and the designer-known ground and payload descriptors. One β per
 // episode; deterministic (no randomness: ties go to the first candidate).
 
+#include <cmath>
 #include <filesystem>
 
 #include "core/calibration/context_descriptor.h"
@@ -36,6 +37,10 @@ class CalibratedObjective final : public ObjectiveLayer {
     const std::size_t pick = model_.Select(features_, eta.weights());
     // What the model expects of its pick, to set beside the realised Ω_η.
     EmitSignal("predicted_omega", calibration::Omega(eta.weights(), model_.Predict(features_, pick)));
+    // A (context, β) model with a goal model also says how likely the pick
+    // is to arrive.
+    if (const double p = model_.GoalProbability(features_, pick); !std::isnan(p))
+      EmitSignal("predicted_goal_probability", p);
     return Conditioning(model_.candidates[pick].beta);
   }
 
