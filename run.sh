@@ -153,13 +153,17 @@ case "${1:-main}" in
     # shards (docs/scaling.md); the (context, β) model chosen leave one
     # context out over training + validation (rewrites
     # experiments/calibration/models/go2_wide_regret.json), then the test
-    # sweep scored once against every baseline. ≈ 75 min on two cores.
+    # sweep scored once against every baseline. ≈ 60 min on two cores.
     for NAME in train validation test; do
       TASKS=4
       [ "$NAME" = train ] && TASKS=8
       rm -rf "results/calibration/sampled/$NAME"
+      # A shard whose episodes stop at a simulator bound (stored as failed:
+      # they count as not reaching the goal) exits non-zero; merge anyway.
       "$BUILD_DIR/bin/tracer" submit slurm "experiments/calibration/sampled/sweep_$NAME.json" --tasks "$TASKS" \
-        --local --parallel "$JOBS" --out "results/calibration/sampled/$NAME" --now
+        --local --parallel "$JOBS" --out "results/calibration/sampled/$NAME" --now ||
+        echo "some $NAME episodes failed (stored as failed); merging what is stored"
+      "results/calibration/sampled/$NAME/run_local.sh" merge
     done
     "$BUILD_DIR/bin/tracer" fit objective experiments/calibration/sampled/fit.json
     "$BUILD_DIR/bin/tracer" report calibration-sweep --db results/calibration/sampled/test/merged.sqlite \

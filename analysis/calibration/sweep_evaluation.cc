@@ -51,24 +51,6 @@ void SameCandidates(const calibration::RegretModel& m, const CalibrationTable& t
                                      FormatTriple(t.candidates[b].beta)));
 }
 
-calibration::PickCalibration Curse(const std::vector<double>& predicted, const std::vector<double>& realised) {
-  calibration::PickCalibration c;
-  c.n = static_cast<int>(predicted.size());
-  if (predicted.empty()) return c;
-  double mp = 0, mr = 0;
-  for (std::size_t i = 0; i < predicted.size(); ++i) mp += predicted[i] / c.n, mr += realised[i] / c.n;
-  double sab = 0, saa = 0, sbb = 0;
-  for (std::size_t i = 0; i < predicted.size(); ++i) {
-    sab += (predicted[i] - mp) * (realised[i] - mr);
-    saa += (predicted[i] - mp) * (predicted[i] - mp);
-    sbb += (realised[i] - mr) * (realised[i] - mr);
-  }
-  c.mean_predicted = mp;
-  c.mean_realised = mr;
-  c.pearson_r = saa > 0 && sbb > 0 ? sab / std::sqrt(saa * sbb) : std::numeric_limits<double>::quiet_NaN();
-  return c;
-}
-
 double Number(const json& j, const char* key) {
   return j.is_object() && j.contains(key) && j[key].is_number() ? j[key].get<double>()
                                                                  : std::numeric_limits<double>::quiet_NaN();
@@ -103,6 +85,7 @@ SweepEvaluation EvaluateOnSweep(const std::filesystem::path& test_db, const std:
   e.model_label = model.model.choice.Label();
   e.model_sha256 = model.sha256;
   e.contexts = test.contexts;
+  for (const calibration::Candidate& c : test.candidates) e.candidates.push_back(c.name);
   e.preferences = spec.preferences;
   e.repeats = test.repeats;
   const json& curse = model.provenance.value("winners_curse", json::object());
@@ -213,7 +196,7 @@ SweepEvaluation EvaluateOnSweep(const std::filesystem::path& test_db, const std:
       predicted.push_back(calibration::Omega(e.preferences[p], model.model.Predict(test.features[c], b)));
       realised.push_back(calibration::Omega(e.preferences[p], test.outcome[c][b]));
     }
-  e.curse = Curse(predicted, realised);
+  e.curse = calibration::CalibrationOfPicks(predicted, realised);
   return e;
 }
 
@@ -268,12 +251,16 @@ std::string RenderSweepEvaluationJson(const SweepEvaluation& e) {
   for (const SweepEvaluation::Method& m : e.methods) {
     json per = json::array();
     for (std::size_t p = 0; p < e.preferences.size(); ++p) {
-      json picks = json::object();
-      for (std::size_t c = 0; c < e.contexts.size(); ++c) picks[e.contexts[c]] = m.regret[p][c];
+      json regret = json::object(), picks = json::object();
+      for (std::size_t c = 0; c < e.contexts.size(); ++c) {
+        regret[e.contexts[c]] = m.regret[p][c];
+        picks[e.contexts[c]] = e.candidates.at(m.picks[p][c]);
+      }
       per.push_back({{"eta", e.preferences[p]},
                      {"mean_regret", m.mean_regret[p]},
                      {"ci95", m.regret_ci95[p]},
-                     {"regret_by_context", picks}});
+                     {"regret_by_context", regret},
+                     {"pick_by_context", picks}});
     }
     methods.push_back({{"method", m.name}, {"description", m.description}, {"mean_regret", m.mean}, {"ci95", m.ci95},
                        {"per_preference", per}});

@@ -31,6 +31,7 @@ namespace tracer::analysis {
 struct SweepEvaluation {
   std::string test_experiment, model_file, model_label, model_sha256;
   std::vector<std::string> contexts;
+  std::vector<std::string> candidates;  ///< the sweep's condition names, in order
   std::vector<std::array<double, 3>> preferences;
   int repeats = 1;
   struct Method {

@@ -348,19 +348,6 @@ namespace {
 using Picker = std::function<std::pair<std::size_t, double>(const std::vector<double>&, std::size_t)>;
 using Fitter = std::function<Picker(const CalibrationTable&)>;
 
-double Pearson(const std::vector<double>& a, const std::vector<double>& b) {
-  const auto n = static_cast<double>(a.size());
-  double ma = 0, mb = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) ma += a[i] / n, mb += b[i] / n;
-  double sab = 0, saa = 0, sbb = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    sab += (a[i] - ma) * (b[i] - mb);
-    saa += (a[i] - ma) * (a[i] - ma);
-    sbb += (b[i] - mb) * (b[i] - mb);
-  }
-  return saa > 0 && sbb > 0 ? sab / std::sqrt(saa * sbb) : std::numeric_limits<double>::quiet_NaN();
-}
-
 // The mean regret of a rule on `evaluated`, out of sample: fitted once on
 // `train`, or (leave_one_out) for every context of `evaluated` on the others.
 OutOfSampleScore ScoreOutOfSample(const std::string& method, const Fitter& fit, const CalibrationTable& train,
@@ -383,12 +370,7 @@ OutOfSampleScore ScoreOutOfSample(const std::string& method, const Fitter& fit, 
     }
   }
   for (double x : out.regret.per_preference) out.regret.mean += x / static_cast<double>(prefs.size());
-  out.curse.n = static_cast<int>(predicted.size());
-  if (!predicted.empty()) {
-    out.curse.mean_predicted = std::accumulate(predicted.begin(), predicted.end(), 0.0) / predicted.size();
-    out.curse.mean_realised = std::accumulate(realised.begin(), realised.end(), 0.0) / realised.size();
-    out.curse.pearson_r = Pearson(predicted, realised);
-  }
+  out.curse = CalibrationOfPicks(predicted, realised);
   return out;
 }
 
@@ -408,6 +390,25 @@ json CurseJson(const PickCalibration& c) {
 }
 
 }  // namespace
+
+PickCalibration CalibrationOfPicks(const std::vector<double>& predicted, const std::vector<double>& realised) {
+  PickCalibration c;
+  c.n = static_cast<int>(predicted.size());
+  if (predicted.empty() || predicted.size() != realised.size()) return c;
+  const double n = static_cast<double>(predicted.size());
+  double mp = 0, mr = 0;
+  for (std::size_t i = 0; i < predicted.size(); ++i) mp += predicted[i] / n, mr += realised[i] / n;
+  double spr = 0, spp = 0, srr = 0;
+  for (std::size_t i = 0; i < predicted.size(); ++i) {
+    spr += (predicted[i] - mp) * (realised[i] - mr);
+    spp += (predicted[i] - mp) * (predicted[i] - mp);
+    srr += (realised[i] - mr) * (realised[i] - mr);
+  }
+  c.mean_predicted = mp;
+  c.mean_realised = mr;
+  if (spp > 0 && srr > 0) c.pearson_r = spr / std::sqrt(spp * srr);
+  return c;
+}
 
 OutOfSampleScore LeaveOneContextOut(const RegretModelChoice& choice, const CalibrationTable& pool,
                                     const std::vector<std::array<double, 3>>& preferences) {
@@ -508,7 +509,7 @@ std::string FormatObjectiveFit(const ObjectiveFitSummary& s) {
            : fmt::format("mean regret on validation ({} contexts x {} candidates of beta):\n", s.validation_contexts,
                          s.n_candidates);
   auto row = [&o](const MethodRegret& r, const char* mark) {
-    o += fmt::format("  {:<32} {:>8.4f}  [", r.method, r.mean);
+    o += fmt::format("  {:<40} {:>8.4f}  [", r.method, r.mean);
     for (double x : r.per_preference) o += fmt::format(" {:.4f}", x);
     o += fmt::format(" ]{}\n", mark);
   };

@@ -85,6 +85,10 @@ struct PickCalibration {
   double pearson_r = std::numeric_limits<double>::quiet_NaN();
 };
 
+/// The winner's curse of paired (predicted, realised) Ω_η: their means and
+/// Pearson r (NaN when either side is constant or there are none).
+PickCalibration CalibrationOfPicks(const std::vector<double>& predicted, const std::vector<double>& realised);
+
 /// A rule's mean regret out of sample with the winner's curse of its picks.
 struct OutOfSampleScore {
   MethodRegret regret;

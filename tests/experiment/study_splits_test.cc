@@ -72,8 +72,15 @@ TEST_F(StudySplitsTest, SplitsAreDisjointAndEachCoversEveryFamily) {
       {"test", Load("hetero/test.json")},
       {"wide train", Load("hetero/wide/train.json", SpecKind::kTraining)},
       {"wide validation", Load("hetero/wide/validation.json")},
-      {"wide test", Load("hetero/wide/test.json")}};
+      {"wide test", Load("hetero/wide/test.json")},
+      // The sampled calibration's splits: contexts drawn by generators from
+      // three seeds, expanded on load.
+      {"sampled train", Load("calibration/sampled/sweep_train.json")},
+      {"sampled validation", Load("calibration/sampled/sweep_validation.json")},
+      {"sampled test", Load("calibration/sampled/sweep_test.json")}};
   for (const auto& [name, s] : splits) EXPECT_EQ(Families(s), kFamilies) << name;
+  EXPECT_EQ(splits.at("sampled train").contexts.size(), 96u);
+  EXPECT_EQ(splits.at("sampled validation").contexts.size(), 32u);
   for (auto a = splits.begin(); a != splits.end(); ++a)
     for (auto b = std::next(a); b != splits.end(); ++b) {
       EXPECT_TRUE(Common(Seeds(a->second), Seeds(b->second)).empty()) << a->first << " and " << b->first
