@@ -170,17 +170,24 @@ case "${1:-main}" in
       --fit-spec experiments/calibration/sampled/fit.json ;;
   interaction)
     # The Interaction layer (docs/interaction.md): collect the training and
-    # validation data, fit and choose the model, evaluate it on the test
-    # split's contexts. Rewrites experiments/interaction/models/go2_interaction.json
-    # with the same numbers (data and fit are deterministic); only the data
-    # experiments' identity hashes in its provenance change, since they
-    # include the plugins' build hashes.
+    # validation data on the current Execution, fit the privileged baseline
+    # and the history model refitted on these data (both on the shipped
+    # model's σ), evaluate every condition on the test split's contexts.
+    # The shipped experiments/interaction/models/go2_interaction.json was
+    # fitted on collections under the Execution before the terrain-aware one
+    # and the shipped policies check its hash; it is refitted only with
+    # TRACER_REFIT_SHIPPED_INTERACTION=1 (which changes it, and makes those
+    # policies refuse it until they are retrained).
     for NAME in collect_train collect_validation; do
       DB=results/interaction_$NAME.sqlite
       rm -f "$DB" "$DB-wal" "$DB-shm"
       "$BUILD_DIR/bin/tracer" run "experiments/interaction/$NAME.json" --db "$DB" -q
     done
-    "$BUILD_DIR/bin/tracer" fit interaction experiments/interaction/fit.json
+    "$BUILD_DIR/bin/tracer" fit interaction experiments/interaction/fit_privileged.json
+    "$BUILD_DIR/bin/tracer" fit interaction experiments/interaction/fit_current.json
+    if [ "${TRACER_REFIT_SHIPPED_INTERACTION:-0}" = 1 ]; then
+      "$BUILD_DIR/bin/tracer" fit interaction experiments/interaction/fit.json
+    fi
     DB=results/interaction_eval.sqlite
     rm -f "$DB" "$DB-wal" "$DB-shm"
     "$BUILD_DIR/bin/tracer" run experiments/interaction_eval.json --db "$DB" -q

@@ -7,4 +7,5 @@ target_link_libraries(tracer_interaction PUBLIC tracer_core Eigen3::Eigen nlohma
 # Fitting it from stored sweeps (`tracer fit interaction`): reads databases,
 # so it sits above the store; kept apart so the plugins link no SQLite.
 add_library(tracer_interaction_fit STATIC dataset.cc fit.cc)
-target_link_libraries(tracer_interaction_fit PUBLIC tracer_interaction tracer_store tracer_records tracer_fit_spec PRIVATE fmt::fmt)
+target_link_libraries(tracer_interaction_fit PUBLIC tracer_interaction tracer_store tracer_records tracer_fit_spec tracer_model
+  PRIVATE fmt::fmt)

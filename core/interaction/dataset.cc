@@ -10,6 +10,9 @@
 
 #include "core/common/error.h"
 #include "core/common/input_file.h"
+#include "core/interaction/response_model.h"
+#include "core/model/stored_context.h"
+#include "core/model/terrain.h"
 #include "core/layers/theta.h"
 #include "core/store/result_store.h"
 #include "core/store/sql_value.h"
@@ -59,12 +62,22 @@ ResponseDataset LoadResponseDataset(const std::filesystem::path& db, const std::
       "FROM decision d JOIN decision_response r USING (episode_id, step) JOIN episode e USING (episode_id) "
       "JOIN context c ON c.context_id = e.context_id WHERE e.experiment_id = :x ORDER BY d.episode_id, d.step",
       {{":x", picked[0][0]}});
+  // Each context's true properties, from its stored spec.
+  std::map<std::string, std::vector<double>> truth;
+  for (const auto& v : store->Query("SELECT name, spec_json FROM context WHERE experiment_id = :x",
+                                    {{":x", picked[0][0]}}).rows) {
+    TerrainContext ctx;
+    if (const std::string why = ParseStoredContext(SqlText(v[0]), SqlText(v[1]), ctx); !why.empty())
+      throw InputError(db.string() + ": context '" + SqlText(v[0]) + "': " + why);
+    truth[SqlText(v[0])] = PrivilegedFeatures(ctx.Features());
+  }
   std::map<std::int64_t, std::size_t> index;
   for (const auto& v : rows.rows) {
     ResponseSampleRow r;
     r.episode_id = std::get<std::int64_t>(v[0]);
     r.step = static_cast<int>(std::get<std::int64_t>(v[1]));
     r.context = SqlText(v[2]);
+    r.privileged = truth.at(r.context);
     const std::string at = db.string() + ": episode " + std::to_string(r.episode_id) + " step " + std::to_string(r.step);
     // A fit of non-finite data gives a model of nulls: refuse it here. An
     // optional component of Θ is NULL where the Strategy left it unset.

@@ -21,6 +21,9 @@ struct ResponseSampleRow {
   StrategyAction theta;
   Response response;
   std::vector<double> stored_z;  ///< z_json of the row (empty when the run had no z)
+  /// The context's true properties (PrivilegedFeatures of its stored spec):
+  /// what the privileged baseline is given and no other model sees.
+  std::vector<double> privileged;
 };
 
 /// One episode's rows in step order.

@@ -1,5 +1,6 @@
 #include "core/interaction/fit.h"
 
+#include <optional>
 #include <fmt/core.h>
 
 #include <algorithm>
@@ -30,17 +31,20 @@ struct Design {
   Eigen::MatrixXd now, hist, y;  // rows × features / responses
 };
 
-Design Build(const ResponseDataset& data, int intervals) {
+// φ_hist rows, or with `privileged` the context's true properties instead.
+Design Build(const ResponseDataset& data, int intervals, bool privileged) {
   const std::size_t n = data.rows();
   Design d;
   d.now.resize(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(CurrentFeatureNames().size()));
-  d.hist.resize(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(HistoryFeatureNames().size()));
+  d.hist.resize(static_cast<Eigen::Index>(n),
+                static_cast<Eigen::Index>((privileged ? PrivilegedFeatureNames() : HistoryFeatureNames()).size()));
   d.y.resize(static_cast<Eigen::Index>(n), Response::kSize);
   Eigen::Index row = 0;
   for (const ResponseEpisode& e : data.episodes)
     for (std::size_t i = 0; i < e.rows.size(); ++i, ++row) {
       const std::vector<double> now = CurrentFeatures(e.rows[i].observation, e.rows[i].theta);
-      const std::vector<double> hist = HistoryFeatures(e.HistoryAt(i, intervals), intervals);
+      const std::vector<double> hist =
+          privileged ? e.rows[i].privileged : HistoryFeatures(e.HistoryAt(i, intervals), intervals);
       for (std::size_t k = 0; k < now.size(); ++k) d.now(row, static_cast<Eigen::Index>(k)) = now[k];
       for (std::size_t k = 0; k < hist.size(); ++k) d.hist(row, static_cast<Eigen::Index>(k)) = hist[k];
       for (int c = 0; c < Response::kSize; ++c) d.y(row, c) = e.rows[i].response.values[c];
@@ -88,10 +92,12 @@ using json_io::Bad;
 
 }  // namespace
 
-ResponseModel FitResponseModel(const ResponseDataset& train, const ResponseModelChoice& choice) {
-  TRACER_CHECK_MSG(choice.model_class == "linear" || choice.model_class == "bilinear",
+ResponseModel FitResponseModel(const ResponseDataset& train, const ResponseModelChoice& choice,
+                               const ResponseModel* scale) {
+  TRACER_CHECK_MSG(choice.model_class == "linear" || choice.model_class == "bilinear" ||
+                       choice.model_class == "privileged",
                    "unknown model class " << choice.model_class);
-  const Design d = Build(train, choice.history_intervals);
+  const Design d = Build(train, choice.history_intervals, choice.model_class == "privileged");
   ResponseModel m;
   m.model_class = choice.model_class;
   m.history_intervals = choice.history_intervals;
@@ -100,9 +106,9 @@ ResponseModel FitResponseModel(const ResponseDataset& train, const ResponseModel
   for (int c = 0; c < Response::kSize; ++c) {
     const double mu = d.y.col(c).mean();
     const double sd = std::sqrt((d.y.col(c).array() - mu).square().mean());
-    m.response_mean[c] = mu;
-    m.response_sigma[c] = std::max(sd, kSigmaFloor[c]);
-    y.col(c) = (d.y.col(c).array() - mu) / m.response_sigma[c];
+    m.response_mean[c] = scale ? scale->response_mean[c] : mu;
+    m.response_sigma[c] = scale ? scale->response_sigma[c] : std::max(sd, kSigmaFloor[c]);
+    y.col(c) = (d.y.col(c).array() - m.response_mean[c]) / m.response_sigma[c];
   }
   Standardise(d.now, m.predictor.mean, m.predictor.scale);
   Standardise(d.hist, m.encoder.mean, m.encoder.scale);
@@ -144,7 +150,8 @@ ResponseErrors EvaluateResponseModel(const ResponseModel& model, const ResponseD
   for (const ResponseEpisode& ep : data.episodes)
     for (std::size_t i = 0; i < ep.rows.size(); ++i) {
       const ResponseSampleRow& r = ep.rows[i];
-      const std::vector<double> z = model.Encode(ep.HistoryAt(i, model.history_intervals));
+      const std::vector<double> z = model.privileged() ? model.EncodePrivileged(r.privileged)
+                                                       : model.Encode(ep.HistoryAt(i, model.history_intervals));
       e.history += ResponseError(model.Predict(z, r.observation, r.theta), r.response);
       e.no_history += ResponseError(model.Predict({}, r.observation, r.theta), r.response);
       ++e.rows;
@@ -159,11 +166,18 @@ ResponseErrors EvaluateResponseModel(const ResponseModel& model, const ResponseD
 InteractionFitSpec LoadInteractionFitSpec(const std::filesystem::path& path) {
   const std::string file = path.string();
   const FitSpecHeader h =
-      ReadFitSpecHeader(path, "an interaction fit spec", {"seed", "candidates"}, kResponseModelFormat);
+      ReadFitSpecHeader(path, "an interaction fit spec", {"seed", "candidates", "response_scale_from"},
+                        kResponseModelFormat);
   const json& j = h.json;
   InteractionFitSpec s;
   static_cast<FitSpecPaths&>(s) = h.paths;
   if (j.contains("seed")) s.seed = json_io::Integer(j["seed"], file, "/seed", INT64_MIN, INT64_MAX);
+  if (j.contains("response_scale_from")) {
+    const json& f = j["response_scale_from"];
+    if (!f.is_string() || f.get<std::string>().empty())
+      Bad(file, "/response_scale_from", "the path of an interaction model file", f);
+    s.response_scale_from = path.parent_path() / f.get<std::string>();
+  }
   const json c = j.value("candidates", json::object());
   if (!c.is_object()) Bad(file, "/candidates", "an object", c);
   auto list = [&](const char* key, const json& fallback) {
@@ -175,8 +189,9 @@ InteractionFitSpec LoadInteractionFitSpec(const std::filesystem::path& path) {
   const json ks = list("history_intervals", json::array({5}));
   const json lambdas = list("ridge_lambda", json::array({1.0}));
   for (std::size_t a = 0; a < classes.size(); ++a) {
-    if (classes[a] != "linear" && classes[a] != "bilinear")
-      Bad(file, "/candidates/model_class/" + std::to_string(a), "\"linear\" or \"bilinear\"", classes[a]);
+    if (classes[a] != "linear" && classes[a] != "bilinear" && classes[a] != "privileged")
+      Bad(file, "/candidates/model_class/" + std::to_string(a), "\"linear\", \"bilinear\" or \"privileged\"",
+          classes[a]);
     for (std::size_t b = 0; b < ks.size(); ++b) {
       const int k = static_cast<int>(json_io::Integer(ks[b], file, "/candidates/history_intervals/" + std::to_string(b),
                                                       1, kMaxHistoryIntervals));
@@ -202,6 +217,8 @@ InteractionFitSummary FitInteraction(const InteractionFitSpec& spec) {
   const ResponseDataset validation = load(spec.validation_db, "/validation_db");
   if (train.identity_hash == validation.identity_hash)
     throw InputError(spec.file.string() + ": /validation_db: expected another experiment than /train_db, found the same");
+  std::optional<ResponseModelFile> scale;
+  if (!spec.response_scale_from.empty()) scale = LoadResponseModel(spec.response_scale_from);
   InteractionFitSummary summary;
   summary.train_rows = train.rows();
   summary.output = spec.output;
@@ -209,7 +226,7 @@ InteractionFitSummary FitInteraction(const InteractionFitSpec& spec) {
   json candidates = json::array();
   for (std::size_t i = 0; i < spec.candidates.size(); ++i) {
     const ResponseModelChoice& c = spec.candidates[i];
-    ResponseModel m = FitResponseModel(train, c);
+    ResponseModel m = FitResponseModel(train, c, scale ? &scale->model : nullptr);
     const ResponseErrors e = EvaluateResponseModel(m, validation);
     summary.validation.push_back({c, e});
     candidates.push_back({{"model_class", c.model_class},
@@ -237,6 +254,9 @@ InteractionFitSummary FitInteraction(const InteractionFitSpec& spec) {
                     {"validation_error_no_history", chosen.no_history},
                     {"candidates", candidates},
                     {"chosen", summary.chosen}};
+  if (scale)
+    out.provenance["response_scale_from"] = {{"file", spec.response_scale_from.filename().string()},
+                                             {"sha256", scale->sha256}};
   SaveResponseModel(out, spec.output);
   return summary;
 }

@@ -22,8 +22,11 @@ struct ResponseModelChoice {
   double ridge_lambda = 1.0;
 };
 
-/// Ridge fit of `choice` on `train` (deterministic: no randomness).
-ResponseModel FitResponseModel(const ResponseDataset& train, const ResponseModelChoice& choice);
+/// Ridge fit of `choice` on `train` (deterministic: no randomness). With
+/// `scale`, the responses are standardised by its μ_r and σ_r instead of the
+/// training data's, so that its prediction errors are on that model's scale.
+ResponseModel FitResponseModel(const ResponseDataset& train, const ResponseModelChoice& choice,
+                               const ResponseModel* scale = nullptr);
 
 /// Mean over rows of the normalised prediction error, with history (z from
 /// the model's encoder) and without (z ≡ 0, the baseline predictor).
@@ -35,10 +38,12 @@ ResponseErrors EvaluateResponseModel(const ResponseModel& model, const ResponseD
 
 /// The fit spec (JSON; errors name the file and the JSON pointer):
 ///   {"name", "train_db", "validation_db", "output", "seed",
-///    "candidates": {"model_class": [...], "history_intervals": [...], "ridge_lambda": [...]}}
+///    "candidates": {"model_class": [...], "history_intervals": [...], "ridge_lambda": [...]},
+///    "response_scale_from": MODEL_FILE (optional: standardise by that model's μ_r, σ_r)}
 /// Paths are relative to the spec's folder.
 struct InteractionFitSpec : FitSpecPaths {
   std::int64_t seed = 1;
+  std::filesystem::path response_scale_from;  ///< empty: the training data's own scale
   std::vector<ResponseModelChoice> candidates;
 };
 InteractionFitSpec LoadInteractionFitSpec(const std::filesystem::path& file);

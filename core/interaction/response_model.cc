@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/common/check.h"
 #include "core/common/error.h"
 #include "core/common/sha256.h"
 #include "core/common/json_file.h"
@@ -127,7 +128,20 @@ StandardisedLinear StandardisedLinear::FromJson(const json& j, const std::string
   return m;
 }
 
+std::vector<double> PrivilegedFeatures(const ContextFeatures& context) {
+  return {context.min_friction, 1e3 * context.max_compliance_m_per_N, context.payload_kg};
+}
+
+std::vector<std::string> PrivilegedFeatureNames() { return {"min_friction", "max_compliance_mm_per_N", "payload_kg"}; }
+
+std::vector<double> ResponseModel::EncodePrivileged(const std::vector<double>& privileged_features) const {
+  TRACER_CHECK_MSG(privileged(), "EncodePrivileged of a " << model_class << " model");
+  const Eigen::VectorXd z = encoder.Apply(privileged_features);
+  return std::vector<double>(z.data(), z.data() + z.size());
+}
+
 std::vector<double> ResponseModel::Encode(const InteractionHistory& history) const {
+  TRACER_CHECK_MSG(!privileged(), "a privileged model encodes the context, not the history");
   const Eigen::VectorXd z = encoder.Apply(HistoryFeatures(history, history_intervals));
   return std::vector<double>(z.data(), z.data() + z.size());
 }
@@ -168,11 +182,12 @@ void SaveResponseModel(const ResponseModelFile& f, const std::filesystem::path& 
             {"response_mean", m.response_mean},
             {"response_sigma", m.response_sigma},
             {"current_features", CurrentFeatureNames()},
-            {"history_features", HistoryFeatureNames()},
             {"encoder", m.encoder.ToJson()},
             {"predictor", m.predictor.ToJson()},
             {"baseline", m.baseline.ToJson()},
             {"provenance", f.provenance}};
+  if (m.privileged()) j["privileged_features"] = PrivilegedFeatureNames();
+  else j["history_features"] = HistoryFeatureNames();
   if (m.coupling.size() > 0) {
     j["coupling"] = MatrixJson(m.coupling);
     j["theta_mean"] = {m.theta_mean.x(), m.theta_mean.y(), m.theta_mean.z()};
@@ -191,7 +206,8 @@ ResponseModelFile LoadResponseModel(const std::filesystem::path& path) {
   f.sha256 = Sha256Hex(text);
   ResponseModel& m = f.model;
   const json& cls = Member(j, "model_class", file, "");
-  if (!cls.is_string() || (cls != "linear" && cls != "bilinear")) Bad(file, "/model_class", "\"linear\" or \"bilinear\"", cls);
+  if (!cls.is_string() || (cls != "linear" && cls != "bilinear" && cls != "privileged"))
+    Bad(file, "/model_class", "\"linear\", \"bilinear\" or \"privileged\"", cls);
   m.model_class = cls.get<std::string>();
   m.history_intervals = static_cast<int>(
       json_io::Integer(Member(j, "history_intervals", file, ""), file, "/history_intervals", 1, kMaxHistoryIntervals));
@@ -205,8 +221,11 @@ ResponseModelFile LoadResponseModel(const std::filesystem::path& path) {
   if (names != json(Response::kNames)) Bad(file, "/response_names", json(Response::kNames).dump(), names);
   if (Member(j, "current_features", file, "") != json(CurrentFeatureNames()))
     Bad(file, "/current_features", "the feature names of this build", j["current_features"]);
-  if (Member(j, "history_features", file, "") != json(HistoryFeatureNames()))
-    Bad(file, "/history_features", "the feature names of this build", j["history_features"]);
+  const bool privileged = m.model_class == "privileged";
+  const char* encoded = privileged ? "privileged_features" : "history_features";
+  const std::vector<std::string> encoded_names = privileged ? PrivilegedFeatureNames() : HistoryFeatureNames();
+  if (Member(j, encoded, file, "") != json(encoded_names))
+    Bad(file, std::string("/") + encoded, "the feature names of this build", j[encoded]);
   const std::vector<double> mu = Numbers(Member(j, "response_mean", file, ""), file, "/response_mean", Response::kSize);
   const std::vector<double> sd = Numbers(Member(j, "response_sigma", file, ""), file, "/response_sigma", Response::kSize);
   for (int c = 0; c < Response::kSize; ++c) {
@@ -218,7 +237,7 @@ ResponseModelFile LoadResponseModel(const std::filesystem::path& path) {
   m.encoder = StandardisedLinear::FromJson(Member(j, "encoder", file, ""), file, "/encoder");
   m.predictor = StandardisedLinear::FromJson(Member(j, "predictor", file, ""), file, "/predictor");
   m.baseline = StandardisedLinear::FromJson(Member(j, "baseline", file, ""), file, "/baseline");
-  const Eigen::Index n_hist = static_cast<Eigen::Index>(HistoryFeatureNames().size());
+  const Eigen::Index n_hist = static_cast<Eigen::Index>(encoded_names.size());
   const Eigen::Index n_now = static_cast<Eigen::Index>(CurrentFeatureNames().size());
   if (m.encoder.mean.size() != n_hist || m.encoder.weights.cols() != Response::kSize)
     Bad(file, "/encoder", std::to_string(n_hist) + " inputs and " + std::to_string(Response::kSize) + " outputs",

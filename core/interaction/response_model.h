@@ -37,6 +37,14 @@ std::vector<std::string> CurrentFeatureNames();
 std::vector<double> HistoryFeatures(const InteractionHistory& history, int intervals);
 std::vector<std::string> HistoryFeatureNames();
 
+/// φ_priv(c): the context's true properties, which no deployed Interaction
+/// layer is given — the lowest friction anywhere, the largest compliance
+/// (1e3 × m/N) and the payload (ContextFeatures). The `privileged` class
+/// encodes these instead of the history: an upper bound on what inferring
+/// them from the history could give.
+std::vector<double> PrivilegedFeatures(const ContextFeatures& context);
+std::vector<std::string> PrivilegedFeatureNames();
+
 /// One linear map with input standardisation: y = W^T [1, (x − μ)/s].
 struct StandardisedLinear {
   Eigen::VectorXd mean, scale;  ///< per input
@@ -48,7 +56,9 @@ struct StandardisedLinear {
 };
 
 struct ResponseModel {
-  std::string model_class = "linear";  ///< "linear" or "bilinear"
+  /// "linear", "bilinear", or "privileged" (linear, with the encoder over
+  /// φ_priv(c) instead of φ_hist(H))
+  std::string model_class = "linear";
   int history_intervals = 5;           ///< K
   double ridge_lambda = 1.0;
   std::array<double, Response::kSize> response_mean{}, response_sigma{};
@@ -61,7 +71,12 @@ struct ResponseModel {
   StandardisedLinear baseline;         ///< no history: φ_now → ŷ
 
   int z_dim() const { return Response::kSize; }
+  bool privileged() const { return model_class == "privileged"; }
+  /// z = E φ_hist(H); a privileged model has no history encoder (InvariantError).
   std::vector<double> Encode(const InteractionHistory& history) const;
+  /// z = E φ_priv, φ_priv = PrivilegedFeatures(c), for a privileged model
+  /// only (InvariantError otherwise).
+  std::vector<double> EncodePrivileged(const std::vector<double>& privileged_features) const;
   /// r̂ and σ; an empty `z` gives the no-history baseline's prediction.
   ResponsePrediction Predict(const std::vector<double>& z, const Observation& o, const StrategyAction& theta) const;
 };

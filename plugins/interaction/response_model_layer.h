@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <string>
 
+#include "core/common/error.h"
 #include "core/interaction/response_model.h"
 #include "core/layers/layer.h"
 
@@ -27,7 +28,11 @@ class ResponseModelLayer : public InteractionLayer {
   void DoVisitParams(ParamVisitor& v) override { VisitResponseModelFile(v, file_); }
 
   void DoConfigure(const LayerConfig& config) override {
-    model_ = LoadResponseModel(config.ResolveFile(file_));
+    const std::filesystem::path path = config.ResolveFile(file_);
+    model_ = LoadResponseModel(path);
+    if (model_.model.privileged())
+      throw InputError(path.string() + ": /model_class: expected a history model (\"linear\" or \"bilinear\"), found "
+                       "\"privileged\": its predictor needs the context's true properties (the `privileged` plugin)");
   }
 
   InteractionLatent DoInfer(const InteractionHistory& history) override {

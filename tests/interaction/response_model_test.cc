@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "core/common/check.h"
 #include "core/common/error.h"
 #include "core/interaction/fit.h"
 #include "core/interaction/response_model.h"
@@ -122,6 +123,53 @@ std::string LoadError(const std::string& text) {
   return what;
 }
 
+// The hidden per-episode value, told to the model as if it were the
+// context's payload: the privileged class recovers the shift from its very
+// first decision, where the history model has nothing yet.
+ResponseDataset WithPrivilegedHidden(ResponseDataset d, double shift) {
+  for (ResponseEpisode& e : d.episodes) {
+    // Recover the hidden value from the planted slip: 0.01 + 0.05 v + 0.02 s (h + 1).
+    const ResponseSampleRow& r0 = e.rows.front();
+    const double hidden = (r0.response.values[3] - 0.01 - 0.05 * r0.theta.v_x_mps) / (0.02 * shift) - 1.0;
+    for (ResponseSampleRow& r : e.rows) r.privileged = {1.0, 0.0, 10.0 + 5.0 * hidden};
+  }
+  return d;
+}
+
+TEST(ResponseModelTest, ThePrivilegedClassReadsTheHiddenPropertyFromTheContext) {
+  const ResponseDataset train = WithPrivilegedHidden(Synthetic(30, 20, 1.0, 11), 1.0);
+  const ResponseDataset test = WithPrivilegedHidden(Synthetic(8, 20, 1.0, 12), 1.0);
+  const ResponseModel privileged = FitResponseModel(train, {"privileged", 1, 1e-8});
+  ASSERT_TRUE(privileged.privileged());
+  const ResponseErrors e = EvaluateResponseModel(privileged, test);
+  EXPECT_LT(e.history, 1e-4);       // the planted response is affine in Θ and the property
+  EXPECT_GT(e.no_history, 0.1);     // without it, the shift is noise
+  const ResponseSampleRow& first = test.episodes[0].rows[0];
+  const ResponsePrediction p = privileged.Predict(privileged.EncodePrivileged(first.privileged), first.observation, first.theta);
+  for (int c = 0; c < Response::kSize; ++c) EXPECT_NEAR(p.r_hat[c], first.response.values[c], 1e-4) << c;
+  EXPECT_THROW(privileged.Encode(InteractionHistory{}), InvariantError);
+  // A fixed scale: σ_r and μ_r taken from another model, predictions unchanged.
+  const ResponseModel other = FitResponseModel(Synthetic(10, 10, 0.3, 5), {"linear", 2, 1.0});
+  const ResponseModel scaled = FitResponseModel(train, {"privileged", 1, 1e-8}, &other);
+  EXPECT_EQ(scaled.response_sigma, other.response_sigma);
+  const ResponsePrediction q = scaled.Predict(scaled.EncodePrivileged(first.privileged), first.observation, first.theta);
+  for (int c = 0; c < Response::kSize; ++c) EXPECT_NEAR(q.r_hat[c], p.r_hat[c], 1e-4) << c;
+  // File round trip; the class and its feature names are checked on load.
+  ResponseModelFile f;
+  f.model = privileged;
+  const fs::path file = fs::temp_directory_path() / ("tracer_privileged_" + std::to_string(::getpid()) + ".json");
+  SaveResponseModel(f, file);
+  const ResponseModelFile back = LoadResponseModel(file);
+  EXPECT_TRUE(back.model.privileged());
+  EXPECT_EQ(back.model.EncodePrivileged(first.privileged), privileged.EncodePrivileged(first.privileged));
+  std::ifstream in(file);
+  nlohmann::json j = nlohmann::json::parse(in);
+  fs::remove(file);
+  j["privileged_features"][0] = "friction";
+  EXPECT_NE(LoadError(j.dump()).find("/privileged_features: expected the feature names of this build"), std::string::npos)
+      << LoadError(j.dump());
+}
+
 TEST(ResponseModelTest, BrokenModelFilesAreRefusedWithTheJsonPath) {
   EXPECT_NE(LoadError("not json").find("not JSON"), std::string::npos);
   EXPECT_NE(LoadError("{\"format\": \"other\"}").find("/format: expected \"tracer-interaction-model-1\""),
@@ -166,7 +214,7 @@ TEST(InteractionFitSpecTest, BadSpecsAreRefusedWithTheJsonPath) {
                 .find("/candidates/ridge_lambda/0: expected a finite positive number, found -1"),
             std::string::npos);
   EXPECT_NE(FitSpecError("{" + base + R"(, "candidates": {"model_class": ["mlp"]}})")
-                .find("/candidates/model_class/0: expected \"linear\" or \"bilinear\""),
+                .find("/candidates/model_class/0: expected \"linear\", \"bilinear\" or \"privileged\""),
             std::string::npos);
   EXPECT_NE(FitSpecError(R"({"name": "x"})").find("/train_db: expected a path"), std::string::npos);
   const std::string missing = FitSpecError("{" + base + "}");

@@ -205,5 +205,27 @@ TEST_F(BaselinePluginsTest, PersistencePredictsTheLastResponseWithTheModelsSigma
   EXPECT_NEAR(ResponseError(*p, next), std::sqrt(1.0 / Response::kSize), 1e-12);
 }
 
+TEST_F(BaselinePluginsTest, PrivilegedPredictsFromTheTrueContextAndModelsAreNotInterchangeable) {
+  const std::string model = "experiments/interaction/models/go2_privileged.json";
+  const ResponseModelFile file = LoadResponseModel(kSource / model);
+  ASSERT_TRUE(file.model.privileged());
+  auto privileged = Make<InteractionLayer>("privileged", {{"file", model}});
+  EXPECT_EQ(privileged->HistoryLength(), 0);
+  // Make resets with a default context (μ 1, rigid, no payload): z is the
+  // model's encoding of exactly those properties.
+  const InteractionLatent z = privileged->Infer(InteractionHistory{});
+  EXPECT_EQ(z.z, file.model.EncodePrivileged({1.0, 0.0, 0.0}));
+  const std::optional<ResponsePrediction> p = privileged->Predict(z, At(3.0, 0.0, 0.0), Command(0.3));
+  ASSERT_TRUE(p.has_value());
+  EXPECT_EQ(p->r_hat, file.model.Predict(z.z, At(3.0, 0.0, 0.0), Command(0.3)).r_hat);
+  // Another context's properties give another prediction.
+  EXPECT_NE(file.model.EncodePrivileged({0.2, 0.0, 20.0}), z.z);
+  // The history plugins refuse a privileged file, the privileged plugin a history file.
+  EXPECT_THROW(Make<InteractionLayer>("history", {{"file", model}}), InputError);
+  EXPECT_THROW(Make<InteractionLayer>("no_history", {{"file", model}}), InputError);
+  EXPECT_THROW(Make<InteractionLayer>("privileged", {{"file", "experiments/interaction/models/go2_interaction.json"}}),
+               InputError);
+}
+
 }  // namespace
 }  // namespace tracer
