@@ -2,7 +2,9 @@
 -- normalised prediction error, the realised and predicted response per
 -- component, z and where the base was at the end of the
 -- interval, for every condition whose Interaction layer predicts, with the
--- episode's perturbation seed (where a repeat moved its patches).
+-- episode's perturbation seed (where a repeat moved its patches); the
+-- conditions in spec order, so the first is the one the report compares
+-- with every other.
 -- Parameter :experiment_id = experiment id (experiments.sql lists them).
 SELECT d.condition,
        d.context,
@@ -19,5 +21,6 @@ SELECT d.condition,
        e.perturbation_seed
 FROM v_decision d
 JOIN v_episode e ON e.episode_id = d.episode_id
+JOIN v_condition k ON k.experiment_id = d.experiment_id AND k.name = d.condition
 WHERE d.experiment_id = :experiment_id AND d.response_error IS NOT NULL
-ORDER BY d.condition, d.context, d.episode_id, d.step;
+ORDER BY k.condition_id, d.context, d.episode_id, d.step;
