@@ -167,7 +167,13 @@ case "${1:-main}" in
     done
     "$BUILD_DIR/bin/tracer" fit objective experiments/calibration/sampled/fit.json
     "$BUILD_DIR/bin/tracer" report calibration-sweep --db results/calibration/sampled/test/merged.sqlite \
-      --fit-spec experiments/calibration/sampled/fit.json ;;
+      --fit-spec experiments/calibration/sampled/fit.json
+    # The second test set: the heterogeneous split's written contexts.
+    DB=results/calibration/sampled/hetero_test.sqlite
+    rm -f "$DB" "$DB-wal" "$DB-shm"
+    "$BUILD_DIR/bin/tracer" run experiments/calibration/sampled/sweep_hetero_test.json --db "$DB" -q ||
+      echo "some episodes failed (stored as failed)"
+    "$BUILD_DIR/bin/tracer" report calibration-sweep --db "$DB" --fit-spec experiments/calibration/sampled/fit.json ;;
   interaction)
     # The Interaction layer (docs/interaction.md): collect the training and
     # validation data on the current Execution, fit the privileged baseline
