@@ -39,16 +39,14 @@ std::size_t CandidateWithRole(const CalibrationTable& t, const std::string& role
 
 void SameCandidates(const calibration::RegretModel& m, const CalibrationTable& t, const std::string& model_file,
                     const std::string& db) {
-  if (m.candidates.size() != t.candidates.size())
+  const std::optional<std::size_t> b = calibration::FirstCandidateDifference(m.candidates, t.candidates);
+  if (!b) return;
+  if (*b == std::min(m.candidates.size(), t.candidates.size()))
     throw InputError(fmt::format("{}: the model has {} candidates, the sweep {} ({} conditions)", model_file,
                                  m.candidates.size(), db, t.candidates.size()));
-  for (std::size_t b = 0; b < t.candidates.size(); ++b)
-    for (int k = 0; k < 3; ++k)
-      if (std::abs(m.candidates[b].beta[k] - t.candidates[b].beta[k]) > 1e-9)
-        throw InputError(fmt::format("{}: /candidates/{}: the model's β {} differs from the sweep {}'s condition '{}' "
-                                     "β {}",
-                                     model_file, b, FormatTriple(m.candidates[b].beta), db, t.candidates[b].name,
-                                     FormatTriple(t.candidates[b].beta)));
+  throw InputError(fmt::format("{}: /candidates/{}: the model's β {} differs from the sweep {}'s condition '{}' β {}",
+                               model_file, *b, FormatTriple(m.candidates[*b].beta), db, t.candidates[*b].name,
+                               FormatTriple(t.candidates[*b].beta)));
 }
 
 double Number(const json& j, const char* key) {

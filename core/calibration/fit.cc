@@ -6,7 +6,6 @@
 #include <cmath>
 #include <functional>
 #include <memory>
-#include <numeric>
 #include <limits>
 #include <map>
 #include <optional>
@@ -76,10 +75,7 @@ MethodRegret Score(const std::string& method, const CalibrationTable& table,
 }
 
 void SameCandidates(const CalibrationTable& a, const CalibrationTable& b, const std::filesystem::path& db) {
-  bool same = a.candidates.size() == b.candidates.size();
-  for (std::size_t i = 0; same && i < a.candidates.size(); ++i)
-    for (int k = 0; k < 3; ++k) same = same && std::abs(a.candidates[i].beta[k] - b.candidates[i].beta[k]) < 1e-9;
-  if (!same)
+  if (FirstCandidateDifference(a.candidates, b.candidates))
     throw InputError(db.string() + ": the validation sweep's candidate β (its conditions, in order) differ from "
                      "the training sweep's");
 }
@@ -121,7 +117,8 @@ CalibrationTable LoadCalibrationTable(const std::filesystem::path& db) {
   CalibrationTable t;
   t.experiment = SqlText(x[1]);
   t.identity_hash = SqlText(x[2]);
-  const Eigen::Vector2d goal = GoalOf(json::parse(SqlText(x[3]), nullptr, false));
+  const json spec = json::parse(SqlText(x[3]), nullptr, false);
+  const Eigen::Vector2d goal = GoalOf(spec);
 
   // Each condition is a candidate β: the β its Objective chose, which a
   // calibration sweep holds fixed over every decision (min = max).
@@ -149,7 +146,6 @@ CalibrationTable LoadCalibrationTable(const std::filesystem::path& db) {
 
   // Outcomes [context][candidate][repeat]; an episode that is missing or
   // did not complete counts as not reaching the goal.
-  const json spec = json::parse(SqlText(x[3]), nullptr, false);
   t.repeats = spec.is_object() && spec.value("repeats", json(1)).is_number_integer() ? spec.value("repeats", 1) : 1;
   if (t.repeats < 1) t.repeats = 1;
   const auto repeats = static_cast<std::size_t>(t.repeats);

@@ -94,12 +94,18 @@ NormalisedOutcome CalibrationTable::GoalOutcome(std::size_t c, std::size_t b) co
   return {nan, nan, nan};
 }
 
+std::optional<std::size_t> FirstCandidateDifference(const std::vector<Candidate>& a, const std::vector<Candidate>& b) {
+  const std::size_t n = std::min(a.size(), b.size());
+  for (std::size_t i = 0; i < n; ++i)
+    for (int k = 0; k < 3; ++k)
+      if (std::abs(a[i].beta[k] - b[i].beta[k]) >= 1e-9) return i;
+  if (a.size() != b.size()) return n;
+  return std::nullopt;
+}
+
 CalibrationTable CalibrationTable::Pool(const CalibrationTable& a, const std::string& a_prefix,
                                         const CalibrationTable& b, const std::string& b_prefix) {
-  bool same = a.candidates.size() == b.candidates.size();
-  for (std::size_t i = 0; same && i < a.candidates.size(); ++i)
-    for (int k = 0; k < 3; ++k) same = same && std::abs(a.candidates[i].beta[k] - b.candidates[i].beta[k]) < 1e-9;
-  if (!same)
+  if (FirstCandidateDifference(a.candidates, b.candidates))
     throw InputError("the " + b_prefix + " sweep's candidate β (its conditions, in order) differ from the " + a_prefix +
                      " sweep's");
   CalibrationTable t;
@@ -229,13 +235,13 @@ double GoalProbabilityPrepared(const RegretModel& m, const Prepared& p, std::siz
 NormalisedOutcome PredictPrepared(const RegretModel& m, const Prepared& p, std::size_t b) {
   TRACER_CHECK_MSG(b < m.candidates.size(), "candidate " << b << " of " << m.candidates.size());
   if (m.choice.model_class == "joint") {
-    const Eigen::VectorXd y =
-        m.joint_outcome.transpose() * JointFeatures(p.row, m.candidates[b].beta, m.choice.beta_degree);
+    const Eigen::VectorXd psi = JointFeatures(p.row, m.candidates[b].beta, m.choice.beta_degree);
+    const Eigen::VectorXd y = m.joint_outcome.transpose() * psi;
     NormalisedOutcome j{};
     // A goal-reaching Ĵ lies in [0, kFailedComponent]; so does the expectation.
     for (int k = 0; k < 3; ++k) j[k] = std::clamp(y(k), 0.0, kFailedComponent);
     if (m.joint_feasibility.size() == 0) return j;
-    const double goal = GoalProbabilityPrepared(m, p, b);
+    const double goal = Logistic(m.joint_feasibility.dot(psi));
     for (double& x : j) x = goal * x + (1.0 - goal) * kFailedComponent;
     return j;
   }

@@ -29,6 +29,7 @@
 
 #include <array>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -45,6 +46,11 @@ struct Candidate {
   std::array<double, 3> beta{};
   std::string role;  ///< the sweep condition's role ("balanced", "anchor:motion", …), when read from a database
 };
+
+/// Where two candidate sets first differ in β (to 1e-9), in order: nothing
+/// when they are the same; the shorter length when one is a prefix of the
+/// other.
+std::optional<std::size_t> FirstCandidateDifference(const std::vector<Candidate>& a, const std::vector<Candidate>& b);
 
 /// One split's calibration sweep: every context under every candidate,
 /// each cell the mean over its repeats.
