@@ -187,14 +187,17 @@ SweepEvaluation EvaluateOnSweep(const std::filesystem::path& test_db, const std:
     }
   }
 
-  std::vector<double> predicted, realised;
+  std::vector<double> predicted, realised, gap(test.contexts.size(), 0.0);
   for (std::size_t p = 0; p < e.preferences.size(); ++p)
     for (std::size_t c = 0; c < test.contexts.size(); ++c) {
       const std::size_t b = cal.picks[p][c];
       predicted.push_back(calibration::Omega(e.preferences[p], model.model.Predict(test.features[c], b)));
       realised.push_back(calibration::Omega(e.preferences[p], test.outcome[c][b]));
+      gap[c] += (realised.back() - predicted.back()) / static_cast<double>(e.preferences.size());
     }
   e.curse = calibration::CalibrationOfPicks(predicted, realised);
+  for (double g : gap) e.curse_gap += g / static_cast<double>(gap.size());
+  e.curse_gap_ci95 = BootstrapMeanCi95(gap);
   return e;
 }
 
@@ -237,9 +240,11 @@ std::string RenderSweepEvaluationMarkdown(const SweepEvaluation& e) {
                      ph.compared);
   o += fmt::format(
       "\n## Winner's curse\n\nThe model's Ω_η of its own pick against the realised Ω_η: on this sweep {} picks, "
-      "predicted {:.3f}, realised {:.3f}, Pearson r {:.3f}; out of sample on the pooled training and validation "
+      "predicted {:.3f}, realised {:.3f} (realised − predicted {:+.3f} [{:+.3f}, {:+.3f}], 95 % cluster bootstrap over "
+      "contexts), Pearson r {:.3f}; out of sample on the pooled training and validation "
       "sweeps (leave one context out, from the model file) {} picks, predicted {:.3f}, realised {:.3f}, r {:.3f}.\n",
-      e.curse.n, e.curse.mean_predicted, e.curse.mean_realised, e.curse.pearson_r, e.selection_curse.n,
+      e.curse.n, e.curse.mean_predicted, e.curse.mean_realised, e.curse_gap, e.curse_gap_ci95[0], e.curse_gap_ci95[1],
+      e.curse.pearson_r, e.selection_curse.n,
       e.selection_curse.mean_predicted, e.selection_curse.mean_realised, e.selection_curse.pearson_r);
   return o;
 }
@@ -292,7 +297,10 @@ std::string RenderSweepEvaluationJson(const SweepEvaluation& e) {
               {"methods", methods},
               {"comparisons", comparisons},
               {"physical_vs_balanced", physical},
-              {"winners_curse", {{"test", curse(e.curse)}, {"selection", curse(e.selection_curse)}}}}
+              {"winners_curse",
+               {{"test", curse(e.curse)},
+                {"test_gap", {{"realised_minus_predicted", e.curse_gap}, {"ci95", e.curse_gap_ci95}}},
+                {"selection", curse(e.selection_curse)}}}}
       .dump(1);
 }
 

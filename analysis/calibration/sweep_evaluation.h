@@ -64,6 +64,10 @@ struct SweepEvaluation {
   };
   std::vector<Physical> physical;
   calibration::PickCalibration curse;  ///< the calibrated model's predicted vs realised Ω on the test sweep
+  /// Realised − predicted Ω_η, averaged over the preferences per context:
+  /// its mean and 95 % cluster-bootstrap interval over contexts.
+  double curse_gap = 0.0;
+  std::array<double, 2> curse_gap_ci95{};
   calibration::PickCalibration selection_curse;  ///< the same, out of sample on the pool (from the model file)
 };
 
