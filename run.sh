@@ -152,8 +152,9 @@ case "${1:-main}" in
     # by context generators, 26 candidate β × 3 repeats, each as local
     # shards (docs/scaling.md); the (context, β) model chosen leave one
     # context out over training + validation (rewrites
-    # experiments/calibration/models/go2_wide_regret.json), then the test
-    # sweep scored once against every baseline. ≈ 60 min on two cores.
+    # experiments/calibration/models/go2_wide_regret.json), then both test
+    # sets (the sampled one and the heterogeneous split's written contexts)
+    # scored once against every baseline. ≈ 65 min on two cores.
     for NAME in train validation test; do
       TASKS=4
       [ "$NAME" = train ] && TASKS=8
